@@ -1,7 +1,50 @@
-//! backfill-creep: a deterministic 3D DEM solver with PFC-style parallel bonds.
+//! # backfill-creep
+//!
+//! A deliberately plain, deterministic, single-threaded 3D discrete-element (DEM)
+//! solver in PFC's conventions, built to reproduce a PFC3D study of creep in cemented
+//! waste rock backfill (Open Civ. Eng. J. 2015, 9, 957-961; `shared/paper`).
+//!
+//! ## Units
+//! SI throughout: m, kg, s, N, Pa, J, rad. Scenario keys carry their unit as a suffix
+//! where it could be mistaken (`radius_m`, `emod_pa`, `dt_s`).
+//!
+//! ## Determinism
+//! The same input gives bitwise the same result: balls keep their creation order,
+//! contacts are iterated and accumulated in `(id_lo, id_hi)` order, no hash map is
+//! iterated in the physics, one thread runs a simulation, transcendental functions go
+//! through `libm`, and random numbers come from a named, pinned generator
+//! ([`rng`]). A checkpoint restores the exact state, so a resumed run is bitwise the
+//! continuous one.
+//!
+//! ## Data flow
+//! scenario ([`io::scenario`]) → [`world::World`] → solver cycles ([`solver`]) →
+//! histories and outputs ([`io::output`], [`procedure`]). Nothing downstream reaches
+//! back upstream; the creep laws ([`creep_law`]) know nothing of DEM.
+//!
+//! ## Modules
+//! * [`world`]: state (balls, walls, materials, loads, settings).
+//! * [`contact`]: contact geometry, the linear law, the contact store.
+//! * [`neighbor`]: cell list with a Verlet skin.
+//! * [`motion`]: law of motion and local damping.
+//! * [`energy`]: the energy ledger.
+//! * [`solver`]: the cycle.
+//! * [`io`]: scenario files, CSV/JSON output, checkpoints.
+//! * [`procedure`]: commands over a world (`simulate`).
+//! * [`rng`]: the pinned random number generator and sampling.
+//! * [`creep_law`]: Nishihara eq (2) and the non-stationary eq (7), and their fitting.
 #![forbid(unsafe_code)]
 
+pub mod contact;
 pub mod creep_law;
+pub mod energy;
 pub mod error;
+pub mod io;
+pub mod motion;
+pub mod neighbor;
+pub mod procedure;
+pub mod rng;
+pub mod solver;
+pub mod world;
 
 pub use error::{Error, Result};
+pub use world::World;

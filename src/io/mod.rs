@@ -1,0 +1,5 @@
+//! Input and output: scenario files, CSV and JSON outputs, checkpoints.
+
+pub mod checkpoint;
+pub mod output;
+pub mod scenario;

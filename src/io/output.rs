@@ -1,0 +1,166 @@
+//! CSV outputs of `simulate`: balls.csv, contacts.csv, energy.csv, and summary.json.
+//! Each file has a header with units; rows are written as the run goes and flushed on
+//! every exit path, so a run that stops with an error keeps what it had written.
+
+use crate::energy::EnergyReport;
+use crate::error::{Error, Result};
+use crate::world::World;
+use std::fs::File;
+use std::path::{Path, PathBuf};
+
+type Writer = csv::Writer<File>;
+
+fn open(dir: &Path, name: &str, header: &[&str]) -> Result<(Writer, PathBuf)> {
+    let path = dir.join(name);
+    let mut w = csv::Writer::from_path(&path).map_err(|e| csv_err(&path, e))?;
+    w.write_record(header).map_err(|e| csv_err(&path, e))?;
+    Ok((w, path))
+}
+
+fn csv_err(path: &Path, e: csv::Error) -> Error {
+    match e.into_kind() {
+        csv::ErrorKind::Io(io) => Error::io(path, io),
+        other => Error::Data {
+            path: path.display().to_string(),
+            message: format!("{other:?}"),
+        },
+    }
+}
+
+/// Number formatting: shortest representation that round-trips (Rust's `{}`).
+fn num(x: f64) -> String {
+    format!("{x}")
+}
+
+/// The open output files of a run.
+pub struct Outputs {
+    balls: Option<(Writer, PathBuf)>,
+    contacts: Option<(Writer, PathBuf)>,
+    energy: Option<(Writer, PathBuf)>,
+}
+
+impl Outputs {
+    /// Create the output folder and open the requested files.
+    pub fn create(dir: &Path, balls: bool, contacts: bool, energy: bool) -> Result<Self> {
+        std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
+        let mut ecols = vec!["step", "time_s"];
+        ecols.extend_from_slice(&EnergyReport::COLUMNS);
+        Ok(Outputs {
+            balls: if balls {
+                Some(open(
+                    dir,
+                    "balls.csv",
+                    &[
+                        "step", "time_s", "id", "x_m", "y_m", "z_m", "vx_m_s", "vy_m_s", "vz_m_s",
+                        "wx_rad_s", "wy_rad_s", "wz_rad_s", "fx_N", "fy_N", "fz_N", "mx_Nm",
+                        "my_Nm", "mz_Nm",
+                    ],
+                )?)
+            } else {
+                None
+            },
+            contacts: if contacts {
+                Some(open(
+                    dir,
+                    "contacts.csv",
+                    &[
+                        "step",
+                        "time_s",
+                        "kind",
+                        "id_a",
+                        "id_b",
+                        "overlap_m",
+                        "fn_N",
+                        "fsx_N",
+                        "fsy_N",
+                        "fsz_N",
+                        "slipping",
+                    ],
+                )?)
+            } else {
+                None
+            },
+            energy: if energy {
+                Some(open(dir, "energy.csv", &ecols)?)
+            } else {
+                None
+            },
+        })
+    }
+
+    /// Write one output row set for the current state.
+    pub fn write(&mut self, world: &World, energy: &EnergyReport) -> Result<()> {
+        let (step, t) = (world.step.to_string(), num(world.time));
+        if let Some((w, p)) = &mut self.balls {
+            let b = &world.balls;
+            for i in 0..b.len() {
+                let mut rec = vec![step.clone(), t.clone(), b.id[i].to_string()];
+                for v in [b.pos[i], b.vel[i], b.spin[i], b.force[i], b.moment[i]] {
+                    rec.extend([num(v.x), num(v.y), num(v.z)]);
+                }
+                w.write_record(&rec).map_err(|e| csv_err(p, e))?;
+            }
+        }
+        if let Some((w, p)) = &mut self.contacts {
+            let c = &world.contacts;
+            for k in 0..c.len() {
+                if !c.active[k] {
+                    continue;
+                }
+                let fs = c.fs[k];
+                w.write_record([
+                    step.clone(),
+                    t.clone(),
+                    "ball-ball".into(),
+                    world.balls.id[c.a[k] as usize].to_string(),
+                    world.balls.id[c.b[k] as usize].to_string(),
+                    num(c.overlap[k]),
+                    num(c.fn_[k]),
+                    num(fs.x),
+                    num(fs.y),
+                    num(fs.z),
+                    (c.slipping[k] as u8).to_string(),
+                ])
+                .map_err(|e| csv_err(p, e))?;
+            }
+            let c = &world.wall_contacts;
+            for k in 0..c.len() {
+                if !c.active[k] {
+                    continue;
+                }
+                let fs = c.fs[k];
+                w.write_record([
+                    step.clone(),
+                    t.clone(),
+                    "ball-wall".into(),
+                    world.balls.id[c.a[k] as usize].to_string(),
+                    world.walls[c.b[k] as usize].id.to_string(),
+                    num(c.overlap[k]),
+                    num(c.fn_[k]),
+                    num(fs.x),
+                    num(fs.y),
+                    num(fs.z),
+                    (c.slipping[k] as u8).to_string(),
+                ])
+                .map_err(|e| csv_err(p, e))?;
+            }
+        }
+        if let Some((w, p)) = &mut self.energy {
+            let mut rec = vec![step, t];
+            rec.extend(energy.values().iter().map(|&x| num(x)));
+            w.write_record(&rec).map_err(|e| csv_err(p, e))?;
+        }
+        Ok(())
+    }
+
+    /// Flush every file.
+    pub fn flush(&mut self) -> Result<()> {
+        for (w, p) in [&mut self.balls, &mut self.contacts, &mut self.energy]
+            .into_iter()
+            .flatten()
+        {
+            w.flush().map_err(|e| Error::io(p.as_path(), e))?;
+        }
+        Ok(())
+    }
+}

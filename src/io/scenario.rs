@@ -1,0 +1,587 @@
+//! Scenario files: versioned TOML, SI units, unknown keys rejected.
+//!
+//! ```toml
+//! version = 1
+//!
+//! [solver]
+//! steps = 20000          # or end_time_s = 0.01
+//! # dt_s = 1e-6          # fixed step; omit for PFC's automatic step
+//! timestep_safety = 0.8  # automatic step safety factor, (0, 1]
+//! damping = 0.0          # local damping alpha, [0, 1)
+//! gravity_m_s2 = [0.0, 0.0, -9.81]
+//! output_interval = 100  # steps between output rows
+//!
+//! [[materials]]
+//! name = "glass"
+//! density_kg_m3 = 2500.0
+//! friction = 0.5
+//! stiffness = { convention = "effective_modulus", emod_pa = 1e8, kratio = 1.5 }
+//!
+//! [[balls]]
+//! id = 1
+//! material = "glass"
+//! position_m = [0.0, 0.0, 0.01]
+//! radius_m = 0.005
+//! velocity_m_s = [0.0, 0.0, -1.0]
+//!
+//! [[walls]]
+//! id = 1
+//! material = "glass"
+//! point_m = [0.0, 0.0, 0.0]
+//! normal = [0.0, 0.0, 1.0]
+//! ```
+//!
+//! See `examples/` for one commented scenario per oracle. Every error names the
+//! file, the field (dotted path) and what is accepted.
+
+use crate::error::{Error, Result};
+use crate::rng::Rng;
+use crate::world::ball::Fixity;
+use crate::world::material::{Material, Stiffness};
+use crate::world::wall::Wall;
+use crate::world::{Load, Settings, TimeStep, World};
+use glam::DVec3;
+use serde::{Deserialize, Serialize};
+use std::collections::BTreeSet;
+use std::path::Path;
+
+/// The scenario file as written.
+#[derive(Clone, Debug, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct ScenarioFile {
+    /// Format version; must be 1.
+    pub version: u32,
+    /// Solver settings and run length.
+    #[serde(default)]
+    pub solver: SolverSpec,
+    /// Materials.
+    #[serde(default)]
+    pub materials: Vec<MaterialSpec>,
+    /// Individual balls.
+    #[serde(default)]
+    pub balls: Vec<BallSpec>,
+    /// Regular lattices of balls.
+    #[serde(default)]
+    pub lattice: Vec<LatticeSpec>,
+    /// Planar walls.
+    #[serde(default)]
+    pub walls: Vec<WallSpec>,
+    /// Applied loads on balls.
+    #[serde(default)]
+    pub loads: Vec<LoadSpec>,
+    /// Which files `simulate` writes.
+    #[serde(default)]
+    pub output: OutputSpec,
+}
+
+/// `[solver]`.
+#[derive(Clone, Debug, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct SolverSpec {
+    /// Number of steps to run (total, counting from step 0).
+    pub steps: Option<u64>,
+    /// Or: DEM time to run to, s.
+    pub end_time_s: Option<f64>,
+    /// Fixed time step, s; omit for the automatic step.
+    pub dt_s: Option<f64>,
+    /// Safety factor of the automatic step.
+    #[serde(default = "default_safety")]
+    pub timestep_safety: f64,
+    /// Local damping coefficient.
+    #[serde(default)]
+    pub damping: f64,
+    /// Gravity, m/s².
+    #[serde(default)]
+    pub gravity_m_s2: [f64; 3],
+    /// Verlet skin, m (default: 0.2 × the smallest radius).
+    pub skin_m: Option<f64>,
+    /// Steps between output rows.
+    #[serde(default = "default_interval")]
+    pub output_interval: u64,
+    /// Runaway kinetic energy factor (see [`Settings::runaway_factor`]).
+    #[serde(default = "default_runaway")]
+    pub runaway_factor: f64,
+}
+
+fn default_safety() -> f64 {
+    0.8
+}
+fn default_interval() -> u64 {
+    100
+}
+fn default_runaway() -> f64 {
+    10.0
+}
+
+impl Default for SolverSpec {
+    fn default() -> Self {
+        SolverSpec {
+            steps: None,
+            end_time_s: None,
+            dt_s: None,
+            timestep_safety: default_safety(),
+            damping: 0.0,
+            gravity_m_s2: [0.0; 3],
+            skin_m: None,
+            output_interval: default_interval(),
+            runaway_factor: default_runaway(),
+        }
+    }
+}
+
+/// `[[materials]]`.
+#[derive(Clone, Debug, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct MaterialSpec {
+    /// Name balls and walls refer to.
+    pub name: String,
+    /// Density, kg/m³ (required for ball materials; walls ignore it).
+    #[serde(default)]
+    pub density_kg_m3: f64,
+    /// Friction coefficient.
+    #[serde(default)]
+    pub friction: f64,
+    /// Linear stiffness, see [`Stiffness`].
+    pub stiffness: Stiffness,
+}
+
+/// `[[balls]]`.
+#[derive(Clone, Debug, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct BallSpec {
+    /// Unique id.
+    pub id: u64,
+    /// Material name.
+    pub material: String,
+    /// Centre, m.
+    pub position_m: [f64; 3],
+    /// Radius, m.
+    pub radius_m: f64,
+    /// Initial velocity, m/s.
+    #[serde(default)]
+    pub velocity_m_s: [f64; 3],
+    /// Initial spin, rad/s.
+    #[serde(default)]
+    pub spin_rad_s: [f64; 3],
+    /// Fixed degrees of freedom (`vx vy vz wx wy wz`).
+    #[serde(default)]
+    pub fix: Vec<String>,
+}
+
+/// `[[lattice]]`: `count` balls on a simple cubic lattice from `origin_m`.
+#[derive(Clone, Debug, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct LatticeSpec {
+    /// Id of the first ball; the others follow consecutively (x fastest).
+    pub id_start: u64,
+    /// Material name.
+    pub material: String,
+    /// Radius, m.
+    pub radius_m: f64,
+    /// Centre of the first ball, m.
+    pub origin_m: [f64; 3],
+    /// Balls along x, y, z.
+    pub count: [u32; 3],
+    /// Lattice spacing, m.
+    pub spacing_m: f64,
+    /// Common initial velocity, m/s.
+    #[serde(default)]
+    pub velocity_m_s: [f64; 3],
+    /// Each velocity component gets a uniform random addition in ±this, m/s.
+    #[serde(default)]
+    pub velocity_jitter_m_s: f64,
+    /// Seed of the jitter.
+    #[serde(default)]
+    pub seed: u64,
+}
+
+/// `[[walls]]`.
+#[derive(Clone, Debug, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct WallSpec {
+    /// Unique id (walls have their own id space).
+    pub id: u64,
+    /// Material name.
+    pub material: String,
+    /// A point of the plane, m.
+    pub point_m: [f64; 3],
+    /// Normal towards the balls (normalised on reading).
+    pub normal: [f64; 3],
+    /// Velocity, m/s.
+    #[serde(default)]
+    pub velocity_m_s: [f64; 3],
+}
+
+/// `[[loads]]`.
+#[derive(Clone, Debug, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct LoadSpec {
+    /// Ball id.
+    pub ball: u64,
+    /// Force, N.
+    #[serde(default)]
+    pub force_n: [f64; 3],
+    /// Moment, N m.
+    #[serde(default)]
+    pub moment_n_m: [f64; 3],
+    /// Start time, s.
+    #[serde(default)]
+    pub start_s: f64,
+    /// Ramp duration, s.
+    #[serde(default)]
+    pub ramp_s: f64,
+}
+
+/// `[output]`.
+#[derive(Clone, Debug, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct OutputSpec {
+    /// Write balls.csv.
+    #[serde(default = "yes")]
+    pub balls: bool,
+    /// Write contacts.csv.
+    #[serde(default = "yes")]
+    pub contacts: bool,
+    /// Write energy.csv.
+    #[serde(default = "yes")]
+    pub energy: bool,
+}
+
+fn yes() -> bool {
+    true
+}
+
+impl Default for OutputSpec {
+    fn default() -> Self {
+        OutputSpec {
+            balls: true,
+            contacts: true,
+            energy: true,
+        }
+    }
+}
+
+/// When a run stops.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub enum RunLength {
+    /// At this total step count.
+    Steps(u64),
+    /// At this DEM time, s.
+    EndTime(f64),
+}
+
+/// What to run and write, besides the world.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct RunSpec {
+    /// When to stop.
+    pub length: RunLength,
+    /// Steps between output rows.
+    pub output_interval: u64,
+    /// Which files.
+    pub output: OutputSpec,
+}
+
+/// A parsed, validated scenario.
+#[derive(Debug)]
+pub struct Scenario {
+    /// The initial state.
+    pub world: World,
+    /// Run length and outputs.
+    pub run: RunSpec,
+}
+
+/// Read and validate a scenario file.
+pub fn load(path: &Path) -> Result<Scenario> {
+    let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+    parse(&text, &path.display().to_string())
+}
+
+/// Parse and validate scenario text; `file` names it in errors.
+pub fn parse(text: &str, file: &str) -> Result<Scenario> {
+    let de = toml::Deserializer::parse(text)
+        .map_err(|e| Error::scenario(file, "<document>", one_line(&e.to_string())))?;
+    let spec: ScenarioFile = serde_path_to_error::deserialize(de).map_err(|e| {
+        let path = e.path().to_string();
+        let field = if path.is_empty() || path == "." {
+            "<document>".to_string()
+        } else {
+            path
+        };
+        Error::scenario(file, field, one_line(&e.into_inner().to_string()))
+    })?;
+    build(&spec, file)
+}
+
+fn one_line(s: &str) -> String {
+    s.split_whitespace().collect::<Vec<_>>().join(" ")
+}
+
+struct Check<'a> {
+    file: &'a str,
+}
+
+impl Check<'_> {
+    fn err(&self, field: impl Into<String>, msg: impl Into<String>) -> Error {
+        Error::scenario(self.file, field, msg)
+    }
+    fn finite3(&self, field: String, v: [f64; 3]) -> Result<DVec3> {
+        if v.iter().all(|x| x.is_finite()) {
+            Ok(DVec3::from_array(v))
+        } else {
+            Err(self.err(field, "every component must be a finite number"))
+        }
+    }
+    fn positive(&self, field: String, v: f64) -> Result<f64> {
+        if v.is_finite() && v > 0.0 {
+            Ok(v)
+        } else {
+            Err(self.err(field, format!("must be finite and > 0 (got {v})")))
+        }
+    }
+    fn non_negative(&self, field: String, v: f64) -> Result<f64> {
+        if v.is_finite() && v >= 0.0 {
+            Ok(v)
+        } else {
+            Err(self.err(field, format!("must be finite and >= 0 (got {v})")))
+        }
+    }
+}
+
+/// Validate a parsed scenario and build its world.
+pub fn build(spec: &ScenarioFile, file: &str) -> Result<Scenario> {
+    let c = Check { file };
+    if spec.version != 1 {
+        return Err(c.err(
+            "version",
+            format!("unsupported version {}; accepted: 1", spec.version),
+        ));
+    }
+    let s = &spec.solver;
+    let length = match (s.steps, s.end_time_s) {
+        (Some(n), None) => RunLength::Steps(n),
+        (None, Some(t)) => RunLength::EndTime(c.non_negative("solver.end_time_s".into(), t)?),
+        (Some(_), Some(_)) => {
+            return Err(c.err("solver.steps", "give either steps or end_time_s, not both"));
+        }
+        (None, None) => {
+            return Err(c.err(
+                "solver.steps",
+                "missing: give steps (a whole number) or end_time_s (seconds)",
+            ));
+        }
+    };
+    let timestep = match s.dt_s {
+        Some(dt) => TimeStep::Fixed(c.positive("solver.dt_s".into(), dt)?),
+        None => {
+            if !(s.timestep_safety > 0.0 && s.timestep_safety <= 1.0) {
+                return Err(c.err(
+                    "solver.timestep_safety",
+                    format!("must be in (0, 1] (got {})", s.timestep_safety),
+                ));
+            }
+            TimeStep::Auto {
+                safety: s.timestep_safety,
+            }
+        }
+    };
+    if !(s.damping >= 0.0 && s.damping < 1.0) {
+        return Err(c.err(
+            "solver.damping",
+            format!("must be in [0, 1) (got {})", s.damping),
+        ));
+    }
+    let gravity = c.finite3("solver.gravity_m_s2".into(), s.gravity_m_s2)?;
+    if s.output_interval == 0 {
+        return Err(c.err("solver.output_interval", "must be >= 1 (steps)"));
+    }
+    if !(s.runaway_factor.is_finite() && s.runaway_factor > 1.0) {
+        return Err(c.err(
+            "solver.runaway_factor",
+            format!("must be finite and > 1 (got {})", s.runaway_factor),
+        ));
+    }
+
+    // Materials.
+    let mut materials = Vec::new();
+    let mut names = BTreeSet::new();
+    for (k, m) in spec.materials.iter().enumerate() {
+        let f = |x: &str| format!("materials[{k}].{x}");
+        if m.name.is_empty() {
+            return Err(c.err(f("name"), "must not be empty"));
+        }
+        if !names.insert(m.name.clone()) {
+            return Err(c.err(f("name"), format!("duplicate material name `{}`", m.name)));
+        }
+        c.non_negative(f("density_kg_m3"), m.density_kg_m3)?;
+        c.non_negative(f("friction"), m.friction)?;
+        match m.stiffness {
+            Stiffness::EffectiveModulus { emod_pa, kratio }
+            | Stiffness::BallModulus { emod_pa, kratio } => {
+                c.positive(f("stiffness.emod_pa"), emod_pa)?;
+                c.non_negative(f("stiffness.kratio"), kratio)?;
+            }
+            Stiffness::Direct { kn_n_m, ks_n_m } => {
+                c.positive(f("stiffness.kn_n_m"), kn_n_m)?;
+                c.non_negative(f("stiffness.ks_n_m"), ks_n_m)?;
+            }
+        }
+        materials.push(Material {
+            name: m.name.clone(),
+            density: m.density_kg_m3,
+            friction: m.friction,
+            stiffness: m.stiffness.clone(),
+        });
+    }
+    let mat_index = |field: String, name: &str| -> Result<u32> {
+        materials
+            .iter()
+            .position(|m| m.name == name)
+            .map(|i| i as u32)
+            .ok_or_else(|| {
+                let known: Vec<&str> = materials.iter().map(|m| m.name.as_str()).collect();
+                c.err(
+                    field,
+                    format!("unknown material `{name}`; defined: {}", known.join(", ")),
+                )
+            })
+    };
+    let ball_density = |field: String, m: u32| -> Result<f64> {
+        let d = materials[m as usize].density;
+        if d > 0.0 {
+            Ok(d)
+        } else {
+            Err(c.err(
+                field,
+                format!(
+                    "material `{}` has no density: balls need density_kg_m3 > 0",
+                    materials[m as usize].name
+                ),
+            ))
+        }
+    };
+
+    let mut world = World::new(Settings {
+        timestep,
+        damping: s.damping,
+        gravity,
+        skin: 0.0,
+        runaway_factor: s.runaway_factor,
+    });
+    let mut ids = BTreeSet::new();
+    for (k, b) in spec.balls.iter().enumerate() {
+        let f = |x: &str| format!("balls[{k}].{x}");
+        if !ids.insert(b.id) {
+            return Err(c.err(f("id"), format!("duplicate ball id {}", b.id)));
+        }
+        let m = mat_index(f("material"), &b.material)?;
+        let density = ball_density(f("material"), m)?;
+        let r = c.positive(f("radius_m"), b.radius_m)?;
+        let x = c.finite3(f("position_m"), b.position_m)?;
+        let v = c.finite3(f("velocity_m_s"), b.velocity_m_s)?;
+        let w = c.finite3(f("spin_rad_s"), b.spin_rad_s)?;
+        let fix =
+            Fixity::from_names(b.fix.iter().map(|s| s.as_str())).map_err(|e| c.err(f("fix"), e))?;
+        world.balls.push(b.id, x, v, w, r, density, m, fix);
+    }
+    for (k, l) in spec.lattice.iter().enumerate() {
+        let f = |x: &str| format!("lattice[{k}].{x}");
+        let m = mat_index(f("material"), &l.material)?;
+        let density = ball_density(f("material"), m)?;
+        let r = c.positive(f("radius_m"), l.radius_m)?;
+        let a = c.positive(f("spacing_m"), l.spacing_m)?;
+        let o = c.finite3(f("origin_m"), l.origin_m)?;
+        let v = c.finite3(f("velocity_m_s"), l.velocity_m_s)?;
+        let j = c.non_negative(f("velocity_jitter_m_s"), l.velocity_jitter_m_s)?;
+        if l.count.contains(&0) {
+            return Err(c.err(f("count"), "every count must be >= 1"));
+        }
+        let mut rng = Rng::new(l.seed);
+        let mut id = l.id_start;
+        for iz in 0..l.count[2] {
+            for iy in 0..l.count[1] {
+                for ix in 0..l.count[0] {
+                    if !ids.insert(id) {
+                        return Err(c.err(
+                            f("id_start"),
+                            format!("ball id {id} of this lattice is already taken"),
+                        ));
+                    }
+                    let x = o + DVec3::new(ix as f64, iy as f64, iz as f64) * a;
+                    let dv = DVec3::new(
+                        rng.uniform_in(-j, j),
+                        rng.uniform_in(-j, j),
+                        rng.uniform_in(-j, j),
+                    );
+                    world
+                        .balls
+                        .push(id, x, v + dv, DVec3::ZERO, r, density, m, Fixity::FREE);
+                    id += 1;
+                }
+            }
+        }
+    }
+    if world.balls.is_empty() {
+        return Err(c.err(
+            "balls",
+            "the scenario has no balls; add [[balls]] or [[lattice]]",
+        ));
+    }
+    let mut wall_ids = BTreeSet::new();
+    for (k, w) in spec.walls.iter().enumerate() {
+        let f = |x: &str| format!("walls[{k}].{x}");
+        if !wall_ids.insert(w.id) {
+            return Err(c.err(f("id"), format!("duplicate wall id {}", w.id)));
+        }
+        let m = mat_index(f("material"), &w.material)?;
+        if matches!(
+            materials[m as usize].stiffness,
+            Stiffness::BallModulus { .. }
+        ) {
+            return Err(c.err(
+                f("material"),
+                "a wall material must use the effective_modulus or direct stiffness \
+                 convention (ball_modulus is defined for balls only)",
+            ));
+        }
+        let p = c.finite3(f("point_m"), w.point_m)?;
+        let n = c.finite3(f("normal"), w.normal)?;
+        if n.length() <= 1e-12 {
+            return Err(c.err(f("normal"), "must be a non-zero vector"));
+        }
+        let v = c.finite3(f("velocity_m_s"), w.velocity_m_s)?;
+        world.walls.push(Wall::new(w.id, p, n, v, m));
+    }
+    for (k, l) in spec.loads.iter().enumerate() {
+        let f = |x: &str| format!("loads[{k}].{x}");
+        let ball = world
+            .ball_index(l.ball)
+            .ok_or_else(|| c.err(f("ball"), format!("no ball with id {}", l.ball)))?;
+        world.loads.push(Load {
+            ball: ball as u32,
+            force: c.finite3(f("force_n"), l.force_n)?,
+            moment: c.finite3(f("moment_n_m"), l.moment_n_m)?,
+            start: c.non_negative(f("start_s"), l.start_s)?,
+            ramp: c.non_negative(f("ramp_s"), l.ramp_s)?,
+        });
+    }
+    world.loads.sort_by_key(|l| l.ball);
+    world.materials = materials;
+    let rmin = world
+        .balls
+        .radius
+        .iter()
+        .copied()
+        .fold(f64::INFINITY, f64::min);
+    world.settings.skin = match s.skin_m {
+        Some(v) => c.positive("solver.skin_m".into(), v)?,
+        None => 0.2 * rmin,
+    };
+    Ok(Scenario {
+        world,
+        run: RunSpec {
+            length,
+            output_interval: s.output_interval,
+            output: spec.output.clone(),
+        },
+    })
+}

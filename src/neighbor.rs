@@ -1,0 +1,198 @@
+//! Neighbour search: a cell list with a Verlet skin.
+//!
+//! Every pair whose gap is below the skin `s` is a candidate contact. The candidate
+//! list is rebuilt only when some ball may have closed that margin since the last
+//! build: when `2 max|Δx_ball| ≥ s` (ball-ball) or `max|Δx_ball| + max|Δ(p·n)_wall| ≥ s`
+//! (ball-wall). Between builds the force loop visits only the candidates, so the cost
+//! per step is O(N).
+//!
+//! The build bins balls into cubic cells of edge `2 R_max + s` by a counting sort and
+//! visits, for ball `i` in index order, the 27 cells around it; each ball's partners
+//! `j > i` are sorted, so the key list comes out sorted by `(i, j)` whatever the cell
+//! layout. Ball-wall candidates are tested directly (walls are few).
+
+use crate::world::{ball::Balls, wall::Wall};
+use glam::DVec3;
+use serde::{Deserialize, Serialize};
+
+/// Neighbour-search state. The reference positions are part of the simulation state
+/// (they decide when the next rebuild happens, hence the auto time step), so they are
+/// checkpointed; the cell arrays are scratch.
+#[derive(Clone, Debug, Default, Serialize, Deserialize)]
+pub struct Neighbor {
+    /// Ball positions at the last build.
+    pub ref_pos: Vec<DVec3>,
+    /// Wall offsets `p·n` at the last build.
+    pub wall_ref: Vec<f64>,
+    /// Number of builds so far.
+    pub builds: u64,
+    /// Force a rebuild at the next opportunity (balls or radii changed).
+    pub dirty: bool,
+    #[serde(skip)]
+    cell_start: Vec<u32>,
+    #[serde(skip)]
+    cell_items: Vec<u32>,
+    #[serde(skip)]
+    cell_of: Vec<u32>,
+    #[serde(skip)]
+    partners: Vec<u32>,
+    /// Ball-ball candidate keys of the last build, sorted.
+    #[serde(skip)]
+    pub keys_bb: Vec<(u32, u32)>,
+    /// Ball-wall candidate keys of the last build, sorted.
+    #[serde(skip)]
+    pub keys_bw: Vec<(u32, u32)>,
+}
+
+impl Neighbor {
+    /// Does the skin rule call for a rebuild?
+    pub fn needs_rebuild(&self, balls: &Balls, walls: &[Wall], skin: f64) -> bool {
+        if self.dirty || self.ref_pos.len() != balls.len() || self.wall_ref.len() != walls.len() {
+            return true;
+        }
+        let mut max2 = 0.0f64;
+        for (x, r) in balls.pos.iter().zip(&self.ref_pos) {
+            max2 = max2.max((*x - *r).length_squared());
+        }
+        let max_ball = libm::sqrt(max2);
+        let mut max_wall = 0.0f64;
+        for (w, r) in walls.iter().zip(&self.wall_ref) {
+            max_wall = max_wall.max((w.point.dot(w.normal) - r).abs());
+        }
+        2.0 * max_ball >= skin || max_ball + max_wall >= skin
+    }
+
+    /// Rebuild the candidate key lists (`keys_bb`, `keys_bw`) for skin `skin`.
+    /// `extra` are ball-ball pairs that must be candidates whatever their gap
+    /// (bonded pairs); it must be sorted and unique.
+    pub fn build(&mut self, balls: &Balls, walls: &[Wall], skin: f64, extra: &[(u32, u32)]) {
+        self.builds += 1;
+        self.dirty = false;
+        self.ref_pos.clear();
+        self.ref_pos.extend_from_slice(&balls.pos);
+        self.wall_ref.clear();
+        self.wall_ref
+            .extend(walls.iter().map(|w| w.point.dot(w.normal)));
+        self.keys_bb.clear();
+        self.keys_bw.clear();
+        let n = balls.len();
+        if n == 0 {
+            return;
+        }
+        // Bounding box and cell layout.
+        let mut lo = DVec3::splat(f64::INFINITY);
+        let mut hi = DVec3::splat(f64::NEG_INFINITY);
+        let mut rmax = 0.0f64;
+        for (x, r) in balls.pos.iter().zip(&balls.radius) {
+            lo = lo.min(*x);
+            hi = hi.max(*x);
+            rmax = rmax.max(*r);
+        }
+        let mut cell = 2.0 * rmax + skin;
+        let extent = hi - lo;
+        let max_cells = 4 * n + 64;
+        let dims = loop {
+            let d = [
+                (extent.x / cell) as usize + 1,
+                (extent.y / cell) as usize + 1,
+                (extent.z / cell) as usize + 1,
+            ];
+            if d[0].saturating_mul(d[1]).saturating_mul(d[2]) <= max_cells {
+                break d;
+            }
+            cell *= 1.26;
+        };
+        let ncell = dims[0] * dims[1] * dims[2];
+        let coords = |x: DVec3| -> [usize; 3] {
+            let c = (x - lo) / cell;
+            [
+                (c.x as usize).min(dims[0] - 1),
+                (c.y as usize).min(dims[1] - 1),
+                (c.z as usize).min(dims[2] - 1),
+            ]
+        };
+        // Counting sort of balls into cells.
+        self.cell_start.clear();
+        self.cell_start.resize(ncell + 1, 0);
+        self.cell_of.clear();
+        for x in &balls.pos {
+            let c = coords(*x);
+            let idx = c[0] + dims[0] * (c[1] + dims[1] * c[2]);
+            self.cell_of.push(idx as u32);
+            self.cell_start[idx + 1] += 1;
+        }
+        for k in 0..ncell {
+            self.cell_start[k + 1] += self.cell_start[k];
+        }
+        self.cell_items.clear();
+        self.cell_items.resize(n, 0);
+        {
+            // Fill using a running cursor per cell (reuse `partners` as cursor storage).
+            self.partners.clear();
+            self.partners.extend_from_slice(&self.cell_start[..ncell]);
+            for i in 0..n {
+                let c = self.cell_of[i] as usize;
+                self.cell_items[self.partners[c] as usize] = i as u32;
+                self.partners[c] += 1;
+            }
+        }
+        // Pairs.
+        let mut extra_k = 0usize;
+        for i in 0..n {
+            let xi = balls.pos[i];
+            let ri = balls.radius[i];
+            let c = coords(xi);
+            self.partners.clear();
+            for dz in -1i64..=1 {
+                let z = c[2] as i64 + dz;
+                if z < 0 || z >= dims[2] as i64 {
+                    continue;
+                }
+                for dy in -1i64..=1 {
+                    let y = c[1] as i64 + dy;
+                    if y < 0 || y >= dims[1] as i64 {
+                        continue;
+                    }
+                    for dx in -1i64..=1 {
+                        let x = c[0] as i64 + dx;
+                        if x < 0 || x >= dims[0] as i64 {
+                            continue;
+                        }
+                        let idx = x as usize + dims[0] * (y as usize + dims[1] * z as usize);
+                        let (s, e) = (
+                            self.cell_start[idx] as usize,
+                            self.cell_start[idx + 1] as usize,
+                        );
+                        for &j in &self.cell_items[s..e] {
+                            if (j as usize) <= i {
+                                continue;
+                            }
+                            let cut = ri + balls.radius[j as usize] + skin;
+                            if (balls.pos[j as usize] - xi).length_squared() < cut * cut {
+                                self.partners.push(j);
+                            }
+                        }
+                    }
+                }
+            }
+            // Forced pairs of ball i.
+            while extra_k < extra.len() && extra[extra_k].0 as usize == i {
+                self.partners.push(extra[extra_k].1);
+                extra_k += 1;
+            }
+            self.partners.sort_unstable();
+            self.partners.dedup();
+            for &j in &self.partners {
+                self.keys_bb.push((i as u32, j));
+            }
+        }
+        for i in 0..n {
+            let (x, r) = (balls.pos[i], balls.radius[i]);
+            for (w, wall) in walls.iter().enumerate() {
+                if (x - wall.point).dot(wall.normal) - r < skin {
+                    self.keys_bw.push((i as u32, w as u32));
+                }
+            }
+        }
+    }
+}

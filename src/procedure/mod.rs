@@ -1,0 +1,3 @@
+//! Procedures: functions over a [`crate::World`] that run the solver and write outputs.
+
+pub mod simulate;

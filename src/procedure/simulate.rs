@@ -1,0 +1,121 @@
+//! `simulate`: run a world for the scenario's length, writing balls.csv, contacts.csv,
+//! energy.csv every output interval and summary.json at the end (also when the run
+//! stops on an error, with `status` saying why).
+
+use crate::energy::EnergyReport;
+use crate::error::{Error, Result};
+use crate::io::output::Outputs;
+use crate::io::scenario::{RunLength, RunSpec};
+use crate::world::World;
+use serde::Serialize;
+use std::path::Path;
+use std::time::Instant;
+
+/// A wall's state at the end of a run.
+#[derive(Debug, Serialize)]
+pub struct WallSummary {
+    /// Wall id.
+    pub id: u64,
+    /// Force on the wall, N.
+    pub force_n: [f64; 3],
+    /// Displacement since the start, m.
+    pub displacement_m: [f64; 3],
+}
+
+/// summary.json.
+#[derive(Debug, Serialize)]
+pub struct Summary {
+    /// Crate version.
+    pub version: String,
+    /// `completed` or the error that stopped the run.
+    pub status: String,
+    /// Steps at the end.
+    pub steps: u64,
+    /// DEM time at the end, s.
+    pub time_s: f64,
+    /// Time step at the end, s.
+    pub dt_s: f64,
+    /// Number of balls.
+    pub balls: usize,
+    /// Active contacts (ball-ball, ball-wall).
+    pub active_contacts: [usize; 2],
+    /// Neighbour-list builds.
+    pub neighbor_builds: u64,
+    /// Energy ledger at the end.
+    pub energy: EnergyReport,
+    /// Walls.
+    pub walls: Vec<WallSummary>,
+    /// Wall-clock time of the run, s.
+    pub wall_time_s: f64,
+}
+
+fn finished(world: &World, length: RunLength) -> bool {
+    match length {
+        RunLength::Steps(n) => world.step >= n,
+        RunLength::EndTime(t) => world.time + 0.5 * world.dt >= t,
+    }
+}
+
+/// Run `world` as `run` says, writing into `out`.
+pub fn simulate(world: &mut World, run: &RunSpec, out: &Path) -> Result<Summary> {
+    let start = Instant::now();
+    let mut outputs = Outputs::create(
+        out,
+        run.output.balls,
+        run.output.contacts,
+        run.output.energy,
+    )?;
+    let result = run_loop(world, run, &mut outputs);
+    outputs.flush()?;
+    let status = match &result {
+        Ok(()) => "completed".to_string(),
+        Err(e) => e.to_string(),
+    };
+    let summary = Summary {
+        version: env!("CARGO_PKG_VERSION").into(),
+        status,
+        steps: world.step,
+        time_s: world.time,
+        dt_s: world.dt,
+        balls: world.balls.len(),
+        active_contacts: [
+            world.contacts.active_count(),
+            world.wall_contacts.active_count(),
+        ],
+        neighbor_builds: world.neighbor.builds,
+        energy: world.energy(),
+        walls: world
+            .walls
+            .iter()
+            .map(|w| WallSummary {
+                id: w.id,
+                force_n: w.force.to_array(),
+                displacement_m: w.disp.to_array(),
+            })
+            .collect(),
+        wall_time_s: start.elapsed().as_secs_f64(),
+    };
+    let path = out.join("summary.json");
+    let json = serde_json::to_string_pretty(&summary).expect("summary serialises");
+    std::fs::write(&path, json).map_err(|e| Error::io(&path, e))?;
+    result.map(|()| summary)
+}
+
+fn run_loop(world: &mut World, run: &RunSpec, outputs: &mut Outputs) -> Result<()> {
+    if !world.initialized {
+        world.prepare()?;
+    }
+    outputs.write(world, &world.energy())?;
+    let mut last_written = world.step;
+    while !finished(world, run.length) {
+        world.cycle()?;
+        if world.step % run.output_interval == 0 {
+            outputs.write(world, &world.energy())?;
+            last_written = world.step;
+        }
+    }
+    if last_written != world.step {
+        outputs.write(world, &world.energy())?;
+    }
+    Ok(())
+}

@@ -1,0 +1,420 @@
+//! One solver cycle, in PFC's order (Itasca PFC *Calculation Cycle*):
+//!
+//! 1. law of motion for balls and walls, with the forces of the previous cycle
+//!    ([`crate::motion`]); the time advances;
+//! 2. contact detection: rebuild the candidate lists if the skin rule calls for it
+//!    ([`crate::neighbor`]), refreshing the automatic time step;
+//! 3. force-displacement: every candidate pair, in key order, through the linear law
+//!    ([`crate::contact::linear`]), accumulated into balls and walls in that order, so
+//!    the result is bitwise repeatable.
+//!
+//! The time-step loop allocates nothing once the contact buffers have grown.
+
+use crate::contact::geometry::rotate_into_plane;
+use crate::contact::linear::{linear_force, strain_energy};
+use crate::energy::EnergyReport;
+use crate::error::{Error, Result};
+use crate::motion::ball_step;
+use crate::world::material::{ball_ball_params, ball_wall_params};
+use crate::world::{TimeStep, World};
+use glam::DVec3;
+
+impl World {
+    /// Build the contact lists, choose the time step and compute the forces of the
+    /// initial state; the ledger's initial energy is taken here. Called by the first
+    /// [`World::cycle`] if not called before.
+    pub fn prepare(&mut self) -> Result<()> {
+        if let TimeStep::Fixed(dt) = self.settings.timestep {
+            self.dt = dt;
+        }
+        self.rebuild_contacts()?;
+        self.forces(0.0);
+        self.dt_prev = 0.0;
+        self.initialized = true;
+        let e = self.energy();
+        self.ledger.initial_total = e.total;
+        self.ledger.initial_gravity = e.gravity_potential;
+        Ok(())
+    }
+
+    /// Advance one time step.
+    pub fn cycle(&mut self) -> Result<()> {
+        if !self.initialized {
+            self.prepare()?;
+        }
+        self.motion()?;
+        self.time += self.dt;
+        self.step += 1;
+        self.dt_prev = self.dt;
+        if self
+            .neighbor
+            .needs_rebuild(&self.balls, &self.walls, self.settings.skin)
+        {
+            self.rebuild_contacts()?;
+        }
+        self.forces(self.dt_prev);
+        Ok(())
+    }
+
+    /// Advance `n` steps.
+    pub fn run(&mut self, n: u64) -> Result<()> {
+        for _ in 0..n {
+            self.cycle()?;
+        }
+        Ok(())
+    }
+
+    /// Rebuild the candidate contact lists and refresh the automatic time step.
+    pub fn rebuild_contacts(&mut self) -> Result<()> {
+        self.neighbor
+            .build(&self.balls, &self.walls, self.settings.skin, &[]);
+        let (balls, materials, walls) = (&self.balls, &self.materials, &self.walls);
+        self.contacts
+            .merge(&self.neighbor.keys_bb, &mut self.spare, |a, b| {
+                let (a, b) = (a as usize, b as usize);
+                ball_ball_params(
+                    &materials[balls.material[a] as usize],
+                    balls.radius[a],
+                    &materials[balls.material[b] as usize],
+                    balls.radius[b],
+                )
+            });
+        self.wall_contacts
+            .merge(&self.neighbor.keys_bw, &mut self.spare, |a, w| {
+                let a = a as usize;
+                ball_wall_params(
+                    &materials[balls.material[a] as usize],
+                    balls.radius[a],
+                    &materials[walls[w as usize].material as usize],
+                )
+            });
+        if let TimeStep::Auto { safety } = self.settings.timestep {
+            self.dt = safety * self.critical_timestep()?;
+        }
+        Ok(())
+    }
+
+    /// PFC's critical step estimate: the minimum over free balls of `sqrt(m/k_tran)`
+    /// and `sqrt(I/k_rot)`, where `k_tran` sums `max(k_n, k_s)` over the ball's
+    /// candidate contacts and `k_rot` sums `k_s ℓ²` (lever arm ℓ = R). A ball with no
+    /// candidate contact is given one contact with a ball like itself, so that a
+    /// system in free flight gets the step it will need on impact.
+    pub fn critical_timestep(&self) -> Result<f64> {
+        let n = self.balls.len();
+        let mut kt = vec![0.0f64; n];
+        let mut kr = vec![0.0f64; n];
+        let b = &self.balls;
+        for k in 0..self.contacts.len() {
+            let (i, j) = (self.contacts.a[k] as usize, self.contacts.b[k] as usize);
+            let p = self.contacts.params[k];
+            let km = p.kn.max(p.ks);
+            kt[i] += km;
+            kt[j] += km;
+            kr[i] += p.ks * b.radius[i] * b.radius[i];
+            kr[j] += p.ks * b.radius[j] * b.radius[j];
+        }
+        for k in 0..self.wall_contacts.len() {
+            let i = self.wall_contacts.a[k] as usize;
+            let p = self.wall_contacts.params[k];
+            kt[i] += p.kn.max(p.ks);
+            kr[i] += p.ks * b.radius[i] * b.radius[i];
+        }
+        let mut dt = f64::INFINITY;
+        for i in 0..n {
+            if b.fixity[i].0 == 0b11_1111 {
+                continue;
+            }
+            if kt[i] == 0.0 {
+                let m = &self.materials[b.material[i] as usize];
+                let p = ball_ball_params(m, b.radius[i], m, b.radius[i]);
+                kt[i] = p.kn.max(p.ks);
+                kr[i] = p.ks * b.radius[i] * b.radius[i];
+            }
+            if kt[i] > 0.0 {
+                dt = dt.min(libm::sqrt(b.mass[i] / kt[i]));
+            }
+            if kr[i] > 0.0 {
+                dt = dt.min(libm::sqrt(b.inertia[i] / kr[i]));
+            }
+        }
+        if !dt.is_finite() || dt <= 0.0 {
+            return Err(Error::Instability {
+                step: self.step,
+                time: self.time,
+                what: "cannot choose an automatic time step: no free ball has any \
+                       stiffness; set solver.dt_s"
+                    .into(),
+            });
+        }
+        Ok(dt)
+    }
+
+    /// Sum of the applied loads on ball `i` at time `t`, walking the sorted load list
+    /// from `*cursor`.
+    #[inline]
+    fn loads_on(&self, i: usize, t: f64, cursor: &mut usize) -> (DVec3, DVec3) {
+        let (mut f, mut m) = (DVec3::ZERO, DVec3::ZERO);
+        while *cursor < self.loads.len() && (self.loads[*cursor].ball as usize) < i {
+            *cursor += 1;
+        }
+        let mut k = *cursor;
+        while k < self.loads.len() && self.loads[k].ball as usize == i {
+            let l = &self.loads[k];
+            let s = l.factor(t);
+            f += l.force * s;
+            m += l.moment * s;
+            k += 1;
+        }
+        (f, m)
+    }
+
+    /// Step 1 of the cycle: move balls and walls, book the work of this step's forces,
+    /// and stop with an error if the state is no longer finite or energy runs away.
+    fn motion(&mut self) -> Result<()> {
+        let (g, alpha, dt, dt_prev, t) = (
+            self.settings.gravity,
+            self.settings.damping,
+            self.dt,
+            self.dt_prev,
+            self.time,
+        );
+        let mut cursor = 0usize;
+        let (mut damp, mut load, mut fix) = ((0.0, 0.0), (0.0, 0.0), (0.0, 0.0));
+        let mut ke_half = 0.0;
+        let mut pe = 0.0;
+        let gravity_on = g != DVec3::ZERO;
+        for i in 0..self.balls.len() {
+            let (lf, lm) = if self.loads.is_empty() {
+                (DVec3::ZERO, DVec3::ZERO)
+            } else {
+                self.loads_on(i, t, &mut cursor)
+            };
+            let s = ball_step(&self.balls, i, lf, lm, g, alpha, dt, dt_prev);
+            let b = &mut self.balls;
+            b.vel[i] = s.vel;
+            b.spin[i] = s.spin;
+            let dx = s.vel * dt;
+            b.pos[i] += dx;
+            b.disp[i] += dx;
+            damp.0 += s.damp.0;
+            damp.1 += s.damp.1;
+            load.0 += s.load.0;
+            load.1 += s.load.1;
+            fix.0 += s.fix.0;
+            fix.1 += s.fix.1;
+            ke_half += s.ke_half;
+            if gravity_on {
+                pe -= b.mass[i] * g.dot(b.pos[i]);
+            }
+        }
+        let mut wall = (0.0, 0.0);
+        for w in &mut self.walls {
+            let on_balls = -w.force;
+            let step = w.velocity * dt;
+            wall.0 += 0.5 * on_balls.dot(w.last_step_disp);
+            wall.1 += 0.5 * on_balls.dot(step);
+            w.point += step;
+            w.disp += step;
+            w.last_step_disp = step;
+        }
+        let l = &mut self.ledger;
+        let inc_w = l.lead_walls + wall.0;
+        let inc_l = l.lead_loads + load.0;
+        let inc_f = l.lead_fixity + fix.0;
+        l.work_walls += inc_w;
+        l.work_loads += inc_l;
+        l.work_fixity += inc_f;
+        l.damping_work += l.lead_damping + damp.0;
+        l.lead_walls = wall.1;
+        l.lead_loads = load.1;
+        l.lead_fixity = fix.1;
+        l.lead_damping = damp.1;
+        l.supplied += inc_w.abs() + inc_l.abs() + inc_f.abs();
+
+        if !ke_half.is_finite() {
+            let b = &self.balls;
+            let bad = (0..b.len())
+                .find(|&i| !(b.vel[i].is_finite() && b.spin[i].is_finite()))
+                .map(|i| b.id[i]);
+            return Err(Error::Instability {
+                step: self.step,
+                time: self.time,
+                what: match bad {
+                    Some(id) => {
+                        format!("velocity of ball {id} is not finite; reduce the time step")
+                    }
+                    None => "kinetic energy is not finite".into(),
+                },
+            });
+        }
+        let available = l.initial_total.abs()
+            + l.supplied
+            + if gravity_on {
+                (pe - l.initial_gravity).abs()
+            } else {
+                0.0
+            };
+        if ke_half > 0.0 && ke_half > self.settings.runaway_factor * available {
+            return Err(Error::Instability {
+                step: self.step,
+                time: self.time,
+                what: format!(
+                    "kinetic energy {ke_half:e} J exceeds {} times the energy supplied \
+                     so far ({available:e} J): the time step is too large or a ball \
+                     has passed through a wall",
+                    self.settings.runaway_factor
+                ),
+            });
+        }
+        Ok(())
+    }
+
+    /// Step 3 of the cycle: contact forces from the current positions and the
+    /// relative motion of the step just taken (`dt_incr`, 0 for the initial state).
+    fn forces(&mut self, dt_incr: f64) {
+        let b = &mut self.balls;
+        b.force.iter_mut().for_each(|f| *f = DVec3::ZERO);
+        b.moment.iter_mut().for_each(|m| *m = DVec3::ZERO);
+        for w in &mut self.walls {
+            w.force = DVec3::ZERO;
+        }
+        let mut slip = 0.0;
+        let c = &mut self.contacts;
+        for k in 0..c.a.len() {
+            let (i, j) = (c.a[k] as usize, c.b[k] as usize);
+            let (xi, xj) = (b.pos[i], b.pos[j]);
+            let (ri, rj) = (b.radius[i], b.radius[j]);
+            let d = xj - xi;
+            let sum_r = ri + rj;
+            let d2 = d.length_squared();
+            if d2 >= sum_r * sum_r {
+                if c.active[k] {
+                    c.active[k] = false;
+                    c.slipping[k] = false;
+                    c.fn_[k] = 0.0;
+                    c.fs[k] = DVec3::ZERO;
+                    c.overlap[k] = 0.0;
+                }
+                continue;
+            }
+            let dist = libm::sqrt(d2);
+            let n = if dist > 0.0 { d / dist } else { DVec3::Z };
+            let overlap = sum_r - dist;
+            let xc = xi + n * (ri - 0.5 * overlap);
+            let (wi, wj) = (b.spin[i], b.spin[j]);
+            let v_rel = (b.vel[j] + wj.cross(xc - xj)) - (b.vel[i] + wi.cross(xc - xi));
+            let du = v_rel * dt_incr;
+            let dus = du - n * du.dot(n);
+            let fs_rot = if c.active[k] {
+                rotate_into_plane(c.fs[k], c.normal[k], n, 0.5 * (wi + wj).dot(n) * dt_incr)
+            } else {
+                DVec3::ZERO
+            };
+            let out = linear_force(&c.params[k], overlap, dus, fs_rot);
+            c.active[k] = true;
+            c.normal[k] = n;
+            c.fn_[k] = out.fn_;
+            c.fs[k] = out.fs;
+            c.overlap[k] = overlap;
+            c.slipping[k] = out.slipping;
+            slip += out.slip_dissipation;
+            let f = n * out.fn_ + out.fs;
+            b.force[j] += f;
+            b.force[i] -= f;
+            b.moment[j] += (xc - xj).cross(f);
+            b.moment[i] -= (xc - xi).cross(f);
+        }
+        let c = &mut self.wall_contacts;
+        for k in 0..c.a.len() {
+            let (i, wi) = (c.a[k] as usize, c.b[k] as usize);
+            let w = &mut self.walls[wi];
+            let (x, r) = (b.pos[i], b.radius[i]);
+            let n = w.normal;
+            let overlap = r - (x - w.point).dot(n);
+            if overlap <= 0.0 {
+                if c.active[k] {
+                    c.active[k] = false;
+                    c.slipping[k] = false;
+                    c.fn_[k] = 0.0;
+                    c.fs[k] = DVec3::ZERO;
+                    c.overlap[k] = 0.0;
+                }
+                continue;
+            }
+            let xc = x - n * (r - 0.5 * overlap);
+            let spin = b.spin[i];
+            let v_rel = b.vel[i] + spin.cross(xc - x) - w.velocity;
+            let du = v_rel * dt_incr;
+            let dus = du - n * du.dot(n);
+            let fs_rot = if c.active[k] {
+                rotate_into_plane(c.fs[k], c.normal[k], n, 0.5 * spin.dot(n) * dt_incr)
+            } else {
+                DVec3::ZERO
+            };
+            let out = linear_force(&c.params[k], overlap, dus, fs_rot);
+            c.active[k] = true;
+            c.normal[k] = n;
+            c.fn_[k] = out.fn_;
+            c.fs[k] = out.fs;
+            c.overlap[k] = overlap;
+            c.slipping[k] = out.slipping;
+            slip += out.slip_dissipation;
+            let f = n * out.fn_ + out.fs;
+            b.force[i] += f;
+            b.moment[i] += (xc - x).cross(f);
+            w.force -= f;
+        }
+        self.ledger.slip_dissipation += slip;
+    }
+
+    /// The energy ledger at the current state (after the force step of the current
+    /// time): kinetic energy from the half-step velocities either side of now.
+    pub fn energy(&self) -> EnergyReport {
+        let (g, alpha, dt, dt_prev, t) = (
+            self.settings.gravity,
+            self.settings.damping,
+            self.dt,
+            self.dt_prev,
+            self.time,
+        );
+        let mut r = EnergyReport::default();
+        let mut cursor = 0usize;
+        let mut damp_pending = 0.0;
+        let mut load_pending = 0.0;
+        let mut fix_pending = 0.0;
+        for i in 0..self.balls.len() {
+            let (lf, lm) = if self.loads.is_empty() {
+                (DVec3::ZERO, DVec3::ZERO)
+            } else {
+                self.loads_on(i, t, &mut cursor)
+            };
+            let s = ball_step(&self.balls, i, lf, lm, g, alpha, dt, dt_prev);
+            r.kinetic_translational += s.ke_trans;
+            r.kinetic_rotational += s.ke_rot;
+            damp_pending += s.damp.0;
+            load_pending += s.load.0;
+            fix_pending += s.fix.0;
+            r.gravity_potential -= self.balls.mass[i] * g.dot(self.balls.pos[i]);
+        }
+        for list in [&self.contacts, &self.wall_contacts] {
+            for k in 0..list.len() {
+                if list.active[k] {
+                    r.strain_contact += strain_energy(&list.params[k], list.fn_[k], list.fs[k]);
+                }
+            }
+        }
+        let wall_pending: f64 = self
+            .walls
+            .iter()
+            .map(|w| 0.5 * (-w.force).dot(w.last_step_disp))
+            .sum();
+        let l = &self.ledger;
+        r.work_walls = l.work_walls + l.lead_walls + wall_pending;
+        r.work_loads = l.work_loads + l.lead_loads + load_pending;
+        r.work_fixity = l.work_fixity + l.lead_fixity + fix_pending;
+        r.damping_dissipation = -(l.damping_work + l.lead_damping + damp_pending);
+        r.slip_dissipation = l.slip_dissipation;
+        r.finish(l.initial_total);
+        r
+    }
+}

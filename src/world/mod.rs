@@ -1,0 +1,158 @@
+//! The simulation state: materials, balls, walls, applied loads, contacts and the
+//! solver settings, all in SI units.
+
+pub mod ball;
+pub mod material;
+pub mod wall;
+
+use crate::contact::store::ContactList;
+use crate::energy::Ledger;
+use crate::neighbor::Neighbor;
+use ball::Balls;
+use glam::DVec3;
+use material::Material;
+use serde::{Deserialize, Serialize};
+use wall::Wall;
+
+/// How the time step is chosen.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub enum TimeStep {
+    /// `safety × min over bodies of sqrt(m/k_tran), sqrt(I/k_rot)` (PFC's rule),
+    /// refreshed at every neighbour-list build.
+    Auto {
+        /// Safety factor (PFC default 0.8).
+        safety: f64,
+    },
+    /// A fixed step, s.
+    Fixed(f64),
+}
+
+/// Solver settings.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct Settings {
+    /// Time step rule.
+    pub timestep: TimeStep,
+    /// Local (non-viscous) damping coefficient α (PFC: 0.7 for bonded materials).
+    pub damping: f64,
+    /// Gravitational acceleration, m/s².
+    pub gravity: DVec3,
+    /// Verlet skin, m.
+    pub skin: f64,
+    /// A run stops as unstable when the kinetic energy exceeds this factor times the
+    /// energy supplied so far (initial energy + |boundary work| + |gravity work|).
+    pub runaway_factor: f64,
+}
+
+impl Default for Settings {
+    fn default() -> Self {
+        Settings {
+            timestep: TimeStep::Auto { safety: 0.8 },
+            damping: 0.0,
+            gravity: DVec3::ZERO,
+            skin: 0.0,
+            runaway_factor: 10.0,
+        }
+    }
+}
+
+/// An external force and moment applied to one ball, constant or ramped:
+/// factor 0 before `start`, rising linearly to 1 over `ramp` seconds.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct Load {
+    /// Ball index.
+    pub ball: u32,
+    /// Full force, N.
+    pub force: DVec3,
+    /// Full moment, N m.
+    pub moment: DVec3,
+    /// Start time, s.
+    pub start: f64,
+    /// Ramp duration, s (0: applied at once).
+    pub ramp: f64,
+}
+
+impl Load {
+    /// Load factor at time `t`.
+    #[inline]
+    pub fn factor(&self, t: f64) -> f64 {
+        if t < self.start {
+            0.0
+        } else if self.ramp <= 0.0 {
+            1.0
+        } else {
+            ((t - self.start) / self.ramp).min(1.0)
+        }
+    }
+}
+
+/// The whole simulation state. Serialising it (see [`crate::io::checkpoint`]) and
+/// reading it back resumes a run bit for bit.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct World {
+    /// Material table.
+    pub materials: Vec<Material>,
+    /// Balls.
+    pub balls: Balls,
+    /// Walls.
+    pub walls: Vec<Wall>,
+    /// Applied loads, sorted by ball index.
+    pub loads: Vec<Load>,
+    /// Settings.
+    pub settings: Settings,
+    /// Ball-ball candidate contacts.
+    pub contacts: ContactList,
+    /// Ball-wall candidate contacts.
+    pub wall_contacts: ContactList,
+    /// Neighbour-search state.
+    pub neighbor: Neighbor,
+    /// Energy accumulators.
+    pub ledger: Ledger,
+    /// DEM time, s.
+    pub time: f64,
+    /// Steps taken.
+    pub step: u64,
+    /// Current time step, s.
+    pub dt: f64,
+    /// Step used for the previous position update (0 before the first), s.
+    pub dt_prev: f64,
+    /// Forces are consistent with the positions (set by [`World::prepare`]).
+    pub initialized: bool,
+    #[serde(skip)]
+    pub(crate) spare: ContactList,
+}
+
+impl World {
+    /// An empty world with the given settings.
+    pub fn new(settings: Settings) -> Self {
+        World {
+            materials: Vec::new(),
+            balls: Balls::default(),
+            walls: Vec::new(),
+            loads: Vec::new(),
+            settings,
+            contacts: ContactList::default(),
+            wall_contacts: ContactList::default(),
+            neighbor: Neighbor::default(),
+            ledger: Ledger::default(),
+            time: 0.0,
+            step: 0,
+            dt: 0.0,
+            dt_prev: 0.0,
+            initialized: false,
+            spare: ContactList::default(),
+        }
+    }
+
+    /// Index of a material by name.
+    pub fn material_index(&self, name: &str) -> Option<u32> {
+        self.materials
+            .iter()
+            .position(|m| m.name == name)
+            .map(|i| i as u32)
+    }
+
+    /// Index of a ball by user id (linear search; for setup and tests).
+    pub fn ball_index(&self, id: u64) -> Option<usize> {
+        self.balls.id.iter().position(|&x| x == id)
+    }
+}

@@ -1,0 +1,24 @@
+//! Helpers shared by the oracle tests.
+#![allow(dead_code)]
+
+use backfill_creep::io::scenario::{self, Scenario};
+use std::path::PathBuf;
+
+/// Path of a file under examples/.
+pub fn example_path(name: &str) -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("examples")
+        .join(name)
+}
+
+/// Load an example scenario.
+pub fn example(name: &str) -> Scenario {
+    scenario::load(&example_path(name)).expect("example scenario is valid")
+}
+
+/// Load an example scenario after a textual edit (for variants of one oracle).
+pub fn example_with(name: &str, from: &str, to: &str) -> Scenario {
+    let text = std::fs::read_to_string(example_path(name)).unwrap();
+    assert!(text.contains(from), "{from} not in {name}");
+    scenario::parse(&text.replace(from, to), name).expect("variant is valid")
+}
