@@ -30,6 +30,7 @@
 //! * [`solver`]: the cycle.
 //! * [`io`]: scenario files, CSV/JSON output, checkpoints.
 //! * [`procedure`]: commands over a world (`simulate`).
+//! * [`packing`]: reproducible dense packings for benchmarks and cross-checks.
 //! * [`rng`]: the pinned random number generator and sampling.
 //! * [`creep_law`]: Nishihara eq (2) and the non-stationary eq (7), and their fitting.
 #![forbid(unsafe_code)]
@@ -41,6 +42,7 @@ pub mod error;
 pub mod io;
 pub mod motion;
 pub mod neighbor;
+pub mod packing;
 pub mod procedure;
 pub mod rng;
 pub mod solver;

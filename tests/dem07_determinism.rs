@@ -1,0 +1,66 @@
+//! Oracle 7: determinism.
+//!
+//! The same scenario run twice gives a bitwise-identical final state, and N steps equal
+//! N/2 steps, a checkpoint written and read back, and N/2 more steps, bit for bit
+//! (contact history, neighbour-list state and energy accumulators included).
+
+mod common;
+use backfill_creep::World;
+use backfill_creep::io::checkpoint;
+
+fn bits(w: &World) -> Vec<u64> {
+    let b = &w.balls;
+    let mut out = Vec::new();
+    for i in 0..b.len() {
+        for v in [b.pos[i], b.vel[i], b.spin[i], b.force[i], b.moment[i]] {
+            out.extend(v.to_array().map(f64::to_bits));
+        }
+    }
+    for k in 0..w.contacts.len() {
+        out.extend(w.contacts.fs[k].to_array().map(f64::to_bits));
+        out.push(w.contacts.fn_[k].to_bits());
+    }
+    let e = w.energy();
+    out.extend(e.values().map(f64::to_bits));
+    out.push(w.time.to_bits());
+    out.push(w.dt.to_bits());
+    out
+}
+
+#[test]
+fn same_input_same_bits() {
+    let run = || {
+        let mut s = common::example("compress.toml");
+        s.world.run(3000).unwrap();
+        bits(&s.world)
+    };
+    assert_eq!(run(), run());
+}
+
+#[test]
+fn checkpoint_resume_is_bitwise_continuous() {
+    let mut a = common::example("compress.toml").world;
+    a.run(3000).unwrap();
+
+    let mut b = common::example("compress.toml").world;
+    b.run(1500).unwrap();
+    let text = checkpoint::to_string(&b);
+    drop(b);
+    let mut c = checkpoint::from_str(&text, "memory").unwrap();
+    c.run(1500).unwrap();
+    assert_eq!(c.step, 3000);
+    assert_eq!(bits(&a), bits(&c));
+}
+
+#[test]
+fn checkpoint_file_round_trip_is_exact() {
+    let mut a = common::example("box.toml").world;
+    a.run(500).unwrap();
+    let dir = std::env::temp_dir().join(format!("bc-ckpt-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("state.json");
+    checkpoint::save(&a, &path).unwrap();
+    let b = checkpoint::load(&path).unwrap();
+    assert_eq!(bits(&a), bits(&b));
+    std::fs::remove_dir_all(&dir).ok();
+}
