@@ -4,12 +4,15 @@
 //! leapfrog-consistent form, see [`crate::motion`]), contact strain energy
 //! (`F_n²/2k_n + |F_s|²/2k_s`), gravity potential (`−Σ m g·x`), boundary work done on
 //! the balls by walls (`Σ F_wall→balls·Δx_wall`), by applied loads and by the agents
-//! holding fixed degrees of freedom, friction slip dissipation and local-damping
-//! dissipation. The balance error is
+//! holding fixed degrees of freedom, friction slip dissipation, local-damping
+//! dissipation, parallel-bond strain energy (`F̄_n²/2k̄_nĀ + |F̄_s|²/2k̄_sĀ + M̄_t²/2k̄_sJ̄ +
+//! |M̄_b|²/2k̄_nĪ`), the bond strain energy released when bonds break and that removed by
+//! stress-corrosion increments. The balance error is
 //!
 //! ```text
-//! err = W_boundary − (E_total − E_total,0) − D_slip − D_damping,
-//! E_total = E_kin + E_strain + E_gravity,
+//! err = W_boundary − (E_total − E_total,0) − D,
+//! E_total = E_kin + E_strain,contact + E_strain,bond + E_gravity,
+//! D = D_slip + D_damping + E_break + E_corrosion,
 //! ```
 //!
 //! reported also relative to `max(|W_boundary|, |E_total|, |E_total,0|)`.
@@ -30,6 +33,10 @@ pub struct Ledger {
     pub damping_work: f64,
     /// Friction slip dissipation (positive), J.
     pub slip_dissipation: f64,
+    /// Strain energy released by bond breaks, J.
+    pub bond_break_release: f64,
+    /// Strain energy removed from bonds by corrosion increments, J.
+    pub corrosion_release: f64,
     /// After-halves of the current step's work.
     pub lead_walls: f64,
     /// After-half, loads.
@@ -55,6 +62,8 @@ pub struct EnergyReport {
     pub kinetic_rotational: f64,
     /// Strain energy of linear contacts, J.
     pub strain_contact: f64,
+    /// Strain energy of intact parallel bonds, J.
+    pub strain_bond: f64,
     /// Gravity potential, J.
     pub gravity_potential: f64,
     /// Work done by walls, J.
@@ -69,6 +78,10 @@ pub struct EnergyReport {
     pub slip_dissipation: f64,
     /// Local-damping dissipation, J.
     pub damping_dissipation: f64,
+    /// Bond strain energy released at breaks, J.
+    pub bond_break_release: f64,
+    /// Bond strain energy removed by corrosion increments, J.
+    pub corrosion_release: f64,
     /// Kinetic + strain + gravity, J.
     pub total: f64,
     /// `W − ΔE − D`, J.
@@ -79,10 +92,11 @@ pub struct EnergyReport {
 
 impl EnergyReport {
     /// Column names for CSV output, in the order of [`EnergyReport::values`].
-    pub const COLUMNS: [&'static str; 13] = [
+    pub const COLUMNS: [&'static str; 16] = [
         "kinetic_translational_J",
         "kinetic_rotational_J",
         "strain_contact_J",
+        "strain_bond_J",
         "gravity_potential_J",
         "work_walls_J",
         "work_loads_J",
@@ -90,17 +104,20 @@ impl EnergyReport {
         "boundary_work_J",
         "slip_dissipation_J",
         "damping_dissipation_J",
+        "bond_break_release_J",
+        "corrosion_release_J",
         "total_J",
         "balance_error_J",
         "balance_error_relative",
     ];
 
     /// The channel values in column order.
-    pub fn values(&self) -> [f64; 13] {
+    pub fn values(&self) -> [f64; 16] {
         [
             self.kinetic_translational,
             self.kinetic_rotational,
             self.strain_contact,
+            self.strain_bond,
             self.gravity_potential,
             self.work_walls,
             self.work_loads,
@@ -108,6 +125,8 @@ impl EnergyReport {
             self.boundary_work,
             self.slip_dissipation,
             self.damping_dissipation,
+            self.bond_break_release,
+            self.corrosion_release,
             self.total,
             self.balance_error,
             self.balance_error_relative,
@@ -120,11 +139,14 @@ impl EnergyReport {
         self.total = self.kinetic_translational
             + self.kinetic_rotational
             + self.strain_contact
+            + self.strain_bond
             + self.gravity_potential;
         self.balance_error = self.boundary_work
             - (self.total - initial_total)
             - self.slip_dissipation
-            - self.damping_dissipation;
+            - self.damping_dissipation
+            - self.bond_break_release
+            - self.corrosion_release;
         let scale = self
             .boundary_work
             .abs()

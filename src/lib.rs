@@ -31,6 +31,7 @@
 //! * [`io`]: scenario files, CSV/JSON output, checkpoints.
 //! * [`procedure`]: commands over a world (`simulate`).
 //! * [`packing`]: reproducible dense packings for benchmarks and cross-checks.
+//! * [`servo`]: wall servos holding a target force.
 //! * [`rng`]: the pinned random number generator and sampling.
 //! * [`creep_law`]: Nishihara eq (2) and the non-stationary eq (7), and their fitting.
 #![forbid(unsafe_code)]
@@ -45,6 +46,7 @@ pub mod neighbor;
 pub mod packing;
 pub mod procedure;
 pub mod rng;
+pub mod servo;
 pub mod solver;
 pub mod world;
 

@@ -70,10 +70,11 @@ pub fn ball_step(
     dt: f64,
     dt_prev: f64,
 ) -> BallStep {
-    let m = b.mass[i];
-    let inertia = b.inertia[i];
+    let scale = b.mass_scale[i];
+    let m = b.mass[i] * scale;
+    let inertia = b.inertia[i] * scale;
     let fix = b.fixity[i];
-    let f = b.force[i] + g * m + lf;
+    let f = b.force[i] + g * b.mass[i] + lf;
     let mo = b.moment[i] + lm;
     let (v0, w0) = (b.vel[i], b.spin[i]);
     let mut out = BallStep::default();

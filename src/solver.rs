@@ -5,18 +5,24 @@
 //! 2. contact detection: rebuild the candidate lists if the skin rule calls for it
 //!    ([`crate::neighbor`]), refreshing the automatic time step;
 //! 3. force-displacement: every candidate pair, in key order, through the linear law
-//!    ([`crate::contact::linear`]), accumulated into balls and walls in that order, so
-//!    the result is bitwise repeatable.
+//!    ([`crate::contact::linear`]) and, if bonded, the parallel bond
+//!    ([`crate::contact::parallel_bond`]) acting beside it, accumulated into balls and
+//!    walls in that order, so the result is bitwise repeatable; a bond that fails is
+//!    logged as a crack.
+//!
+//! Wall servos ([`crate::servo`]) set their walls' velocities before step 1.
 //!
 //! The time-step loop allocates nothing once the contact buffers have grown.
 
 use crate::contact::geometry::rotate_into_plane;
 use crate::contact::linear::{linear_force, strain_energy};
+use crate::contact::parallel_bond::{self, Increment};
+use crate::contact::store::NO_BOND;
 use crate::energy::EnergyReport;
 use crate::error::{Error, Result};
 use crate::motion::ball_step;
 use crate::world::material::{ball_ball_params, ball_wall_params};
-use crate::world::{TimeStep, World};
+use crate::world::{Crack, TimeStep, World};
 use glam::DVec3;
 
 impl World {
@@ -42,6 +48,9 @@ impl World {
         if !self.initialized {
             self.prepare()?;
         }
+        if !self.servos.is_empty() {
+            self.apply_servos();
+        }
         self.motion()?;
         self.time += self.dt;
         self.step += 1;
@@ -66,8 +75,16 @@ impl World {
 
     /// Rebuild the candidate contact lists and refresh the automatic time step.
     pub fn rebuild_contacts(&mut self) -> Result<()> {
+        let mut extra = std::mem::take(&mut self.bond_keys);
+        extra.clear();
+        for k in 0..self.bonds.len() {
+            if self.bonds.intact[k] {
+                extra.push((self.bonds.a[k], self.bonds.b[k]));
+            }
+        }
         self.neighbor
-            .build(&self.balls, &self.walls, self.settings.skin, &[]);
+            .build(&self.balls, &self.walls, self.settings.skin, &extra);
+        self.bond_keys = extra;
         let (balls, materials, walls) = (&self.balls, &self.materials, &self.walls);
         self.contacts
             .merge(&self.neighbor.keys_bb, &mut self.spare, |a, b| {
@@ -88,6 +105,7 @@ impl World {
                     &materials[walls[w as usize].material as usize],
                 )
             });
+        self.contacts.link_bonds(&self.bonds.a, &self.bonds.b);
         if let TimeStep::Auto { safety } = self.settings.timestep {
             self.dt = safety * self.critical_timestep()?;
         }
@@ -96,7 +114,9 @@ impl World {
 
     /// PFC's critical step estimate: the minimum over free balls of `sqrt(m/k_tran)`
     /// and `sqrt(I/k_rot)`, where `k_tran` sums `max(k_n, k_s)` over the ball's
-    /// candidate contacts and `k_rot` sums `k_s ℓ²` (lever arm ℓ = R). A ball with no
+    /// candidate contacts (plus `max(k̄_n, k̄_s) Ā` for a bond) and `k_rot` sums `k_s ℓ²`
+    /// (lever arm ℓ = R; a bond adds `max(k̄_s J̄, k̄_n Ī) + k̄_s Ā ℓ²`). Masses are the
+    /// inertial (possibly density-scaled) ones. A ball with no
     /// candidate contact is given one contact with a ball like itself, so that a
     /// system in free flight gets the step it will need on impact.
     pub fn critical_timestep(&self) -> Result<f64> {
@@ -112,6 +132,19 @@ impl World {
             kt[j] += km;
             kr[i] += p.ks * b.radius[i] * b.radius[i];
             kr[j] += p.ks * b.radius[j] * b.radius[j];
+            let m = self.contacts.bond[k];
+            if m != NO_BOND && self.bonds.intact[m as usize] {
+                let m = m as usize;
+                let r = self.bonds.radius[m];
+                let (kn, ks) = (self.bonds.kn[m], self.bonds.ks[m]);
+                let a = parallel_bond::area(r);
+                let kt_bond = kn.max(ks) * a;
+                let kr_bond = (ks * parallel_bond::polar(r)).max(kn * parallel_bond::inertia(r));
+                kt[i] += kt_bond;
+                kt[j] += kt_bond;
+                kr[i] += kr_bond + ks * a * b.radius[i] * b.radius[i];
+                kr[j] += kr_bond + ks * a * b.radius[j] * b.radius[j];
+            }
         }
         for k in 0..self.wall_contacts.len() {
             let i = self.wall_contacts.a[k] as usize;
@@ -130,11 +163,12 @@ impl World {
                 kt[i] = p.kn.max(p.ks);
                 kr[i] = p.ks * b.radius[i] * b.radius[i];
             }
+            let scale = b.mass_scale[i];
             if kt[i] > 0.0 {
-                dt = dt.min(libm::sqrt(b.mass[i] / kt[i]));
+                dt = dt.min(libm::sqrt(b.mass[i] * scale / kt[i]));
             }
             if kr[i] > 0.0 {
-                dt = dt.min(libm::sqrt(b.inertia[i] / kr[i]));
+                dt = dt.min(libm::sqrt(b.inertia[i] * scale / kr[i]));
             }
         }
         if !dt.is_finite() || dt <= 0.0 {
@@ -278,8 +312,11 @@ impl World {
         for w in &mut self.walls {
             w.force = DVec3::ZERO;
         }
+        b.force_mag.iter_mut().for_each(|f| *f = 0.0);
         let mut slip = 0.0;
+        let mut released = 0.0;
         let c = &mut self.contacts;
+        let bonds = &mut self.bonds;
         for k in 0..c.a.len() {
             let (i, j) = (c.a[k] as usize, c.b[k] as usize);
             let (xi, xj) = (b.pos[i], b.pos[j]);
@@ -287,13 +324,16 @@ impl World {
             let d = xj - xi;
             let sum_r = ri + rj;
             let d2 = d.length_squared();
-            if d2 >= sum_r * sum_r {
+            let bk = c.bond[k];
+            let bonded = bk != NO_BOND && bonds.intact[bk as usize];
+            let linear_ref = if bk != NO_BOND {
+                bonds.linear_ref[bk as usize]
+            } else {
+                0.0
+            };
+            if !bonded && d2 >= sum_r * sum_r {
                 if c.active[k] {
-                    c.active[k] = false;
-                    c.slipping[k] = false;
-                    c.fn_[k] = 0.0;
-                    c.fs[k] = DVec3::ZERO;
-                    c.overlap[k] = 0.0;
+                    c.deactivate(k);
                 }
                 continue;
             }
@@ -304,25 +344,83 @@ impl World {
             let (wi, wj) = (b.spin[i], b.spin[j]);
             let v_rel = (b.vel[j] + wj.cross(xc - xj)) - (b.vel[i] + wi.cross(xc - xi));
             let du = v_rel * dt_incr;
-            let dus = du - n * du.dot(n);
-            let fs_rot = if c.active[k] {
-                rotate_into_plane(c.fs[k], c.normal[k], n, 0.5 * (wi + wj).dot(n) * dt_incr)
-            } else {
-                DVec3::ZERO
-            };
-            let out = linear_force(&c.params[k], overlap, dus, fs_rot);
-            c.active[k] = true;
-            c.normal[k] = n;
-            c.fn_[k] = out.fn_;
-            c.fs[k] = out.fs;
-            c.overlap[k] = overlap;
-            c.slipping[k] = out.slipping;
-            slip += out.slip_dissipation;
-            let f = n * out.fn_ + out.fs;
+            let dun = du.dot(n);
+            let dus = du - n * dun;
+            let twist = 0.5 * (wi + wj).dot(n) * dt_incr;
+            let mut f = DVec3::ZERO;
+            let mut m_pure = DVec3::ZERO;
+            let lin_overlap = overlap - linear_ref;
+            if lin_overlap > 0.0 {
+                let fs_rot = if c.active[k] {
+                    rotate_into_plane(c.fs[k], c.normal[k], n, twist)
+                } else {
+                    DVec3::ZERO
+                };
+                let out = linear_force(&c.params[k], lin_overlap, dus, fs_rot);
+                c.active[k] = true;
+                c.normal[k] = n;
+                c.fn_[k] = out.fn_;
+                c.fs[k] = out.fs;
+                c.overlap[k] = overlap;
+                c.slipping[k] = out.slipping;
+                slip += out.slip_dissipation;
+                f = n * out.fn_ + out.fs;
+            } else if c.active[k] {
+                c.deactivate(k);
+            }
+            if bonded {
+                let m = bk as usize;
+                let r = bonds.radius[m];
+                let n_old = bonds.normal[m];
+                let bf = &mut bonds.force[m];
+                bf.fs = rotate_into_plane(bf.fs, n_old, n, twist);
+                bf.mb = rotate_into_plane(bf.mb, n_old, n, twist);
+                let dth = (wj - wi) * dt_incr;
+                let dtt = dth.dot(n);
+                let inc = Increment {
+                    dun,
+                    dus,
+                    dtt,
+                    dtb: dth - n * dtt,
+                };
+                parallel_bond::update(bf, bonds.kn[m], bonds.ks[m], r, &inc);
+                bonds.normal[m] = n;
+                let bf = bonds.force[m];
+                if let Some(mode) = parallel_bond::failure(
+                    &bf,
+                    r,
+                    bonds.sigma_c[m],
+                    bonds.cohesion[m],
+                    bonds.tan_phi[m],
+                ) {
+                    let energy = parallel_bond::strain_energy(&bf, bonds.kn[m], bonds.ks[m], r);
+                    released += energy;
+                    bonds.intact[m] = false;
+                    bonds.force[m] = Default::default();
+                    self.cracks.push(Crack {
+                        step: self.step,
+                        time: self.time,
+                        psc_time: self.psc_time,
+                        id_a: b.id[i],
+                        id_b: b.id[j],
+                        mode,
+                        position: xc,
+                        normal: n,
+                        bond_radius: r,
+                        energy,
+                    });
+                } else {
+                    f += n * bf.fn_ + bf.fs;
+                    m_pure = n * bf.mt + bf.mb;
+                }
+            }
+            let fl = f.length();
+            b.force_mag[i] += fl;
+            b.force_mag[j] += fl;
             b.force[j] += f;
             b.force[i] -= f;
-            b.moment[j] += (xc - xj).cross(f);
-            b.moment[i] -= (xc - xi).cross(f);
+            b.moment[j] += (xc - xj).cross(f) + m_pure;
+            b.moment[i] -= (xc - xi).cross(f) + m_pure;
         }
         let c = &mut self.wall_contacts;
         for k in 0..c.a.len() {
@@ -333,11 +431,7 @@ impl World {
             let overlap = r - (x - w.point).dot(n);
             if overlap <= 0.0 {
                 if c.active[k] {
-                    c.active[k] = false;
-                    c.slipping[k] = false;
-                    c.fn_[k] = 0.0;
-                    c.fs[k] = DVec3::ZERO;
-                    c.overlap[k] = 0.0;
+                    c.deactivate(k);
                 }
                 continue;
             }
@@ -361,10 +455,12 @@ impl World {
             slip += out.slip_dissipation;
             let f = n * out.fn_ + out.fs;
             b.force[i] += f;
+            b.force_mag[i] += f.length();
             b.moment[i] += (xc - x).cross(f);
             w.force -= f;
         }
         self.ledger.slip_dissipation += slip;
+        self.ledger.bond_break_release += released;
     }
 
     /// The energy ledger at the current state (after the force step of the current
@@ -403,6 +499,16 @@ impl World {
                 }
             }
         }
+        for m in 0..self.bonds.len() {
+            if self.bonds.intact[m] {
+                r.strain_bond += parallel_bond::strain_energy(
+                    &self.bonds.force[m],
+                    self.bonds.kn[m],
+                    self.bonds.ks[m],
+                    self.bonds.radius[m],
+                );
+            }
+        }
         let wall_pending: f64 = self
             .walls
             .iter()
@@ -414,6 +520,8 @@ impl World {
         r.work_fixity = l.work_fixity + l.lead_fixity + fix_pending;
         r.damping_dissipation = -(l.damping_work + l.lead_damping + damp_pending);
         r.slip_dissipation = l.slip_dissipation;
+        r.bond_break_release = l.bond_break_release;
+        r.corrosion_release = l.corrosion_release;
         r.finish(l.initial_total);
         r
     }

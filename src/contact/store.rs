@@ -37,7 +37,13 @@ pub struct ContactList {
     pub active: Vec<bool>,
     /// Slipped in the last step.
     pub slipping: Vec<bool>,
+    /// Index of the pair's bond in the world's bond list, or [`NO_BOND`]
+    /// (refreshed after every merge).
+    pub bond: Vec<u32>,
 }
+
+/// Marker of a pair without a bond.
+pub const NO_BOND: u32 = u32::MAX;
 
 impl ContactList {
     /// Number of candidate pairs.
@@ -53,6 +59,16 @@ impl ContactList {
         self.active.iter().filter(|&&x| x).count()
     }
 
+    /// Mark pair `k` separated: its linear force and shear history are cleared.
+    #[inline]
+    pub fn deactivate(&mut self, k: usize) {
+        self.active[k] = false;
+        self.slipping[k] = false;
+        self.fn_[k] = 0.0;
+        self.fs[k] = DVec3::ZERO;
+        self.overlap[k] = 0.0;
+    }
+
     fn clear(&mut self) {
         self.a.clear();
         self.b.clear();
@@ -63,6 +79,7 @@ impl ContactList {
         self.overlap.clear();
         self.active.clear();
         self.slipping.clear();
+        self.bond.clear();
     }
 
     fn push_from(&mut self, other: &ContactList, k: usize, params: LinearParams) {
@@ -75,6 +92,7 @@ impl ContactList {
         self.overlap.push(other.overlap[k]);
         self.active.push(other.active[k]);
         self.slipping.push(other.slipping[k]);
+        self.bond.push(other.bond[k]);
     }
 
     fn push_new(&mut self, a: u32, b: u32, params: LinearParams) {
@@ -87,6 +105,7 @@ impl ContactList {
         self.overlap.push(0.0);
         self.active.push(false);
         self.slipping.push(false);
+        self.bond.push(NO_BOND);
     }
 
     /// Replace the pair set by `keys` (sorted, unique), keeping the history of pairs
@@ -115,6 +134,22 @@ impl ContactList {
             }
         }
         std::mem::swap(self, spare);
+    }
+
+    /// Point every pair at its bond in `(bond_a, bond_b)` (sorted), or at [`NO_BOND`].
+    pub fn link_bonds(&mut self, bond_a: &[u32], bond_b: &[u32]) {
+        let mut m = 0usize;
+        for k in 0..self.len() {
+            let key = (self.a[k], self.b[k]);
+            while m < bond_a.len() && (bond_a[m], bond_b[m]) < key {
+                m += 1;
+            }
+            self.bond[k] = if m < bond_a.len() && (bond_a[m], bond_b[m]) == key {
+                m as u32
+            } else {
+                NO_BOND
+            };
+        }
     }
 }
 

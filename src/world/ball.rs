@@ -73,6 +73,12 @@ pub struct Balls {
     pub moment: Vec<DVec3>,
     /// Displacement since the reference state, m.
     pub disp: Vec<DVec3>,
+    /// Sum of the magnitudes of the contact forces on the ball in the last force step,
+    /// N (the denominator of the equilibrium ratio).
+    pub force_mag: Vec<f64>,
+    /// Inertial mass scale (1 except under density scaling, see
+    /// [`crate::corrosion`]); gravity acts on the physical mass.
+    pub mass_scale: Vec<f64>,
 }
 
 impl Balls {
@@ -111,6 +117,8 @@ impl Balls {
         self.force.push(DVec3::ZERO);
         self.moment.push(DVec3::ZERO);
         self.disp.push(DVec3::ZERO);
+        self.force_mag.push(0.0);
+        self.mass_scale.push(1.0);
     }
 
     /// Make the current state the reference for displacements.

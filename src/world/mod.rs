@@ -2,13 +2,16 @@
 //! solver settings, all in SI units.
 
 pub mod ball;
+pub mod bond;
 pub mod material;
 pub mod wall;
 
+use crate::contact::parallel_bond::FailureMode;
 use crate::contact::store::ContactList;
 use crate::energy::Ledger;
 use crate::neighbor::Neighbor;
 use ball::Balls;
+use bond::{BondList, BondMaterial};
 use glam::DVec3;
 use material::Material;
 use serde::{Deserialize, Serialize};
@@ -85,6 +88,31 @@ impl Load {
     }
 }
 
+/// A broken bond: a crack.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Crack {
+    /// Step at which the bond broke.
+    pub step: u64,
+    /// DEM time, s.
+    pub time: f64,
+    /// PSC time, s.
+    pub psc_time: f64,
+    /// User id of the lower-index ball.
+    pub id_a: u64,
+    /// User id of the other ball.
+    pub id_b: u64,
+    /// Tension or shear.
+    pub mode: FailureMode,
+    /// Contact point, m.
+    pub position: DVec3,
+    /// Contact normal.
+    pub normal: DVec3,
+    /// Bond radius at failure, m.
+    pub bond_radius: f64,
+    /// Strain energy the bond held when it broke, J.
+    pub energy: f64,
+}
+
 /// The whole simulation state. Serialising it (see [`crate::io::checkpoint`]) and
 /// reading it back resumes a run bit for bit.
 #[derive(Clone, Debug, Serialize, Deserialize)]
@@ -99,6 +127,16 @@ pub struct World {
     pub loads: Vec<Load>,
     /// Settings.
     pub settings: Settings,
+    /// Bond materials.
+    pub bond_materials: Vec<BondMaterial>,
+    /// Parallel bonds (intact and broken).
+    pub bonds: BondList,
+    /// Every crack so far, in order.
+    pub cracks: Vec<Crack>,
+    /// PSC time, s (stress-corrosion time, separate from DEM time).
+    pub psc_time: f64,
+    /// Wall servos.
+    pub servos: Vec<crate::servo::Servo>,
     /// Ball-ball candidate contacts.
     pub contacts: ContactList,
     /// Ball-wall candidate contacts.
@@ -119,6 +157,8 @@ pub struct World {
     pub initialized: bool,
     #[serde(skip)]
     pub(crate) spare: ContactList,
+    #[serde(skip)]
+    pub(crate) bond_keys: Vec<(u32, u32)>,
 }
 
 impl World {
@@ -129,6 +169,11 @@ impl World {
             balls: Balls::default(),
             walls: Vec::new(),
             loads: Vec::new(),
+            bond_materials: Vec::new(),
+            bonds: BondList::default(),
+            cracks: Vec::new(),
+            psc_time: 0.0,
+            servos: Vec::new(),
             settings,
             contacts: ContactList::default(),
             wall_contacts: ContactList::default(),
@@ -140,6 +185,7 @@ impl World {
             dt_prev: 0.0,
             initialized: false,
             spare: ContactList::default(),
+            bond_keys: Vec::new(),
         }
     }
 
@@ -149,6 +195,16 @@ impl World {
             .iter()
             .position(|m| m.name == name)
             .map(|i| i as u32)
+    }
+
+    /// Cracks so far by mode: `(tension, shear)`.
+    pub fn crack_counts(&self) -> (usize, usize) {
+        let t = self
+            .cracks
+            .iter()
+            .filter(|c| c.mode == FailureMode::Tension)
+            .count();
+        (t, self.cracks.len() - t)
     }
 
     /// Index of a ball by user id (linear search; for setup and tests).
