@@ -893,8 +893,9 @@ mod tests {
     use super::*;
     use crate::creep_law::nishihara::EQ7_NAMES;
 
-    /// The analytic gradient matches central finite differences (relative step 1e-6; the
-    /// truncation error ~1e-12 and rounding ~1e-10 relative bound the 1e-6 tolerance).
+    /// The analytic gradient matches central finite differences. Relative step 1e-5: the
+    /// truncation error is ~1e-10 relative; rounding in the two strains (~1e-16 |f| each)
+    /// contributes up to 1e-16 |f|/h, so the tolerance is `1e-7 |g| + 1e-14 |f|/h`.
     #[test]
     fn analytic_gradient_matches_finite_differences() {
         let hist = StressHistory::staged(&[(3.0, 0.0), (6.0, 40.0), (4.0, 90.0)]).unwrap();
@@ -919,7 +920,7 @@ mod tests {
             for &t in &[0.5, 20.0, 60.0, 150.0] {
                 let (_, g) = graded::strain_gradient(&params.core(), &hist, t);
                 for (i, &slot) in model.core_slots().iter().enumerate() {
-                    let h = 1e-6 * vals[i];
+                    let h = 1e-5 * vals[i];
                     let (mut up, mut dn) = (vals.clone(), vals.clone());
                     up[i] += h;
                     dn[i] -= h;
@@ -930,9 +931,9 @@ mod tests {
                         graded::eval_unchecked(&Params::new(model, v).unwrap().core(), &hist, t).0
                     };
                     let fd = (f(&up) - f(&dn)) / (up[i] - dn[i]);
-                    let scale = g[slot].abs().max(1e-12 * f(&vals) / vals[i]);
+                    let tol = 1e-7 * g[slot].abs() + 1e-14 * f(&vals).abs() / h;
                     assert!(
-                        (fd - g[slot]).abs() <= 1e-6 * scale,
+                        (fd - g[slot]).abs() <= tol,
                         "{model} t={t} {}: fd {fd} analytic {}",
                         model.param_names()[i],
                         g[slot]
