@@ -109,9 +109,9 @@ fn rk4_model(model: Model, p: &Params, stages: &[(f64, f64)], t_end: f64) -> (f6
     (strain, rate, scale)
 }
 
-/// RK4 (20 000 steps per stage and section; error ~ (h/tau)^4 with h/tau <= 1e-2 for the
-/// fastest element, i.e. ~1e-10 of that element's strain) agrees with the closed forms to
-/// 1e-9 relative for strain, for all four models, under constant stress above and
+/// RK4 (20 000 steps per stage and section; error ~ (h/tau)^4 with h/tau <= 2.5e-3 for the
+/// fastest element, i.e. ~4e-11 of that element's strain at most) agrees with the closed forms to
+/// 1e-11 relative for strain (measured ~1e-14), for all four models, under constant stress above and
 /// below sigma_f and under two-stage loading (the non-stationary superposition included).
 #[test]
 fn closed_forms_match_rk4_of_element_odes() {
@@ -134,12 +134,12 @@ fn closed_forms_match_rk4_of_element_odes() {
                 worst_e = worst_e.max(de);
                 worst_r = worst_r.max(dr);
                 assert!(
-                    de < 1e-9,
+                    de < 1e-11,
                     "{model} {name} t={t}: strain {} vs RK4 {e_ref}",
                     got.strain
                 );
                 assert!(
-                    dr < 1e-9,
+                    dr < 1e-11,
                     "{model} {name} t={t}: rate {} vs RK4 {r_ref}",
                     got.strain_rate
                 );

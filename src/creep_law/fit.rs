@@ -162,7 +162,7 @@ pub struct FitReport {
     pub fixed: Vec<String>,
     /// The weighting used.
     pub weights: Weights,
-    /// LM iterations performed.
+    /// LM iterations performed (summed over all starts).
     pub iterations: usize,
     /// Whether LM met its convergence test (else it stopped at `max_iterations`).
     pub converged: bool,
@@ -292,7 +292,8 @@ pub fn fit(model: Model, curves: &[Curve], options: &FitOptions) -> Result<FitRe
     }
 
     // deterministic start
-    let start = start_values(model, &points, &levels, &fixed)?;
+    let starts = start_values(model, &points, &levels, &fixed)?;
+    let start = starts[0].clone();
     let mut held = fixed.clone();
     if vp_idle {
         held[ieta4].get_or_insert(start[ieta4]);
@@ -315,7 +316,10 @@ pub fn fit(model: Model, curves: &[Curve], options: &FitOptions) -> Result<FitRe
         }
     }
     let kinds: Vec<ParamKind> = (0..np).map(|i| model.param_kind(i)).collect();
-    let mut theta: Vec<f64> = free.iter().map(|&i| to_theta(kinds[i], base[i])).collect();
+    let thetas: Vec<Vec<f64>> = starts
+        .iter()
+        .map(|st| free.iter().map(|&i| to_theta(kinds[i], st[i])).collect())
+        .collect();
     let full = |theta: &[f64]| -> Vec<f64> {
         let mut v = base.clone();
         for (j, &i) in free.iter().enumerate() {
@@ -358,68 +362,81 @@ pub fn fit(model: Model, curves: &[Curve], options: &FitOptions) -> Result<FitRe
         Some((r, chi2))
     };
 
-    let mut jac = Mat::<f64>::zeros(n, p);
-    let Some((mut r, mut chi2)) = evaluate(&theta, Some(&mut jac)) else {
+    // LM from every start; the lowest chi2 wins (ties: the earlier start)
+    let run = |theta0: &[f64]| -> Option<(Vec<f64>, f64, usize, bool)> {
+        let mut theta = theta0.to_vec();
+        let mut jac = Mat::<f64>::zeros(n, p);
+        let (mut r, mut chi2) = evaluate(&theta, Some(&mut jac))?;
+        let mut mu = 1e-3;
+        let mut iterations = 0;
+        let mut converged = p == 0;
+        while iterations < options.max_iterations && p > 0 {
+            iterations += 1;
+            let a = jac.transpose() * &jac;
+            let g = jac.transpose() * Mat::from_fn(n, 1, |i, _| r[i]);
+            let dmax = (0..p).map(|i| a[(i, i)]).fold(0.0, f64::max);
+            let mut accepted = None;
+            while mu < 1e20 {
+                let damped = Mat::from_fn(p, p, |i, j| {
+                    if i == j {
+                        a[(i, i)] + mu * a[(i, i)].max(1e-12 * dmax).max(f64::MIN_POSITIVE)
+                    } else {
+                        a[(i, j)]
+                    }
+                });
+                let Ok(llt) = damped.llt(faer::Side::Lower) else {
+                    mu *= 4.0;
+                    continue;
+                };
+                let delta = llt.solve(&g);
+                let trial: Vec<f64> = (0..p).map(|j| theta[j] + delta[(j, 0)]).collect();
+                let step = (0..p).map(|j| delta[(j, 0)].abs()).fold(0.0, f64::max);
+                match evaluate(&trial, None) {
+                    Some((_, c)) if c < chi2 => {
+                        accepted = Some((trial, c, step));
+                        break;
+                    }
+                    _ => {
+                        if step < 1e-14 {
+                            break;
+                        }
+                        mu *= 4.0;
+                    }
+                }
+            }
+            let Some((trial, c, step)) = accepted else {
+                converged = true; // no step decreases chi2: at a (numerical) minimum
+                break;
+            };
+            let decrease = chi2 - c;
+            theta = trial;
+            (r, chi2) = evaluate(&theta, Some(&mut jac))?;
+            mu = (mu / 3.0).max(1e-15);
+            if step < 1e-12 || decrease <= 1e-15 * chi2 || chi2 == 0.0 {
+                converged = true;
+                break;
+            }
+        }
+        Some((theta, chi2, iterations, converged))
+    };
+    let mut best: Option<(Vec<f64>, f64, usize, bool)> = None;
+    let mut iterations = 0;
+    for th in &thetas {
+        if let Some(res) = run(th) {
+            iterations += res.2;
+            if best.as_ref().is_none_or(|b| res.1 < b.1) {
+                best = Some(res);
+            }
+        }
+    }
+    let Some((mut theta, _, _, converged)) = best else {
         return Err(Error::argument(
             "data",
             "the model is not finite at the start values (times too large for exp(k t)?)",
         ));
     };
-    let mut mu = 1e-3;
-    let mut iterations = 0;
-    let mut converged = false;
-    while iterations < options.max_iterations && p > 0 {
-        iterations += 1;
-        let a = jac.transpose() * &jac;
-        let g = jac.transpose() * Mat::from_fn(n, 1, |i, _| r[i]);
-        let dmax = (0..p).map(|i| a[(i, i)]).fold(0.0, f64::max);
-        let mut accepted = None;
-        while mu < 1e20 {
-            let damped = Mat::from_fn(p, p, |i, j| {
-                if i == j {
-                    a[(i, i)] + mu * a[(i, i)].max(1e-12 * dmax).max(f64::MIN_POSITIVE)
-                } else {
-                    a[(i, j)]
-                }
-            });
-            let Ok(llt) = damped.llt(faer::Side::Lower) else {
-                mu *= 4.0;
-                continue;
-            };
-            let delta = llt.solve(&g);
-            let trial: Vec<f64> = (0..p).map(|j| theta[j] + delta[(j, 0)]).collect();
-            let step = (0..p).map(|j| delta[(j, 0)].abs()).fold(0.0, f64::max);
-            match evaluate(&trial, None) {
-                Some((_, c)) if c < chi2 => {
-                    accepted = Some((trial, c, step));
-                    break;
-                }
-                _ => {
-                    if step < 1e-14 {
-                        break;
-                    }
-                    mu *= 4.0;
-                }
-            }
-        }
-        let Some((trial, c, step)) = accepted else {
-            converged = true; // no step decreases chi2: at a (numerical) minimum
-            break;
-        };
-        let decrease = chi2 - c;
-        theta = trial;
-        let (rr, cc) = evaluate(&theta, Some(&mut jac)).expect("accepted step is finite");
-        r = rr;
-        chi2 = cc;
-        mu = (mu / 3.0).max(1e-15);
-        if step < 1e-12 || decrease <= 1e-15 * chi2 || chi2 == 0.0 {
-            converged = true;
-            break;
-        }
-    }
-    if p == 0 {
-        converged = true;
-    }
+    let mut jac = Mat::<f64>::zeros(n, p);
+    let (_, mut chi2) = evaluate(&theta, Some(&mut jac)).expect("accepted point is finite");
     let mut values = full(&theta);
 
     // Kelvin ordering
@@ -444,9 +461,9 @@ pub fn fit(model: Model, curves: &[Curve], options: &FitOptions) -> Result<FitRe
             for (j, &i) in free.iter().enumerate() {
                 theta[j] = to_theta(kinds[i], values[i]);
             }
-            let (rr, cc) = evaluate(&theta, Some(&mut jac)).expect("swapped model is the same");
-            r = rr;
-            chi2 = cc;
+            chi2 = evaluate(&theta, Some(&mut jac))
+                .expect("swapped model is the same")
+                .1;
             notes.push("Kelvin elements swapped so that eta2/E2 is the shorter time".into());
         } else {
             notes.push(format!(
@@ -455,7 +472,6 @@ pub fn fit(model: Model, curves: &[Curve], options: &FitOptions) -> Result<FitRe
             ));
         }
     }
-    let _ = &r;
 
     // covariance
     let dof = (n - p) as f64;
@@ -585,7 +601,7 @@ fn start_values(
     points: &[Point<'_>],
     levels: &[f64],
     fixed: &[Option<f64>],
-) -> Result<Vec<f64>> {
+) -> Result<Vec<Vec<f64>>> {
     let np = model.param_names().len();
     let ix = |name: &str| model.param_index(name);
     let fx = |name: &str| ix(name).and_then(|i| fixed[i]);
@@ -660,7 +676,7 @@ fn start_values(
     // third element columns: index (alpha, tau3)
     let mut c3 = Vec::new();
     let mut c3key = Vec::new();
-    for &a in &alphas {
+    for (ia, &a) in alphas.iter().enumerate() {
         let list = match tau3_fixed(a) {
             Some(t) => vec![t],
             None => taus.clone(),
@@ -670,7 +686,7 @@ fn start_values(
                 Third::Power => graded::unit_kelvin_pow(p.history, p.t, tau, a),
                 _ => graded::unit_kelvin_t(p.history, p.t, tau),
             }));
-            c3key.push((a, tau));
+            c3key.push((ia, a, tau));
         }
     }
     let mut c4 = Vec::new();
@@ -715,9 +731,17 @@ fn start_values(
         .collect();
     let _ = n;
     let order = tau2s.len() > 1 && c3.len() > 1;
-    let mut best: Option<(f64, [usize; 3], [f64; 4])> = None;
+    // best grid point overall, per k value and per alpha value: LM is started from each
+    // (k -> 0 and alpha are where single starts get trapped: in log k the curve is flat once
+    // k t << 1), and the lowest final chi2 wins
+    type Cand = Option<(f64, [usize; 3], [f64; 4])>;
+    let nsf = sfs.len();
+    let mut best: Cand = None;
+    let mut best_k: Vec<Cand> = vec![None; ks.len()];
+    let mut best_a: Vec<Cand> = vec![None; alphas.len()];
+    let better = |slot: &Cand, chi2: f64| slot.is_none_or(|(bc, _, _)| chi2 < bc);
     for (i2, &tau2) in tau2s.iter().enumerate() {
-        for (i3, &(_, tau3)) in c3key.iter().enumerate() {
+        for (i3, &(ia, _, tau3)) in c3key.iter().enumerate() {
             if order && tau2 >= tau3 {
                 continue;
             }
@@ -729,65 +753,83 @@ fn start_values(
                     [g14[i4], g24[i2][i4], g34[i3][i4], g44[i4]],
                 ];
                 let b = [y1, y2[i2], y3[i3], y4[i4]];
-                if let Some((chi2, c)) = nnls4(&g, &b, yy, &lin_fixed)
-                    && best.is_none_or(|(bc, _, _)| chi2 < bc)
-                {
-                    best = Some((chi2, [i2, i3, i4], c));
+                if let Some((chi2, c)) = nnls4(&g, &b, yy, &lin_fixed) {
+                    let cand = Some((chi2, [i2, i3, i4], c));
+                    if better(&best, chi2) {
+                        best = cand;
+                    }
+                    if better(&best_k[i4 / nsf], chi2) {
+                        best_k[i4 / nsf] = cand;
+                    }
+                    if better(&best_a[ia], chi2) {
+                        best_a[ia] = cand;
+                    }
                 }
             }
         }
     }
-    let Some((_, [i2, i3, i4], c)) = best else {
+    // zero coefficients (active constraints) are replaced by small positive ones
+    let start_from = |i2: usize, i3: usize, i4: usize, c: [f64; 4]| -> Vec<f64> {
+        let csum = c[0] + c[1] + c[2];
+        let floor_c = if csum > 0.0 { 1e-3 * csum } else { 1.0 };
+        let cc = |x: f64| if x > 0.0 { x } else { floor_c };
+        let d = if c[3] > 0.0 {
+            c[3]
+        } else {
+            1e-3 * floor_c / t_hi
+        };
+        let tau2 = tau2s[i2];
+        let (_, alpha, tau3) = c3key[i3];
+        let (k, sf) = c4key[i4];
+        let (e1, e2, e3) = (1.0 / cc(c[0]), 1.0 / cc(c[1]), 1.0 / cc(c[2]));
+        let eta3 = match third {
+            Third::Stationary => tau3 * e3,
+            Third::Printed => tau3 * e3 / alpha,
+            Third::Power => e3 * libm::pow(tau3, alpha) / alpha,
+        };
+        let k = if k > 0.0 { k } else { 1e-3 / t_hi };
+        let sf = if sf > 0.0 {
+            sf
+        } else {
+            1e-3 * levels
+                .iter()
+                .copied()
+                .fold(0.0, f64::max)
+                .max(f64::MIN_POSITIVE)
+        };
+        let mut v = vec![0.0; np];
+        let set = |v: &mut Vec<f64>, name: &str, x: f64| {
+            if let Some(i) = ix(name) {
+                v[i] = fx(name).unwrap_or(x);
+            }
+        };
+        set(&mut v, "E1", e1);
+        set(&mut v, "E2", e2);
+        set(&mut v, "eta2", tau2 * e2);
+        set(&mut v, "E3", e3);
+        set(&mut v, eta3_name, eta3);
+        set(&mut v, "alpha", alpha);
+        set(&mut v, eta4_name, 1.0 / d);
+        set(&mut v, "k", k);
+        set(&mut v, "sigma_f", sf);
+        v
+    };
+    if best.is_none() {
         return Err(Error::argument(
             "data",
             "no start values found (the data are degenerate)",
         ));
-    };
-    // zero coefficients (active constraints) are replaced by small positive ones
-    let csum = c[0] + c[1] + c[2];
-    let floor_c = if csum > 0.0 { 1e-3 * csum } else { 1.0 };
-    let cc = |x: f64| if x > 0.0 { x } else { floor_c };
-    let d = if c[3] > 0.0 {
-        c[3]
-    } else {
-        1e-3 * floor_c / t_hi
-    };
-    let tau2 = tau2s[i2];
-    let (alpha, tau3) = c3key[i3];
-    let (k, sf) = c4key[i4];
-    let (e1, e2, e3) = (1.0 / cc(c[0]), 1.0 / cc(c[1]), 1.0 / cc(c[2]));
-    let eta3 = match third {
-        Third::Stationary => tau3 * e3,
-        Third::Printed => tau3 * e3 / alpha,
-        Third::Power => e3 * libm::pow(tau3, alpha) / alpha,
-    };
-    let k = if k > 0.0 { k } else { 1e-3 / t_hi };
-    let sf = if sf > 0.0 {
-        sf
-    } else {
-        1e-3 * levels
-            .iter()
-            .copied()
-            .fold(0.0, f64::max)
-            .max(f64::MIN_POSITIVE)
-    };
-    let mut v = vec![0.0; np];
-    let set = |v: &mut Vec<f64>, name: &str, x: f64| {
-        if let Some(i) = ix(name) {
-            v[i] = fx(name).unwrap_or(x);
+    }
+    let mut starts: Vec<Vec<f64>> = Vec::new();
+    for (_, [i2, i3, i4], c) in std::iter::once(best).chain(best_k).chain(best_a).flatten() {
+        let v = start_from(i2, i3, i4, c);
+        if !starts.contains(&v) {
+            starts.push(v);
         }
-    };
-    set(&mut v, "E1", e1);
-    set(&mut v, "E2", e2);
-    set(&mut v, "eta2", tau2 * e2);
-    set(&mut v, "E3", e3);
-    set(&mut v, eta3_name, eta3);
-    set(&mut v, "alpha", alpha);
-    set(&mut v, eta4_name, 1.0 / d);
-    set(&mut v, "k", k);
-    set(&mut v, "sigma_f", sf);
-    Ok(v)
+    }
+    Ok(starts)
 }
+// zero coefficients (active constraints) are replaced by small positive ones
 
 fn default_values(model: Model) -> Vec<f64> {
     match model {
