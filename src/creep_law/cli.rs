@@ -105,6 +105,17 @@ pub fn fmt17(x: f64) -> String {
     }
 }
 
+/// Write to stdout; a closed pipe (`| head`) ends output quietly instead of panicking.
+fn emit(text: &str) -> Result<()> {
+    use std::io::Write;
+    let mut out = std::io::stdout().lock();
+    match out.write_all(text.as_bytes()).and_then(|()| out.flush()) {
+        Ok(()) => Ok(()),
+        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Ok(()),
+        Err(e) => Err(Error::io("<stdout>", e)),
+    }
+}
+
 /// Run a `creep-law` subcommand.
 pub fn run(cmd: CreepLawCommand) -> Result<()> {
     match cmd {
@@ -135,8 +146,7 @@ pub fn run(cmd: CreepLawCommand) -> Result<()> {
                     fmt17(r.strain_rate)
                 ));
             }
-            print!("{out}");
-            Ok(())
+            emit(&out)
         }
         CreepLawCommand::Fit {
             data,
@@ -156,8 +166,7 @@ pub fn run(cmd: CreepLawCommand) -> Result<()> {
             let report = fit::fit(model, &curves, &options)?;
             let json = serde_json::to_string_pretty(&report)
                 .map_err(|e| Error::argument("fit", format!("cannot serialise report: {e}")))?;
-            println!("{json}");
-            Ok(())
+            emit(&format!("{json}\n"))
         }
     }
 }

@@ -180,6 +180,7 @@ impl Params {
             if values[i].is_some() {
                 return Err(Error::argument(name, "parameter given twice"));
             }
+            check_param(name, model.param_kind(i), v)?;
             values[i] = Some(v);
         }
         let missing: Vec<&str> = names
