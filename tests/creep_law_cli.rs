@@ -212,6 +212,36 @@ fn fit_prints_json_report() {
         let got = v["params"][n].as_f64().unwrap();
         assert!(((got - want) / want).abs() < 1e-6, "{n}: {got}");
     }
+    // one graded record (--stages): 1.5 then 5 from t = 50, by hand superposition
+    let kv = |ds: f64, e: f64, eta: f64, tau: f64| ds / e * (1.0 - (-e * tau / eta).exp());
+    let mut graded = String::from("t,strain\n");
+    for &t in &ts {
+        let mut e = kv(1.5, 2000.0, 2000.0, t) + kv(1.5, 1500.0, 30000.0, t);
+        let s = if t >= 50.0 {
+            e += kv(3.5, 2000.0, 2000.0, t - 50.0) + kv(3.5, 1500.0, 30000.0, t - 50.0);
+            e += 3.0 / 2e6 * (t - 50.0);
+            5.0
+        } else {
+            1.5
+        };
+        graded.push_str(&format!("{t:e},{:e}\n", e + s / 1000.0));
+    }
+    let fg = write("fit_graded.csv", &graded);
+    let (ok, out, err) = run(&[
+        "creep-law",
+        "fit",
+        &fg,
+        "--model",
+        "eq2",
+        "--stages",
+        "1.5@0,5@50",
+        "--fix",
+        "sigma_f=2",
+    ]);
+    assert!(ok, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let eta4 = v["params"]["eta4"].as_f64().unwrap();
+    assert!((eta4 / 2e6 - 1.0).abs() < 1e-6, "eta4 {eta4}");
     let f2 = write("fit_many.csv", &many);
     let (ok, out, err) = run(&["creep-law", "fit", &f2, "--model", "eq2"]);
     assert!(ok, "{err}");

@@ -260,3 +260,33 @@ fn edges_are_exact_and_never_nan() {
         }
     }
 }
+
+/// Eq (6) is not a solution of the viscoplastic ODE with eq (5): RK4 of
+/// `de/dt = <S - s_f> e^(kt)/eta40` reproduces eq7-ode (1e-11) and differs from eq7 by the
+/// closed-form amount `<S - s_f>/eta40 (t e^(kt) - expm1(kt)/k)` (checked to 1e-11 of the
+/// difference), which is 37 % of eq (6)'s term at k t = 1.
+#[test]
+fn eq6_is_a_substitution_not_the_ode_solution() {
+    let (s, sf, eta40, k, t) = (5.0, 2.0, 2.0e6, 0.01, 100.0);
+    let ode = rk4(
+        &|u, _| (s - sf) * (k * u).exp() / eta40,
+        0.0,
+        t,
+        0.0,
+        20_000,
+    );
+    let p7 = params(Model::Eq7);
+    let pode = params(Model::Eq7Ode);
+    let d_code = strain(&p7, s, t) - strain(&pode, s, t);
+    let d_hand = (s - sf) / eta40 * (t * (k * t).exp() - (k * t).exp_m1() / k);
+    let eq6 = (s - sf) / eta40 * t * (k * t).exp();
+    let ode_code = strain(&pode, s, t) - strain(&p7, s, t) + eq6;
+    println!(
+        "eq (6) vs ODE: RK4 {ode:.15e}, eq7-ode term {ode_code:.15e}, eq (6) {eq6:.15e}; \
+         difference {:.3} of eq (6)",
+        d_hand / eq6
+    );
+    assert!(((ode_code - ode) / ode).abs() < 1e-11);
+    assert!(((d_code - d_hand) / d_hand).abs() < 1e-11);
+    assert!(d_hand / eq6 > 0.1);
+}
