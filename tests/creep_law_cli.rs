@@ -123,6 +123,7 @@ fn eval_prints_csv_with_17_digits() {
 fn eval_stages_superpose() {
     let (ok, out, err) = eval("eq2", &EQ2, &["--stages", "1.5@0,5@50"], "10,50,80");
     assert!(ok, "{err}");
+    let mut worst = 0.0f64;
     let kv = |ds: f64, e: f64, eta: f64, tau: f64| ds / e * (1.0 - (-e * tau / eta).exp());
     for row in rows(&out) {
         let t = row[0];
@@ -135,8 +136,10 @@ fn eval_stages_superpose() {
             1.5
         };
         e += s / 1000.0;
+        worst = worst.max(((row[1] - e) / e).abs());
         assert!(((row[1] - e) / e).abs() < 1e-14, "t={t}: {} vs {e}", row[1]);
     }
+    println!("CLI eval --stages vs hand superposition: max rel error {worst:.2e}");
 }
 
 fn write(name: &str, text: &str) -> String {
@@ -200,6 +203,7 @@ fn fit_prints_json_report() {
     assert_eq!(v["model"], "eq2");
     assert_eq!(v["n"], 80);
     assert_eq!(v["stderr"]["sigma_f"], 0.0);
+    let mut worst_fit = 0.0f64;
     for (n, want) in [
         ("E1", 1000.0),
         ("E2", 2000.0),
@@ -210,6 +214,7 @@ fn fit_prints_json_report() {
         ("sigma_f", 2.0),
     ] {
         let got = v["params"][n].as_f64().unwrap();
+        worst_fit = worst_fit.max(((got - want) / want).abs());
         assert!(((got - want) / want).abs() < 1e-6, "{n}: {got}");
     }
     // one graded record (--stages): 1.5 then 5 from t = 50, by hand superposition
@@ -242,11 +247,19 @@ fn fit_prints_json_report() {
     let v: serde_json::Value = serde_json::from_str(&out).unwrap();
     let eta4 = v["params"]["eta4"].as_f64().unwrap();
     assert!((eta4 / 2e6 - 1.0).abs() < 1e-6, "eta4 {eta4}");
+    println!(
+        "CLI fit: eq2 max rel parameter error {worst_fit:.2e}; graded eta4 {:.2e}",
+        (eta4 / 2e6 - 1.0).abs()
+    );
     let f2 = write("fit_many.csv", &many);
     let (ok, out, err) = run(&["creep-law", "fit", &f2, "--model", "eq2"]);
     assert!(ok, "{err}");
     let v: serde_json::Value = serde_json::from_str(&out).unwrap();
     let sf = v["params"]["sigma_f"].as_f64().unwrap();
+    println!(
+        "CLI fit, stress column: sigma_f rel error {:.2e}",
+        (sf / 2.0 - 1.0).abs()
+    );
     assert!((sf / 2.0 - 1.0).abs() < 1e-6, "sigma_f {sf}");
 }
 

@@ -146,6 +146,10 @@ fn exact_eq7_printed_is_recovered_with_alpha_held() {
     assert!(rep.fixed.contains(&"alpha".to_string()));
     assert!(rep.notes.iter().any(|n| n.contains("alpha*eta30")));
     let prod = rep.params.get("alpha").unwrap() * rep.params.get("eta30").unwrap();
+    println!(
+        "eq7-printed, alpha held at 1: alpha*eta30 rel error {:.2e}",
+        (prod / 18000.0 - 1.0).abs()
+    );
     assert!((prod / 18000.0 - 1.0).abs() < 1e-6, "alpha*eta30 = {prod}");
 }
 
@@ -263,5 +267,9 @@ fn kelvin_elements_are_ordered() {
     let rep = fit(Model::Eq2, &[c], &fixed(&[("sigma_f", 2.0)])).unwrap();
     let truth = Params::from_pairs(Model::Eq2, &P2).unwrap();
     let err = max_rel_error(&rep, &truth);
+    println!(
+        "Kelvin ordering: max rel parameter error {err:.2e}, notes {:?}",
+        rep.notes
+    );
     assert!(err < 1e-6, "{}", serde_json::to_string(&rep).unwrap());
 }

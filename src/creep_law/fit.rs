@@ -940,6 +940,7 @@ mod tests {
     /// contributes up to 1e-16 |f|/h, so the tolerance is `1e-7 |g| + 1e-14 |f|/h`.
     #[test]
     fn analytic_gradient_matches_finite_differences() {
+        let mut worst = 0.0f64;
         let hist = StressHistory::staged(&[(3.0, 0.0), (6.0, 40.0), (4.0, 90.0)]).unwrap();
         let base = [
             900.0, 2000.0, 3000.0, 1500.0, 20000.0, 0.6, 1.0e6, 0.01, 3.5,
@@ -974,6 +975,7 @@ mod tests {
                     };
                     let fd = (f(&up) - f(&dn)) / (up[i] - dn[i]);
                     let tol = 1e-7 * g[slot].abs() + 1e-14 * f(&vals).abs() / h;
+                    worst = worst.max((fd - g[slot]).abs() / tol);
                     assert!(
                         (fd - g[slot]).abs() <= tol,
                         "{model} t={t} {}: fd {fd} analytic {}",
@@ -983,5 +985,6 @@ mod tests {
                 }
             }
         }
+        println!("gradient vs finite differences: max |fd - g|/tol = {worst:.2e}");
     }
 }
