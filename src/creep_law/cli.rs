@@ -34,7 +34,8 @@ pub enum CreepLawCommand {
         /// The model.
         #[arg(long, value_enum)]
         model: Model,
-        /// Constant stress of the record (not needed when the file has a `stress` column).
+        /// Constant stress of the record (not needed, and ignored, when the file has a `stress`
+        /// column: its rows are grouped by stress level into curves).
         #[arg(long, allow_hyphen_values = true, conflicts_with = "stages")]
         stress: Option<String>,
         /// A held parameter, NAME=VALUE (repeatable).
@@ -227,13 +228,14 @@ pub fn read_curves(path: &std::path::Path, history: Option<StressHistory>) -> Re
     let mut curves = Vec::new();
     for (sig, times, strains) in groups {
         let hist = match (isig, &history) {
+            // the column defines the curves; a --stress given as well is not needed
             (Some(_), None) => StressHistory::constant(sig)?,
-            (Some(_), Some(h)) if h.stages().len() == 1 && h.stages()[0].stress == sig => h.clone(),
+            (Some(_), Some(h)) if h.stages().len() == 1 => StressHistory::constant(sig)?,
             (Some(_), Some(_)) => {
                 return Err(Error::argument(
-                    "stress",
-                    "the data file has a `stress` column; leave out --stress/--stages \
-                     (or give the single level it holds)",
+                    "stages",
+                    "the data file has a `stress` column (constant-stress curves); --stages \
+                     fits one graded record from a file without a `stress` column",
                 ));
             }
             (None, Some(h)) => h.clone(),
