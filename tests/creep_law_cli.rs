@@ -261,6 +261,10 @@ fn fit_prints_json_report() {
         (sf / 2.0 - 1.0).abs()
     );
     assert!((sf / 2.0 - 1.0).abs() < 1e-6, "sigma_f {sf}");
+    // --stress alongside a stress column is not needed and does not change the fit
+    let (ok, out2, err) = run(&["creep-law", "fit", &f2, "--model", "eq2", "--stress", "5"]);
+    assert!(ok, "{err}");
+    assert_eq!(out, out2);
 }
 
 fn fails_with(args: &[&str], needles: &[&str]) {
