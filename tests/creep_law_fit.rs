@@ -273,3 +273,21 @@ fn kelvin_elements_are_ordered() {
     );
     assert!(err < 1e-6, "{}", serde_json::to_string(&rep).unwrap());
 }
+
+/// Below sigma_f the viscoplastic element never acts: eta40 and k are held (with a note) and
+/// the viscoelastic parameters are still recovered exactly (1e-6).
+#[test]
+fn below_sigma_f_holds_the_viscoplastic_parameters() {
+    let p = Params::from_pairs(Model::Eq7, &P7).unwrap();
+    let c = curve(&p, StressHistory::constant(1.5).unwrap(), None);
+    let rep = fit(Model::Eq7, &[c], &fixed(&[("sigma_f", 2.0)])).unwrap();
+    assert!(rep.fixed.contains(&"eta40".to_string()) && rep.fixed.contains(&"k".to_string()));
+    assert!(rep.notes.iter().any(|n| n.contains("never acts")));
+    let mut worst = 0.0f64;
+    for n in ["E1", "E2", "eta2", "E3", "eta30", "alpha"] {
+        let (got, want) = (*rep.params.get(n).unwrap(), p.get(n).unwrap());
+        worst = worst.max(((got - want) / want).abs());
+    }
+    println!("below sigma_f: max rel error of the viscoelastic parameters {worst:.2e}");
+    assert!(worst < 1e-6);
+}

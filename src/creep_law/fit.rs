@@ -880,7 +880,10 @@ fn nnls4(
             }
             a[r][m] = bb[i];
         }
-        let x = solve_small(&mut a, m)?;
+        // a singular subset (e.g. an all-zero viscoplastic column below sigma_f) is skipped
+        let Some(x) = solve_small(&mut a, m) else {
+            continue;
+        };
         if x.iter().take(m).any(|&v| v < 0.0) {
             continue;
         }

@@ -281,9 +281,7 @@ pub(crate) struct Core {
 }
 
 /// Strain under constant stress `stress` applied at t = 0 (a one-stage [`StressHistory`]).
-///
-/// `t` must be finite and non-negative; out-of-range input gives NaN here (use
-/// [`graded::response`] for checked evaluation).
+/// Unchecked: `t` must be finite and non-negative (use [`graded::response`] to check it).
 pub fn strain(params: &Params, stress: f64, t: f64) -> f64 {
     graded::eval_unchecked(
         &params.core(),
