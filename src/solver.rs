@@ -283,6 +283,9 @@ impl World {
         }
         let available = l.initial_total.abs()
             + l.supplied
+            + l.lead_walls.abs()
+            + l.lead_loads.abs()
+            + l.lead_fixity.abs()
             + if gravity_on {
                 (pe - l.initial_gravity).abs()
             } else {

@@ -1,4 +1,5 @@
-//! CSV outputs of `simulate`: balls.csv, contacts.csv, energy.csv, and summary.json.
+//! CSV outputs of `simulate`: balls.csv, contacts.csv, energy.csv (with PSC time and
+//! cumulative crack counts), cracks.csv (one row per broken bond), and summary.json.
 //! Each file has a header with units; rows are written as the run goes and flushed on
 //! every exit path, so a run that stops with an error keeps what it had written.
 
@@ -37,13 +38,21 @@ pub struct Outputs {
     balls: Option<(Writer, PathBuf)>,
     contacts: Option<(Writer, PathBuf)>,
     energy: Option<(Writer, PathBuf)>,
+    cracks: (Writer, PathBuf),
+    cracks_written: usize,
 }
 
 impl Outputs {
     /// Create the output folder and open the requested files.
     pub fn create(dir: &Path, balls: bool, contacts: bool, energy: bool) -> Result<Self> {
         std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
-        let mut ecols = vec!["step", "time_s"];
+        let mut ecols = vec![
+            "step",
+            "time_s",
+            "psc_time_s",
+            "cracks_tension",
+            "cracks_shear",
+        ];
         ecols.extend_from_slice(&EnergyReport::COLUMNS);
         Ok(Outputs {
             balls: if balls {
@@ -85,6 +94,27 @@ impl Outputs {
             } else {
                 None
             },
+            cracks: open(
+                dir,
+                "cracks.csv",
+                &[
+                    "step",
+                    "time_s",
+                    "psc_time_s",
+                    "id_a",
+                    "id_b",
+                    "mode",
+                    "x_m",
+                    "y_m",
+                    "z_m",
+                    "nx",
+                    "ny",
+                    "nz",
+                    "bond_radius_m",
+                    "energy_J",
+                ],
+            )?,
+            cracks_written: 0,
         })
     }
 
@@ -145,8 +175,32 @@ impl Outputs {
                 .map_err(|e| csv_err(p, e))?;
             }
         }
+        {
+            let (w, p) = &mut self.cracks;
+            for cr in &world.cracks[self.cracks_written..] {
+                w.write_record([
+                    cr.step.to_string(),
+                    num(cr.time),
+                    num(cr.psc_time),
+                    cr.id_a.to_string(),
+                    cr.id_b.to_string(),
+                    cr.mode.name().to_string(),
+                    num(cr.position.x),
+                    num(cr.position.y),
+                    num(cr.position.z),
+                    num(cr.normal.x),
+                    num(cr.normal.y),
+                    num(cr.normal.z),
+                    num(cr.bond_radius),
+                    num(cr.energy),
+                ])
+                .map_err(|e| csv_err(p, e))?;
+            }
+            self.cracks_written = world.cracks.len();
+        }
         if let Some((w, p)) = &mut self.energy {
-            let mut rec = vec![step, t];
+            let (ct, cs) = world.crack_counts();
+            let mut rec = vec![step, t, num(world.psc_time), ct.to_string(), cs.to_string()];
             rec.extend(energy.values().iter().map(|&x| num(x)));
             w.write_record(&rec).map_err(|e| csv_err(p, e))?;
         }
@@ -161,6 +215,8 @@ impl Outputs {
         {
             w.flush().map_err(|e| Error::io(p.as_path(), e))?;
         }
+        let (w, p) = &mut self.cracks;
+        w.flush().map_err(|e| Error::io(p.as_path(), e))?;
         Ok(())
     }
 }

@@ -69,6 +69,18 @@ pub struct ScenarioFile {
     /// Applied loads on balls.
     #[serde(default)]
     pub loads: Vec<LoadSpec>,
+    /// Parallel-bond materials.
+    #[serde(default)]
+    pub bond_materials: Vec<BondMaterialSpec>,
+    /// Explicit bonds.
+    #[serde(default)]
+    pub bonds: Vec<BondSpec>,
+    /// Bond installation rules (bond every pair within a gap).
+    #[serde(default)]
+    pub bond_install: Vec<BondInstallSpec>,
+    /// Wall servos.
+    #[serde(default)]
+    pub servos: Vec<ServoSpec>,
     /// Which files `simulate` writes.
     #[serde(default)]
     pub output: OutputSpec,
@@ -230,6 +242,101 @@ pub struct LoadSpec {
     /// Ramp duration, s.
     #[serde(default)]
     pub ramp_s: f64,
+}
+
+/// `[[bond_materials]]`: a parallel-bond material (see
+/// [`crate::contact::parallel_bond`]).
+#[derive(Clone, Debug, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct BondMaterialSpec {
+    /// Name.
+    pub name: String,
+    /// Bond modulus Ē, Pa.
+    pub emod_pa: f64,
+    /// κ̄ = k̄_n/k̄_s (0: no shear stiffness).
+    pub kratio: f64,
+    /// Radius multiplier λ̄.
+    #[serde(default = "one")]
+    pub radius_multiplier: f64,
+    /// Mean tensile strength σ̄_c, Pa.
+    pub tensile_strength_pa: f64,
+    /// Its standard deviation, Pa.
+    #[serde(default)]
+    pub tensile_strength_sd_pa: f64,
+    /// Mean cohesion c̄, Pa.
+    pub cohesion_pa: f64,
+    /// Its standard deviation, Pa.
+    #[serde(default)]
+    pub cohesion_sd_pa: f64,
+    /// Friction angle φ̄, degrees.
+    #[serde(default)]
+    pub friction_angle_deg: f64,
+    /// Stress corrosion parameters.
+    pub psc: Option<crate::world::bond::PscParams>,
+}
+
+fn one() -> f64 {
+    1.0
+}
+
+/// `[[bonds]]`: bond two balls by id.
+#[derive(Clone, Debug, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct BondSpec {
+    /// The two ball ids.
+    pub balls: [u64; 2],
+    /// Bond material name.
+    pub material: String,
+    /// Linear part at bonding.
+    #[serde(default)]
+    pub linear: crate::world::bond::LinearAtBonding,
+    /// Seed of the strength draw.
+    #[serde(default)]
+    pub seed: u64,
+}
+
+/// `[[bond_install]]`: bond every pair with gap ≤ `gap_m`.
+#[derive(Clone, Debug, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct BondInstallSpec {
+    /// Bond material name.
+    pub material: String,
+    /// Installation gap, m.
+    #[serde(default)]
+    pub gap_m: f64,
+    /// Only between balls of these two materials.
+    pub between: Option<[String; 2]>,
+    /// Linear part at bonding.
+    #[serde(default)]
+    pub linear: crate::world::bond::LinearAtBonding,
+    /// Seed of the strength draws.
+    #[serde(default)]
+    pub seed: u64,
+}
+
+/// `[[servos]]`: drive a wall to hold a compressive force.
+#[derive(Clone, Debug, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct ServoSpec {
+    /// Wall id.
+    pub wall: u64,
+    /// Target compressive force, N.
+    pub target_force_n: f64,
+    /// Speed limit, m/s.
+    pub velocity_limit_m_s: f64,
+    /// Gain factor α.
+    #[serde(default = "half")]
+    pub gain: f64,
+    /// Steps between gain refreshes.
+    #[serde(default = "refresh")]
+    pub refresh_steps: u32,
+}
+
+fn half() -> f64 {
+    0.5
+}
+fn refresh() -> u32 {
+    25
 }
 
 /// `[output]`.
@@ -565,7 +672,109 @@ pub fn build(spec: &ScenarioFile, file: &str) -> Result<Scenario> {
         });
     }
     world.loads.sort_by_key(|l| l.ball);
-    world.materials = materials;
+    world.materials = materials.clone();
+    let mut bnames = BTreeSet::new();
+    for (k, m) in spec.bond_materials.iter().enumerate() {
+        let f = |x: &str| format!("bond_materials[{k}].{x}");
+        if m.name.is_empty() || !bnames.insert(m.name.clone()) {
+            return Err(c.err(f("name"), format!("empty or duplicate name `{}`", m.name)));
+        }
+        c.positive(f("emod_pa"), m.emod_pa)?;
+        c.non_negative(f("kratio"), m.kratio)?;
+        c.positive(f("radius_multiplier"), m.radius_multiplier)?;
+        c.positive(f("tensile_strength_pa"), m.tensile_strength_pa)?;
+        c.non_negative(f("tensile_strength_sd_pa"), m.tensile_strength_sd_pa)?;
+        c.positive(f("cohesion_pa"), m.cohesion_pa)?;
+        c.non_negative(f("cohesion_sd_pa"), m.cohesion_sd_pa)?;
+        if !(m.friction_angle_deg >= 0.0 && m.friction_angle_deg < 90.0) {
+            return Err(c.err(
+                f("friction_angle_deg"),
+                format!("must be in [0, 90) (got {})", m.friction_angle_deg),
+            ));
+        }
+        if let Some(p) = m.psc {
+            c.positive(f("psc.beta1_m_s"), p.beta1_m_s)?;
+            c.non_negative(f("psc.beta2"), p.beta2)?;
+            c.non_negative(f("psc.sigma_a_pa"), p.sigma_a_pa)?;
+        }
+        world.bond_materials.push(crate::world::bond::BondMaterial {
+            name: m.name.clone(),
+            emod: m.emod_pa,
+            kratio: m.kratio,
+            radius_multiplier: m.radius_multiplier,
+            tensile_strength: m.tensile_strength_pa,
+            tensile_strength_sd: m.tensile_strength_sd_pa,
+            cohesion: m.cohesion_pa,
+            cohesion_sd: m.cohesion_sd_pa,
+            friction_angle_deg: m.friction_angle_deg,
+            psc: m.psc,
+        });
+    }
+    let bond_mat = |field: String, name: &str| -> Result<u32> {
+        spec.bond_materials
+            .iter()
+            .position(|m| m.name == name)
+            .map(|i| i as u32)
+            .ok_or_else(|| c.err(field, format!("unknown bond material `{name}`")))
+    };
+    for (k, b) in spec.bonds.iter().enumerate() {
+        let f = |x: &str| format!("bonds[{k}].{x}");
+        let m = bond_mat(f("material"), &b.material)?;
+        let i = world
+            .ball_index(b.balls[0])
+            .ok_or_else(|| c.err(f("balls"), format!("no ball with id {}", b.balls[0])))?;
+        let j = world
+            .ball_index(b.balls[1])
+            .ok_or_else(|| c.err(f("balls"), format!("no ball with id {}", b.balls[1])))?;
+        if i == j {
+            return Err(c.err(f("balls"), "a bond needs two different balls"));
+        }
+        let mut rng = Rng::new(b.seed);
+        if !world.add_bond(i, j, m, b.linear, &mut rng) {
+            return Err(c.err(f("balls"), "this pair is already bonded"));
+        }
+    }
+    for (k, r) in spec.bond_install.iter().enumerate() {
+        let f = |x: &str| format!("bond_install[{k}].{x}");
+        let material = bond_mat(f("material"), &r.material)?;
+        if !r.gap_m.is_finite() {
+            return Err(c.err(f("gap_m"), "must be a finite number of metres"));
+        }
+        let between = match &r.between {
+            Some([m1, m2]) => Some((mat_index(f("between"), m1)?, mat_index(f("between"), m2)?)),
+            None => None,
+        };
+        world.install_bonds(
+            &crate::world::bond::BondInstall {
+                material,
+                gap: r.gap_m,
+                between,
+                linear: r.linear,
+            },
+            r.seed,
+        );
+    }
+    for (k, sv) in spec.servos.iter().enumerate() {
+        let f = |x: &str| format!("servos[{k}].{x}");
+        let w = world
+            .walls
+            .iter()
+            .position(|w| w.id == sv.wall)
+            .ok_or_else(|| c.err(f("wall"), format!("no wall with id {}", sv.wall)))?;
+        c.non_negative(f("target_force_n"), sv.target_force_n)?;
+        c.positive(f("velocity_limit_m_s"), sv.velocity_limit_m_s)?;
+        if !(sv.gain > 0.0 && sv.gain <= 1.0) {
+            return Err(c.err(f("gain"), format!("must be in (0, 1] (got {})", sv.gain)));
+        }
+        if sv.refresh_steps == 0 {
+            return Err(c.err(f("refresh_steps"), "must be >= 1"));
+        }
+        let mut servo =
+            crate::servo::Servo::new(w as u32, sv.target_force_n, sv.velocity_limit_m_s);
+        servo.alpha = sv.gain;
+        servo.refresh = sv.refresh_steps;
+        world.servos.push(servo);
+    }
     let rmin = world
         .balls
         .radius

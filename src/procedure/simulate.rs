@@ -41,6 +41,10 @@ pub struct Summary {
     pub active_contacts: [usize; 2],
     /// Neighbour-list builds.
     pub neighbor_builds: u64,
+    /// Bonds: intact, total.
+    pub bonds: [usize; 2],
+    /// Cracks: tension, shear.
+    pub cracks: [usize; 2],
     /// Energy ledger at the end.
     pub energy: EnergyReport,
     /// Walls.
@@ -83,6 +87,11 @@ pub fn simulate(world: &mut World, run: &RunSpec, out: &Path) -> Result<Summary>
             world.wall_contacts.active_count(),
         ],
         neighbor_builds: world.neighbor.builds,
+        bonds: [world.bonds.intact_count(), world.bonds.len()],
+        cracks: {
+            let (t, s) = world.crack_counts();
+            [t, s]
+        },
         energy: world.energy(),
         walls: world
             .walls

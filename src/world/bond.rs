@@ -94,6 +94,33 @@ impl BondList {
     pub fn intact_count(&self) -> usize {
         self.intact.iter().filter(|&&x| x).count()
     }
+    /// Restore the `(a, b)` order after appending (set-up only).
+    pub fn sort(&mut self) {
+        let n = self.len();
+        if (1..n).all(|k| (self.a[k - 1], self.b[k - 1]) < (self.a[k], self.b[k])) {
+            return;
+        }
+        let mut idx: Vec<usize> = (0..n).collect();
+        idx.sort_by_key(|&k| (self.a[k], self.b[k]));
+        fn permute<T: Clone>(v: &mut Vec<T>, idx: &[usize]) {
+            *v = idx.iter().map(|&k| v[k].clone()).collect();
+        }
+        permute(&mut self.a, &idx);
+        permute(&mut self.b, &idx);
+        permute(&mut self.material, &idx);
+        permute(&mut self.radius, &idx);
+        permute(&mut self.ball_radius, &idx);
+        permute(&mut self.kn, &idx);
+        permute(&mut self.ks, &idx);
+        permute(&mut self.sigma_c, &idx);
+        permute(&mut self.cohesion, &idx);
+        permute(&mut self.tan_phi, &idx);
+        permute(&mut self.force, &idx);
+        permute(&mut self.normal, &idx);
+        permute(&mut self.intact, &idx);
+        permute(&mut self.linear_ref, &idx);
+    }
+
     /// Position of the bond of pair `(a, b)`, if any.
     pub fn find(&self, a: u32, b: u32) -> Option<usize> {
         let (lo, hi) = if a < b { (a, b) } else { (b, a) };
@@ -108,5 +135,125 @@ impl BondList {
             }
         }
         None
+    }
+}
+
+/// How the linear part of an overlapping pair is treated when the pair is bonded.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum LinearAtBonding {
+    /// Keep the linear contact's overlap force (PFC's `bond` default).
+    #[default]
+    Keep,
+    /// Reset the linear contact's reference gap to the current gap, so that the pair
+    /// starts force-free (PFC's reference-gap option, `g_r = g`).
+    Reset,
+}
+
+/// A rule that bonds every ball pair with gap `≤ gap`, optionally only between balls of
+/// two given materials.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct BondInstall {
+    /// Bond material index.
+    pub material: u32,
+    /// Installation gap, m (pairs with `|x_B − x_A| − R_A − R_B ≤ gap` are bonded).
+    pub gap: f64,
+    /// If set, only pairs whose ball materials are these two (either order).
+    pub between: Option<(u32, u32)>,
+    /// Linear part at bonding.
+    pub linear: LinearAtBonding,
+}
+
+impl crate::world::World {
+    /// Bond balls `i` and `j` (indices) with bond material `material`; strengths are
+    /// drawn from the material's distributions with `rng` (truncated at 0, FishTank's
+    /// rule). Returns `false` if the pair is already bonded.
+    pub fn add_bond(
+        &mut self,
+        i: usize,
+        j: usize,
+        material: u32,
+        linear: LinearAtBonding,
+        rng: &mut crate::rng::Rng,
+    ) -> bool {
+        let (a, b) = if i < j { (i, j) } else { (j, i) };
+        if self.bonds.find(a as u32, b as u32).is_some() || a == b {
+            return false;
+        }
+        let m = &self.bond_materials[material as usize];
+        let (ra, rb) = (self.balls.radius[a], self.balls.radius[b]);
+        let rmin = ra.min(rb);
+        let kn = m.emod / (ra + rb);
+        let ks = if m.kratio == 0.0 { 0.0 } else { kn / m.kratio };
+        let sigma_c = rng.truncated_normal(m.tensile_strength, m.tensile_strength_sd, 0.0);
+        let cohesion = rng.truncated_normal(m.cohesion, m.cohesion_sd, 0.0);
+        let d = self.balls.pos[b] - self.balls.pos[a];
+        let overlap = ra + rb - d.length();
+        let linear_ref = match linear {
+            LinearAtBonding::Reset if overlap > 0.0 => overlap,
+            _ => 0.0,
+        };
+        let at = self.bonds.len();
+        let l = &mut self.bonds;
+        l.a.insert(at, a as u32);
+        l.b.insert(at, b as u32);
+        l.material.insert(at, material);
+        l.radius.insert(at, m.radius_multiplier * rmin);
+        l.ball_radius.insert(at, rmin);
+        l.kn.insert(at, kn);
+        l.ks.insert(at, ks);
+        l.sigma_c.insert(at, sigma_c);
+        l.cohesion.insert(at, cohesion);
+        l.tan_phi
+            .insert(at, libm::tan(m.friction_angle_deg.to_radians()));
+        l.force.insert(at, BondForce::default());
+        l.normal.insert(
+            at,
+            if d.length() > 0.0 {
+                d.normalize()
+            } else {
+                DVec3::Z
+            },
+        );
+        l.intact.insert(at, true);
+        l.linear_ref.insert(at, linear_ref);
+        l.sort();
+        self.neighbor.dirty = true;
+        self.initialized = false;
+        true
+    }
+
+    /// Apply an installation rule; strengths drawn in pair order from `seed`.
+    /// Returns the number of bonds made.
+    pub fn install_bonds(&mut self, rule: &BondInstall, seed: u64) -> usize {
+        let n = self.balls.len();
+        let mut pairs = Vec::new();
+        let mut nb = crate::neighbor::Neighbor::default();
+        nb.build(&self.balls, &[], rule.gap.max(0.0) + 1e-12, &[]);
+        for &(a, b) in &nb.keys_bb {
+            let (a, b) = (a as usize, b as usize);
+            let gap = (self.balls.pos[b] - self.balls.pos[a]).length()
+                - self.balls.radius[a]
+                - self.balls.radius[b];
+            if gap > rule.gap {
+                continue;
+            }
+            if let Some((m1, m2)) = rule.between {
+                let (ma, mb) = (self.balls.material[a], self.balls.material[b]);
+                if !((ma, mb) == (m1, m2) || (ma, mb) == (m2, m1)) {
+                    continue;
+                }
+            }
+            pairs.push((a, b));
+        }
+        debug_assert!(pairs.iter().all(|&(a, b)| a < n && b < n));
+        let mut rng = crate::rng::Rng::new(seed);
+        let mut made = 0;
+        for (a, b) in pairs {
+            if self.add_bond(a, b, rule.material, rule.linear, &mut rng) {
+                made += 1;
+            }
+        }
+        made
     }
 }
