@@ -28,6 +28,7 @@
 //! * [`motion`]: law of motion and local damping.
 //! * [`energy`]: the energy ledger.
 //! * [`solver`]: the cycle.
+//! * [`corrosion`]: parallel-bond stress corrosion (PSC) and its outer loop.
 //! * [`io`]: scenario files, CSV/JSON output, checkpoints.
 //! * [`procedure`]: commands over a world (`simulate`).
 //! * [`packing`]: reproducible dense packings for benchmarks and cross-checks.
@@ -37,6 +38,7 @@
 #![forbid(unsafe_code)]
 
 pub mod contact;
+pub mod corrosion;
 pub mod creep_law;
 pub mod energy;
 pub mod error;

@@ -112,14 +112,9 @@ impl World {
         Ok(())
     }
 
-    /// PFC's critical step estimate: the minimum over free balls of `sqrt(m/k_tran)`
-    /// and `sqrt(I/k_rot)`, where `k_tran` sums `max(k_n, k_s)` over the ball's
-    /// candidate contacts (plus `max(k̄_n, k̄_s) Ā` for a bond) and `k_rot` sums `k_s ℓ²`
-    /// (lever arm ℓ = R; a bond adds `max(k̄_s J̄, k̄_n Ī) + k̄_s Ā ℓ²`). Masses are the
-    /// inertial (possibly density-scaled) ones. A ball with no
-    /// candidate contact is given one contact with a ball like itself, so that a
-    /// system in free flight gets the step it will need on impact.
-    pub fn critical_timestep(&self) -> Result<f64> {
+    /// Per ball: `(k_tran, k_rot)` summed over its candidate contacts and intact bonds
+    /// (see [`World::critical_timestep`]).
+    pub(crate) fn ball_stiffness(&self) -> (Vec<f64>, Vec<f64>) {
         let n = self.balls.len();
         let mut kt = vec![0.0f64; n];
         let mut kr = vec![0.0f64; n];
@@ -152,6 +147,20 @@ impl World {
             kt[i] += p.kn.max(p.ks);
             kr[i] += p.ks * b.radius[i] * b.radius[i];
         }
+        (kt, kr)
+    }
+
+    /// PFC's critical step estimate: the minimum over free balls of `sqrt(m/k_tran)`
+    /// and `sqrt(I/k_rot)`, where `k_tran` sums `max(k_n, k_s)` over the ball's
+    /// candidate contacts (plus `max(k̄_n, k̄_s) Ā` for a bond) and `k_rot` sums `k_s ℓ²`
+    /// (lever arm ℓ = R; a bond adds `max(k̄_s J̄, k̄_n Ī) + k̄_s Ā ℓ²`). Masses are the
+    /// inertial (possibly density-scaled) ones. A ball with no
+    /// candidate contact is given one contact with a ball like itself, so that a
+    /// system in free flight gets the step it will need on impact.
+    pub fn critical_timestep(&self) -> Result<f64> {
+        let n = self.balls.len();
+        let (mut kt, mut kr) = self.ball_stiffness();
+        let b = &self.balls;
         let mut dt = f64::INFINITY;
         for i in 0..n {
             if b.fixity[i].0 == 0b11_1111 {

@@ -1,0 +1,417 @@
+//! Parallel-bond stress corrosion (PSC; Potyondy 2007, IJRMMS 44:677-691, as
+//! implemented in Itasca's `psc.fis`; `shared/reference/pfc-psc.md` §3).
+//!
+//! # Rate law
+//! Every intact bond whose peripheral tensile stress (Formula (1)) is at least the
+//! activation stress, `σ̄ ≥ σ_a`, loses diameter at
+//!
+//! ```text
+//! dD̄/dt = −β₁ exp(β₂ σ̄ / σ̄_c)        (so dR̄/dt = −½ β₁ exp(β₂ σ̄/σ̄_c))
+//! ```
+//!
+//! and not at all below `σ_a` (the static-fatigue limit). β₁ (m/s), β₂ and σ_a belong to
+//! the bond material; σ̄_c is the bond's own tensile strength.
+//!
+//! # Corrosion increment
+//! Stresses are frozen over a PSC step Δt: each active bond's radius becomes
+//! `β R̄` with `β = (R̄ − ½ γ Δt)/R̄`, and its stored forces are scaled by β² and moments by
+//! β⁴ so that its *deformation* is unchanged (its stiffnesses k̄_n Ā, k̄_s Ā, k̄ J̄, k̄ Ī
+//! scale the same way). The strain energy this removes is booked in the ledger
+//! (`corrosion_release`). A bond whose radius falls below 0.01 of its balls' smaller
+//! radius fails (tension, as psc.fis's zero-strength rule makes it).
+//!
+//! # Outer loop ([`run_psc`])
+//! 1. equilibrate (loads and servos active) until the equilibrium ratio
+//!    ([`World::equilibrium_ratio`]) is at most the limit; if that takes more than
+//!    `max_eq_steps` the specimen has failed macroscopically and the current PSC time is
+//!    its time to failure;
+//! 2. stop if no bond is active (static-fatigue limit: infinite life) or at the time
+//!    limit;
+//! 3. choose Δt ([`StepControl`]), corrode, advance the PSC time, go to 1.
+//!
+//! PSC time is separate from DEM time: the DEM cycles only find the equilibria between
+//! corrosion increments. For the same reason density scaling is offered
+//! ([`PscSettings::density_scaling`]): every ball's inertial mass is raised so that its
+//! critical step equals the largest one, so light balls beside heavy ones do not force a
+//! tiny step; gravity keeps acting on the physical mass.
+
+use crate::contact::parallel_bond::{self, FailureMode};
+use crate::error::{Error, Result};
+use crate::world::{Crack, TimeStep, World};
+use glam::DVec3;
+use serde::{Deserialize, Serialize};
+
+/// How the PSC step Δt is chosen.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "mode", rename_all = "snake_case", deny_unknown_fields)]
+pub enum StepControl {
+    /// psc.fis: after the start and after any bond break, Δt = (earliest estimated bond
+    /// failure time) / `divisor`; every `divisor` steps Δt is multiplied by `growth`.
+    PscFis {
+        /// psc_dt_nc (4).
+        divisor: u32,
+        /// psc_dt_fs (2).
+        growth: f64,
+    },
+    /// Accuracy-controlled: Δt bounds, for every active bond, the change of
+    /// `β₂ σ̄/σ̄_c` (stresses frozen) and the relative radius change by `bound`, and never
+    /// steps past the earliest estimated bond failure.
+    Accuracy {
+        /// The bound (e.g. 0.01).
+        bound: f64,
+    },
+}
+
+/// PSC run settings.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct PscSettings {
+    /// Equilibrium ratio limit (see [`World::equilibrium_ratio`]).
+    pub ratio_limit: f64,
+    /// Steps between ratio checks.
+    pub check_interval: u64,
+    /// Steps after which an equilibrium not reached means macroscopic failure.
+    pub max_eq_steps: u64,
+    /// Step control.
+    pub control: StepControl,
+    /// PSC time limit, s.
+    pub time_limit: f64,
+    /// Maximum number of corrosion steps (a guard).
+    pub max_psc_steps: u64,
+    /// Raise light balls' inertial masses so all critical steps are equal.
+    pub density_scaling: bool,
+}
+
+impl Default for PscSettings {
+    fn default() -> Self {
+        PscSettings {
+            ratio_limit: 1e-5,
+            check_interval: 50,
+            max_eq_steps: 50_000,
+            control: StepControl::Accuracy { bound: 0.01 },
+            time_limit: f64::INFINITY,
+            max_psc_steps: 1_000_000,
+            density_scaling: false,
+        }
+    }
+}
+
+/// Why a PSC run ended.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum PscEnd {
+    /// Equilibrium was lost: macroscopic failure at the PSC time reached.
+    Failure,
+    /// No bond above σ_a: corrosion has stopped (infinite life).
+    StaticFatigueLimit,
+    /// The PSC time limit was reached.
+    TimeLimit,
+    /// The corrosion-step guard was reached.
+    StepLimit,
+}
+
+/// The outcome of a PSC run.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct PscOutcome {
+    /// Why it ended.
+    pub end: PscEnd,
+    /// PSC time at the end, s (the time to failure if `end` is `Failure`).
+    pub psc_time: f64,
+    /// Corrosion steps taken.
+    pub corrosion_steps: u64,
+    /// DEM steps taken.
+    pub dem_steps: u64,
+}
+
+/// Corrosion state of one bond, stresses frozen.
+struct Active {
+    bond: usize,
+    /// γ = −dD̄/dt, m/s.
+    gamma: f64,
+}
+
+impl World {
+    /// The equilibrium ratio: `Σ |unbalanced force| / Σ (|contact forces| + |body and
+    /// applied forces|)` over free balls (PFC's average ratio, mean over mean). Fixed
+    /// degrees of freedom carry reactions and are left out of the numerator.
+    pub fn equilibrium_ratio(&self) -> f64 {
+        let b = &self.balls;
+        let g = self.settings.gravity;
+        let mut num = 0.0;
+        let mut den = 0.0;
+        let mut cursor = 0usize;
+        for i in 0..b.len() {
+            let mut lf = DVec3::ZERO;
+            while cursor < self.loads.len() && (self.loads[cursor].ball as usize) < i {
+                cursor += 1;
+            }
+            let mut k = cursor;
+            while k < self.loads.len() && self.loads[k].ball as usize == i {
+                lf += self.loads[k].force * self.loads[k].factor(self.time);
+                k += 1;
+            }
+            let mut f = b.force[i] + g * b.mass[i] + lf;
+            let fix = b.fixity[i];
+            for c in 0..3 {
+                if fix.translation(c) {
+                    f[c] = 0.0;
+                }
+            }
+            if fix.0 & 0b111 == 0b111 {
+                continue;
+            }
+            num += f.length();
+            den += b.force_mag[i] + (g * b.mass[i]).length() + lf.length();
+        }
+        if den > 0.0 { num / den } else { 0.0 }
+    }
+
+    /// Cycle until the equilibrium ratio is at most `limit` (checked every
+    /// `interval` steps, after at least 10). Returns `Ok(false)` if `max_steps` pass first.
+    pub fn equilibrate(&mut self, limit: f64, interval: u64, max_steps: u64) -> Result<bool> {
+        let start = self.step;
+        self.run(10)?;
+        loop {
+            if self.equilibrium_ratio() <= limit {
+                return Ok(true);
+            }
+            if self.step - start >= max_steps {
+                return Ok(false);
+            }
+            self.run(interval.max(1))?;
+        }
+    }
+
+    /// Raise light balls' inertial masses so every ball's critical step equals the
+    /// largest (density scaling; see the module doc), and refresh the automatic step.
+    pub fn apply_density_scaling(&mut self) -> Result<()> {
+        if !self.initialized {
+            self.prepare()?;
+        }
+        self.balls.mass_scale.iter_mut().for_each(|s| *s = 1.0);
+        let (kt, kr) = self.ball_stiffness();
+        let b = &self.balls;
+        let mut t2 = 0.0f64;
+        for i in 0..b.len() {
+            if kt[i] > 0.0 {
+                let mut d = b.mass[i] / kt[i];
+                if kr[i] > 0.0 {
+                    d = d.min(b.inertia[i] / kr[i]);
+                }
+                t2 = t2.max(d);
+            }
+        }
+        for i in 0..b.len() {
+            let mut s = 1.0f64;
+            if kt[i] > 0.0 {
+                s = s.max(kt[i] * t2 / self.balls.mass[i]);
+            }
+            if kr[i] > 0.0 {
+                s = s.max(kr[i] * t2 / self.balls.inertia[i]);
+            }
+            self.balls.mass_scale[i] = s;
+        }
+        if let TimeStep::Auto { safety } = self.settings.timestep {
+            self.dt = safety * self.critical_timestep()?;
+        }
+        Ok(())
+    }
+
+    fn active_bonds(&self, out: &mut Vec<Active>) {
+        out.clear();
+        let l = &self.bonds;
+        for m in 0..l.len() {
+            if !l.intact[m] {
+                continue;
+            }
+            let Some(p) = self.bond_materials[l.material[m] as usize].psc else {
+                continue;
+            };
+            let (sigma, _) = parallel_bond::stresses(&l.force[m], l.radius[m]);
+            if sigma >= p.sigma_a_pa {
+                out.push(Active {
+                    bond: m,
+                    gamma: p.beta1_m_s * libm::exp(p.beta2 * sigma / l.sigma_c[m]),
+                });
+            }
+        }
+    }
+
+    /// Estimated time to failure of bond `m` corroding at `gamma` with its forces held
+    /// (psc.fis): the largest radius factor β at which Formula (1) reaches a strength,
+    /// found by bisection (1e-10 relative), floored at the implosion radius.
+    fn bond_failure_time(&self, m: usize, gamma: f64) -> f64 {
+        let l = &self.bonds;
+        let (r, f) = (l.radius[m], l.force[m]);
+        let beta_min = (0.01 * l.ball_radius[m] / r).min(1.0);
+        let (sc, c, tp) = (l.sigma_c[m], l.cohesion[m], l.tan_phi[m]);
+        let excess = |beta: f64| -> f64 {
+            let rb = beta * r;
+            let (s, t) = parallel_bond::stresses(&f, rb);
+            let mean = (-f.fn_ / parallel_bond::area(rb)).min(sc);
+            (s - sc).max(t - (c - mean * tp))
+        };
+        let mut beta_fail = beta_min;
+        if excess(1.0) < 0.0 && excess(beta_min) >= 0.0 {
+            let (mut lo, mut hi) = (beta_min, 1.0);
+            while hi - lo > 1e-10 {
+                let mid = 0.5 * (lo + hi);
+                if excess(mid) >= 0.0 {
+                    lo = mid;
+                } else {
+                    hi = mid;
+                }
+            }
+            beta_fail = lo;
+        }
+        2.0 * r * (1.0 - beta_fail) / gamma
+    }
+
+    /// The PSC step the accuracy control allows (see [`StepControl::Accuracy`]).
+    fn accuracy_step(&self, active: &[Active], bound: f64) -> f64 {
+        let l = &self.bonds;
+        let mut dt = f64::INFINITY;
+        for a in active {
+            let m = a.bond;
+            let r = l.radius[m];
+            let f = l.force[m];
+            let p = self.bond_materials[l.material[m] as usize].psc.unwrap();
+            let pi = std::f64::consts::PI;
+            // dσ̄/dR̄ with forces held: σ̄ = −F̄n/(πR̄²) + 4|M̄b|/(πR̄³).
+            let dsdr = 2.0 * f.fn_ / (pi * r * r * r) - 12.0 * f.mb.length() / (pi * r.powi(4));
+            let dsdt = dsdr * (-0.5 * a.gamma);
+            if p.beta2 > 0.0 && dsdt > 0.0 {
+                dt = dt.min(bound * l.sigma_c[m] / (p.beta2 * dsdt));
+            }
+            dt = dt.min(bound * 2.0 * r / a.gamma);
+            dt = dt.min(self.bond_failure_time(m, a.gamma) * (1.0 + 1e-9));
+        }
+        dt
+    }
+
+    /// Apply a corrosion increment of `dt` PSC seconds to the `active` bonds.
+    fn corrode(&mut self, active: &[Active], dt: f64) {
+        let mut removed = 0.0;
+        let mut released = 0.0;
+        for a in active {
+            let m = a.bond;
+            let l = &mut self.bonds;
+            let r = l.radius[m];
+            let beta = (r - 0.5 * a.gamma * dt) / r;
+            let e0 = parallel_bond::strain_energy(&l.force[m], l.kn[m], l.ks[m], r);
+            if beta * r < 0.01 * l.ball_radius[m] {
+                released += e0;
+                l.intact[m] = false;
+                let (i, j) = (l.a[m] as usize, l.b[m] as usize);
+                l.force[m] = Default::default();
+                let n = l.normal[m];
+                let b = &self.balls;
+                let xc = b.pos[i]
+                    + n * (b.radius[i]
+                        - 0.5 * (b.radius[i] + b.radius[j] - (b.pos[j] - b.pos[i]).length()));
+                self.cracks.push(Crack {
+                    step: self.step,
+                    time: self.time,
+                    psc_time: self.psc_time + dt,
+                    id_a: b.id[i],
+                    id_b: b.id[j],
+                    mode: FailureMode::Tension,
+                    position: xc,
+                    normal: n,
+                    bond_radius: beta.max(0.0) * r,
+                    energy: e0,
+                });
+                self.neighbor.dirty = true;
+                continue;
+            }
+            let (b2, b4) = (beta * beta, beta * beta * beta * beta);
+            let f = &mut l.force[m];
+            f.fn_ *= b2;
+            f.fs *= b2;
+            f.mt *= b4;
+            f.mb *= b4;
+            l.radius[m] = beta * r;
+            removed += e0 - parallel_bond::strain_energy(&l.force[m], l.kn[m], l.ks[m], beta * r);
+        }
+        self.ledger.corrosion_release += removed;
+        self.ledger.bond_break_release += released;
+        self.psc_time += dt;
+    }
+}
+
+/// Run the PSC outer loop on `world` (see the module doc). `observer` is called after
+/// every equilibrium (including the first), with the world in equilibrium.
+pub fn run_psc(
+    world: &mut World,
+    settings: &PscSettings,
+    mut observer: impl FnMut(&World),
+) -> Result<PscOutcome> {
+    if !world.initialized {
+        world.prepare()?;
+    }
+    if settings.density_scaling {
+        world.apply_density_scaling()?;
+    }
+    let dem_start = world.step;
+    let mut active = Vec::new();
+    let mut steps = 0u64;
+    let mut dt_fis = 0.0f64;
+    let mut n_c = 0u32;
+    let mut cracks_seen = world.cracks.len();
+    let outcome = |world: &World, end, steps| PscOutcome {
+        end,
+        psc_time: world.psc_time,
+        corrosion_steps: steps,
+        dem_steps: world.step - dem_start,
+    };
+    loop {
+        let ok = world.equilibrate(
+            settings.ratio_limit,
+            settings.check_interval,
+            settings.max_eq_steps,
+        )?;
+        observer(world);
+        if !ok {
+            return Ok(outcome(world, PscEnd::Failure, steps));
+        }
+        if world.psc_time >= settings.time_limit {
+            return Ok(outcome(world, PscEnd::TimeLimit, steps));
+        }
+        if steps >= settings.max_psc_steps {
+            return Ok(outcome(world, PscEnd::StepLimit, steps));
+        }
+        world.active_bonds(&mut active);
+        if active.is_empty() {
+            return Ok(outcome(world, PscEnd::StaticFatigueLimit, steps));
+        }
+        if world.cracks.len() != cracks_seen {
+            n_c = 0;
+            cracks_seen = world.cracks.len();
+        }
+        let mut dt = match settings.control {
+            StepControl::PscFis { divisor, growth } => {
+                if n_c == 0 {
+                    let t_first = active
+                        .iter()
+                        .map(|a| world.bond_failure_time(a.bond, a.gamma))
+                        .fold(f64::INFINITY, f64::min);
+                    dt_fis = t_first / divisor.max(1) as f64;
+                } else if n_c % divisor.max(1) == 0 {
+                    dt_fis *= growth;
+                }
+                n_c += 1;
+                dt_fis
+            }
+            StepControl::Accuracy { bound } => world.accuracy_step(&active, bound),
+        };
+        dt = dt.min(settings.time_limit - world.psc_time);
+        if !(dt.is_finite() && dt > 0.0) {
+            return Err(Error::Instability {
+                step: world.step,
+                time: world.time,
+                what: format!("PSC step control produced a step of {dt:e} s"),
+            });
+        }
+        world.corrode(&active, dt);
+        steps += 1;
+    }
+}

@@ -1,0 +1,222 @@
+//! PSC oracle 5: a single bond under a constant tensile load P.
+//!
+//! Ball A is fixed, ball B is pulled along the line of centres by a constant force P;
+//! the bond carries P, so `σ̄ = P/(π R̄²)` (no moment) and the rate law
+//! `dR̄/dt = −½ β₁ exp(β₂ P / (π R̄² σ̄_c))` holds with the load fixed. The bond fails
+//! when `σ̄ = σ̄_c`, i.e. at `R_f = sqrt(P/(π σ̄_c))`, so the time to failure is
+//!
+//! ```text
+//! t_f = ∫_{R_f}^{R_0} 2 dR / (β₁ exp(β₂ P/(π R² σ̄_c)))
+//! ```
+//!
+//! evaluated here by composite Simpson quadrature (2·10⁴ panels, error < 1e-10
+//! relative). The solver integrates the rate law with forces frozen over each PSC step
+//! (forward Euler in the radius), re-equilibrating between steps, so its error is about
+//! half the accuracy bound on the change of `β₂ σ̄/σ̄_c` per step: with the bound at
+//! 1e-3 it must be within 0.5 % at each of five load levels. The psc.fis step control
+//! (a quarter of the earliest failure estimate, doubling every 4 steps) is measured
+//! against the same quadrature and reported: its estimate uses the current, slowest
+//! rate, so on a single bond it overshoots the failure time by more than 100 %. Below the activation stress the bond
+//! never corrodes (static-fatigue limit: infinite life), and t_f decreases with P.
+//!
+//! `cargo test --test psc05_single_bond -- --ignored regenerate` rewrites the
+//! static-fatigue curve `oracles/psc/static_fatigue.csv` from these runs.
+
+use backfill_creep::World;
+use backfill_creep::corrosion::{PscEnd, PscSettings, StepControl, run_psc};
+use backfill_creep::rng::Rng;
+use backfill_creep::world::ball::Fixity;
+use backfill_creep::world::bond::{BondMaterial, LinearAtBonding, PscParams};
+use backfill_creep::world::material::{Material, Stiffness};
+use backfill_creep::world::{Load, Settings, TimeStep};
+use glam::DVec3;
+use std::f64::consts::PI;
+
+const R: f64 = 0.001;
+const SIGMA_C: f64 = 6.0e6;
+const BETA1: f64 = 1.0e-10;
+const BETA2: f64 = 8.0;
+const SIGMA_A: f64 = 0.2 * SIGMA_C;
+
+fn pair(p: f64) -> World {
+    let mut w = World::new(Settings {
+        timestep: TimeStep::Auto { safety: 0.8 },
+        damping: 0.7,
+        skin: 0.2 * R,
+        ..Settings::default()
+    });
+    w.materials.push(Material {
+        name: "cement".into(),
+        density: 2000.0,
+        friction: 0.4,
+        stiffness: Stiffness::EffectiveModulus {
+            emod_pa: 7.0e9,
+            kratio: 1.25,
+        },
+    });
+    w.bond_materials.push(BondMaterial {
+        name: "b".into(),
+        emod: 7.0e9,
+        kratio: 1.25,
+        radius_multiplier: 1.0,
+        tensile_strength: SIGMA_C,
+        tensile_strength_sd: 0.0,
+        cohesion: 1e30,
+        cohesion_sd: 0.0,
+        friction_angle_deg: 0.0,
+        psc: Some(PscParams {
+            beta1_m_s: BETA1,
+            beta2: BETA2,
+            sigma_a_pa: SIGMA_A,
+        }),
+    });
+    w.balls.push(
+        1,
+        DVec3::ZERO,
+        DVec3::ZERO,
+        DVec3::ZERO,
+        R,
+        2000.0,
+        0,
+        Fixity(0b11_1111),
+    );
+    w.balls.push(
+        2,
+        DVec3::X * 2.0 * R,
+        DVec3::ZERO,
+        DVec3::ZERO,
+        R,
+        2000.0,
+        0,
+        Fixity::FREE,
+    );
+    w.add_bond(0, 1, 0, LinearAtBonding::Keep, &mut Rng::new(1));
+    w.loads.push(Load {
+        ball: 1,
+        force: DVec3::X * p,
+        moment: DVec3::ZERO,
+        start: 0.0,
+        ramp: 2e-3,
+    });
+    // Ramp the load in quasi-statically (a sudden load would overshoot to 2P).
+    w.prepare().unwrap();
+    while w.time < 2e-3 {
+        w.cycle().unwrap();
+    }
+    w
+}
+
+fn quadrature(p: f64) -> f64 {
+    let rf = (p / (PI * SIGMA_C)).sqrt();
+    let f = |r: f64| 2.0 / (BETA1 * (BETA2 * p / (PI * r * r * SIGMA_C)).exp());
+    let n = 20_000;
+    let h = (R - rf) / n as f64;
+    let mut s = f(rf) + f(R);
+    for k in 1..n {
+        s += f(rf + k as f64 * h) * if k % 2 == 1 { 4.0 } else { 2.0 };
+    }
+    s * h / 3.0
+}
+
+fn solve(p: f64, control: StepControl) -> (PscEnd, f64, u64) {
+    let mut w = pair(p);
+    let settings = PscSettings {
+        control,
+        ..PscSettings::default()
+    };
+    let out = run_psc(&mut w, &settings, |_| {}).unwrap();
+    (out.end, w.psc_time, out.corrosion_steps)
+}
+
+const LEVELS: [f64; 5] = [0.4, 0.5, 0.6, 0.7, 0.8];
+
+fn p_of(level: f64) -> f64 {
+    level * SIGMA_C * PI * R * R
+}
+
+#[test]
+fn time_to_failure_matches_quadrature_of_the_rate_law() {
+    let mut last = f64::INFINITY;
+    for level in LEVELS {
+        let p = p_of(level);
+        let exact = quadrature(p);
+        let (end, t, steps) = solve(p, StepControl::Accuracy { bound: 1e-3 });
+        let (_, t_fis, steps_fis) = solve(
+            p,
+            StepControl::PscFis {
+                divisor: 4,
+                growth: 2.0,
+            },
+        );
+        let (_, t_default, _) = solve(p, StepControl::Accuracy { bound: 1e-2 });
+        let err_default = (t_default - exact) / exact;
+        let (err, err_fis) = ((t - exact) / exact, (t_fis - exact) / exact);
+        eprintln!(
+            "P/Pc = {level}: t_f = {exact:.6e} s; accuracy(1e-3) error {err:.3e} in {steps} \
+             steps; accuracy(1e-2) error {err_default:.3e}; psc.fis error {err_fis:.3e} in \
+             {steps_fis} steps"
+        );
+        assert!(
+            err_default.abs() < 1e-2,
+            "default bound error {err_default}"
+        );
+        assert_eq!(
+            end,
+            PscEnd::Failure,
+            "once the bond breaks the load cannot be held"
+        );
+        assert!(err.abs() < 5e-3, "error {err} at P/Pc = {level}");
+        assert!(t < last, "t_f must decrease with the load");
+        last = t;
+    }
+}
+
+#[test]
+fn below_the_activation_stress_the_bond_lives_forever() {
+    let p = 0.9 * SIGMA_A * PI * R * R;
+    let mut w = pair(p);
+    let out = run_psc(&mut w, &PscSettings::default(), |_| {}).unwrap();
+    assert_eq!(out.end, PscEnd::StaticFatigueLimit);
+    assert_eq!(out.corrosion_steps, 0);
+    assert_eq!(w.psc_time, 0.0);
+    assert!(w.bonds.intact[0]);
+}
+
+#[test]
+fn the_bond_breaks_in_tension_at_the_predicted_radius() {
+    let p = p_of(0.6);
+    let mut w = pair(p);
+    run_psc(&mut w, &PscSettings::default(), |_| {}).unwrap();
+    assert_eq!(w.cracks.len(), 1);
+    let c = &w.cracks[0];
+    let rf = (p / (PI * SIGMA_C)).sqrt();
+    eprintln!("failure radius {:.6e} vs {rf:.6e}", c.bond_radius);
+    assert_eq!(
+        c.mode,
+        backfill_creep::contact::parallel_bond::FailureMode::Tension
+    );
+    assert!((c.bond_radius - rf).abs() < 1e-3 * rf);
+}
+
+#[test]
+#[ignore = "regenerates oracles/psc/static_fatigue.csv"]
+fn regenerate() {
+    let mut csv = String::from(
+        "load_ratio,sigma_over_sigma_c,t_f_quadrature_s,t_f_accuracy_1e-3_s,t_f_pscfis_s\n",
+    );
+    for level in [0.25, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9] {
+        let p = p_of(level);
+        let (_, t, _) = solve(p, StepControl::Accuracy { bound: 1e-3 });
+        let (_, tf, _) = solve(
+            p,
+            StepControl::PscFis {
+                divisor: 4,
+                growth: 2.0,
+            },
+        );
+        csv += &format!("{level},{level},{:e},{t:e},{tf:e}\n", quadrature(p));
+    }
+    let path =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("oracles/psc/static_fatigue.csv");
+    std::fs::write(path, csv).unwrap();
+}
