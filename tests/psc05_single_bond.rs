@@ -196,6 +196,16 @@ fn the_bond_breaks_in_tension_at_the_predicted_radius() {
         backfill_creep::contact::parallel_bond::FailureMode::Tension
     );
     assert!((c.bond_radius - rf).abs() < 1e-3 * rf);
+    // Oracle 7: the ledger balances through thousands of corrosion increments and the
+    // break (the corrosion channel books the strain energy each increment removes).
+    let e = w.energy();
+    eprintln!(
+        "ledger: corrosion release {:.4e} J, break release {:.4e} J, balance error {:.3e} \
+         (relative)",
+        e.corrosion_release, e.bond_break_release, e.balance_error_relative
+    );
+    assert!(e.corrosion_release > 0.0 && e.bond_break_release > 0.0);
+    assert!(e.balance_error_relative.abs() < 1e-6);
 }
 
 #[test]
