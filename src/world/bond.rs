@@ -257,3 +257,85 @@ impl crate::world::World {
         made
     }
 }
+
+/// The PSC parameter β₂ used by the Table 1 presets (the paper does not give it): with
+/// Table 1's β₁ it makes a bond at 50-80 % of its strength lose a tenth of a 2 mm
+/// diameter in 4·10³ s to 2·10⁷ s (an hour to months), the scale of laboratory creep
+/// tests (VALIDATION.md, "Table 1 mapping").
+pub const TABLE1_BETA2: f64 = 20.0;
+
+impl BondMaterial {
+    /// Table 1 of the paper, phyllite (waste rock) bonds: strengths read as MPa (the
+    /// table prints KPa; see VALIDATION.md), material parameter = β₁ (m/s), crack
+    /// initiation stress = σ_a. Bond modulus and stiffness ratio as the particles'.
+    pub fn table1_phyllite() -> Self {
+        BondMaterial {
+            name: "phyllite".into(),
+            emod: 33.5e9,
+            kratio: 1.0,
+            radius_multiplier: 1.0,
+            tensile_strength: 62.5e6,
+            tensile_strength_sd: 0.0,
+            cohesion: 60.0e6,
+            cohesion_sd: 0.0,
+            friction_angle_deg: 0.0,
+            psc: Some(PscParams {
+                beta1_m_s: 6.5e-15,
+                beta2: TABLE1_BETA2,
+                sigma_a_pa: 17.0e6,
+            }),
+        }
+    }
+
+    /// Table 1 of the paper, cement-tailings bonds (see [`BondMaterial::table1_phyllite`]).
+    pub fn table1_cement_tailings() -> Self {
+        BondMaterial {
+            name: "cement-tailings".into(),
+            emod: 7.0e9,
+            kratio: 0.8,
+            radius_multiplier: 1.0,
+            tensile_strength: 6.0e6,
+            tensile_strength_sd: 0.0,
+            cohesion: 5.45e6,
+            cohesion_sd: 0.0,
+            friction_angle_deg: 0.0,
+            psc: Some(PscParams {
+                beta1_m_s: 4.0e-16,
+                beta2: TABLE1_BETA2,
+                sigma_a_pa: 0.9e6,
+            }),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn table1_presets_activate_below_strength() {
+        // The point of the MPa reading: σ_a < σ̄_c, so bonds can corrode before breaking.
+        for m in [
+            BondMaterial::table1_phyllite(),
+            BondMaterial::table1_cement_tailings(),
+        ] {
+            let p = m.psc.unwrap();
+            assert!(p.sigma_a_pa < m.tensile_strength);
+        }
+    }
+
+    #[test]
+    fn table1_beta2_gives_hours_to_days() {
+        // Time to lose 0.2 mm of diameter at constant rate, stress ratio 0.5..0.8.
+        for m in [
+            BondMaterial::table1_phyllite(),
+            BondMaterial::table1_cement_tailings(),
+        ] {
+            let p = m.psc.unwrap();
+            for ratio in [0.5, 0.8] {
+                let t = 2e-4 / (p.beta1_m_s * (p.beta2 * ratio).exp());
+                assert!((1e3..1e8).contains(&t), "{} at {ratio}: {t:e} s", m.name);
+            }
+        }
+    }
+}
