@@ -395,6 +395,7 @@ impl World {
                     dtt,
                     dtb: dth - n * dtt,
                 };
+                let prev = *bf;
                 parallel_bond::update(bf, bonds.kn[m], bonds.ks[m], r, &inc);
                 bonds.normal[m] = n;
                 let bf = bonds.force[m];
@@ -405,7 +406,14 @@ impl World {
                     bonds.cohesion[m],
                     bonds.tan_phi[m],
                 ) {
-                    let energy = parallel_bond::strain_energy(&bf, bonds.kn[m], bonds.ks[m], r);
+                    // The broken bond exerts nothing at the end of this step, so the
+                    // kinetic energy saw only the first half of its work this step
+                    // (trapezoid with the previous force): what it releases is its
+                    // energy before the step less that half.
+                    let work_half =
+                        0.5 * ((n * prev.fn_ + prev.fs).dot(du) + (n * prev.mt + prev.mb).dot(dth));
+                    let energy = parallel_bond::strain_energy(&prev, bonds.kn[m], bonds.ks[m], r)
+                        - work_half;
                     released += energy;
                     bonds.intact[m] = false;
                     bonds.force[m] = Default::default();
