@@ -15,7 +15,7 @@
 //! The time-step loop allocates nothing once the contact buffers have grown.
 
 use crate::contact::geometry::rotate_into_plane;
-use crate::contact::linear::{linear_force, strain_energy};
+use crate::contact::linear::strain_energy;
 use crate::contact::parallel_bond::{self, Increment};
 use crate::contact::store::NO_BOND;
 use crate::energy::EnergyReport;
@@ -363,20 +363,9 @@ impl World {
             let mut m_pure = DVec3::ZERO;
             let lin_overlap = overlap - linear_ref;
             if lin_overlap > 0.0 {
-                let fs_rot = if c.active[k] {
-                    rotate_into_plane(c.fs[k], c.normal[k], n, twist)
-                } else {
-                    DVec3::ZERO
-                };
-                let out = linear_force(&c.params[k], lin_overlap, dus, fs_rot);
-                c.active[k] = true;
-                c.normal[k] = n;
-                c.fn_[k] = out.fn_;
-                c.fs[k] = out.fs;
-                c.overlap[k] = overlap;
-                c.slipping[k] = out.slipping;
-                slip += out.slip_dissipation;
-                f = n * out.fn_ + out.fs;
+                let (fl, d) = c.update_linear(k, overlap, lin_overlap, n, dus, twist);
+                slip += d;
+                f = fl;
             } else if c.active[k] {
                 c.deactivate(k);
             }
@@ -460,20 +449,8 @@ impl World {
             let v_rel = b.vel[i] + spin.cross(xc - x) - w.velocity;
             let du = v_rel * dt_incr;
             let dus = du - n * du.dot(n);
-            let fs_rot = if c.active[k] {
-                rotate_into_plane(c.fs[k], c.normal[k], n, 0.5 * spin.dot(n) * dt_incr)
-            } else {
-                DVec3::ZERO
-            };
-            let out = linear_force(&c.params[k], overlap, dus, fs_rot);
-            c.active[k] = true;
-            c.normal[k] = n;
-            c.fn_[k] = out.fn_;
-            c.fs[k] = out.fs;
-            c.overlap[k] = overlap;
-            c.slipping[k] = out.slipping;
-            slip += out.slip_dissipation;
-            let f = n * out.fn_ + out.fs;
+            let (f, d) = c.update_linear(k, overlap, overlap, n, dus, 0.5 * spin.dot(n) * dt_incr);
+            slip += d;
             b.force[i] += f;
             b.force_mag[i] += f.length();
             b.moment[i] += (xc - x).cross(f);

@@ -12,6 +12,8 @@
 //! one, so history carries over without a hash map, and iteration (hence force
 //! accumulation) order is canonical: it never depends on insertion or hash order.
 
+use crate::contact::geometry::rotate_into_plane;
+use crate::contact::linear::linear_force;
 use crate::world::material::LinearParams;
 use glam::DVec3;
 use serde::{Deserialize, Serialize};
@@ -67,6 +69,35 @@ impl ContactList {
         self.fn_[k] = 0.0;
         self.fs[k] = DVec3::ZERO;
         self.overlap[k] = 0.0;
+    }
+
+    /// Advance pair `k`'s linear contact: `overlap` is the geometric overlap (stored),
+    /// `lin_overlap > 0` the one the law sees (overlap less the reference), `n` the
+    /// current normal, `dus` the shear increment, `twist` the mean spin about `n` times
+    /// the step. Returns the force on B and the step's slip dissipation.
+    #[inline]
+    pub fn update_linear(
+        &mut self,
+        k: usize,
+        overlap: f64,
+        lin_overlap: f64,
+        n: DVec3,
+        dus: DVec3,
+        twist: f64,
+    ) -> (DVec3, f64) {
+        let fs_rot = if self.active[k] {
+            rotate_into_plane(self.fs[k], self.normal[k], n, twist)
+        } else {
+            DVec3::ZERO
+        };
+        let out = linear_force(&self.params[k], lin_overlap, dus, fs_rot);
+        self.active[k] = true;
+        self.normal[k] = n;
+        self.fn_[k] = out.fn_;
+        self.fs[k] = out.fs;
+        self.overlap[k] = overlap;
+        self.slipping[k] = out.slipping;
+        (n * out.fn_ + out.fs, out.slip_dissipation)
     }
 
     fn clear(&mut self) {
