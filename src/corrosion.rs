@@ -37,8 +37,8 @@
 
 use crate::contact::parallel_bond::{self, FailureMode};
 use crate::error::{Error, Result};
+use crate::world::ball::NO_BODY;
 use crate::world::{Crack, TimeStep, World};
-use glam::DVec3;
 use serde::{Deserialize, Serialize};
 
 /// How the PSC step Δt is chosen.
@@ -140,15 +140,10 @@ impl World {
         let mut den = 0.0;
         let mut cursor = 0usize;
         for i in 0..b.len() {
-            let mut lf = DVec3::ZERO;
-            while cursor < self.loads.len() && (self.loads[cursor].ball as usize) < i {
-                cursor += 1;
+            if b.body[i] != NO_BODY {
+                continue;
             }
-            let mut k = cursor;
-            while k < self.loads.len() && self.loads[k].ball as usize == i {
-                lf += self.loads[k].force * self.loads[k].factor(self.time);
-                k += 1;
-            }
+            let (lf, _) = self.loads_on(i, self.time, &mut cursor);
             let mut f = b.force[i] + g * b.mass[i] + lf;
             let fix = b.fixity[i];
             for c in 0..3 {
@@ -161,6 +156,15 @@ impl World {
             }
             num += f.length();
             den += b.force_mag[i] + (g * b.mass[i]).length() + lf.length();
+        }
+        if !self.clumps.is_empty() {
+            let mut loads = Vec::new();
+            self.gather_clump_loads(self.time, &mut loads);
+            for (c, l) in self.clumps.iter().zip(&loads) {
+                let w = g * c.mass;
+                num += (l.force + l.applied_force + w).length();
+                den += l.force_mag + w.length() + l.applied_force.length();
+            }
         }
         if den > 0.0 { num / den } else { 0.0 }
     }
@@ -188,10 +192,27 @@ impl World {
             self.prepare()?;
         }
         self.balls.mass_scale.iter_mut().for_each(|s| *s = 1.0);
+        self.clumps.iter_mut().for_each(|c| c.mass_scale = 1.0);
         let (kt, kr) = self.ball_stiffness();
         let b = &self.balls;
         let mut t2 = 0.0f64;
+        let clump_k: Vec<(f64, f64)> = self
+            .clump_stiffness(&kt, &kr)
+            .map(|(t, r, _)| (t, r))
+            .collect();
+        for (c, &(t, r)) in self.clumps.iter().zip(&clump_k) {
+            if t > 0.0 {
+                t2 = t2.max((c.mass / t).min(if r > 0.0 {
+                    c.moments.min_element() / r
+                } else {
+                    f64::INFINITY
+                }));
+            }
+        }
         for i in 0..b.len() {
+            if b.body[i] != NO_BODY {
+                continue;
+            }
             if kt[i] > 0.0 {
                 let mut d = b.mass[i] / kt[i];
                 if kr[i] > 0.0 {
@@ -209,6 +230,17 @@ impl World {
                 s = s.max(kr[i] * t2 / self.balls.inertia[i]);
             }
             self.balls.mass_scale[i] = s;
+        }
+        for (c, &(t, r)) in self.clumps.iter_mut().zip(&clump_k) {
+            let mut s = 1.0f64;
+            if t > 0.0 {
+                s = s.max(t * t2 / c.mass);
+            }
+            if r > 0.0 {
+                s = s.max(r * t2 / c.moments.min_element());
+            }
+            c.mass_scale = s;
+            c.set_spin(c.spin);
         }
         if let TimeStep::Auto { safety } = self.settings.timestep {
             self.dt = safety * self.critical_timestep()?;

@@ -3,15 +3,17 @@
 //! Every pair whose gap is below the skin `s` is a candidate contact. The candidate
 //! list is rebuilt only when some ball may have closed that margin since the last
 //! build: when `2 max|Δx_ball| ≥ s` (ball-ball) or `max|Δx_ball| + max|Δ(p·n)_wall| ≥ s`
-//! (ball-wall). Between builds the force loop visits only the candidates, so the cost
+//! (ball-wall; for a cylinder `Δ(p·n)` is `|ΔR_c| + |Δp|`). Between builds the force loop visits only the candidates, so the cost
 //! per step is O(N).
 //!
 //! The build bins balls into cubic cells of edge `2 R_max + s` by a counting sort and
 //! visits, for ball `i` in index order, the 27 cells around it; each ball's partners
 //! `j > i` are sorted, so the key list comes out sorted by `(i, j)` whatever the cell
-//! layout. Ball-wall candidates are tested directly (walls are few).
+//! layout. Pebbles of one clump are never candidates of each other. Ball-wall
+//! candidates are tested directly (walls are few).
 
-use crate::world::{ball::Balls, wall::Wall};
+use crate::world::ball::{Balls, NO_BODY};
+use crate::world::wall::Wall;
 use glam::DVec3;
 use serde::{Deserialize, Serialize};
 
@@ -24,6 +26,9 @@ pub struct Neighbor {
     pub ref_pos: Vec<DVec3>,
     /// Wall offsets `p·n` at the last build.
     pub wall_ref: Vec<f64>,
+    /// Wall points at the last build (cylinders' translation).
+    #[serde(default)]
+    pub wall_ref_point: Vec<DVec3>,
     /// Number of builds so far.
     pub builds: u64,
     /// Force a rebuild at the next opportunity (balls or radii changed).
@@ -56,8 +61,12 @@ impl Neighbor {
         }
         let max_ball = libm::sqrt(max2);
         let mut max_wall = 0.0f64;
-        for (w, r) in walls.iter().zip(&self.wall_ref) {
-            max_wall = max_wall.max((w.point.dot(w.normal) - r).abs());
+        for (k, (w, r)) in walls.iter().zip(&self.wall_ref).enumerate() {
+            let mut m = (w.reference_measure() - r).abs();
+            if w.radius().is_some() {
+                m += (w.point - self.wall_ref_point[k]).length();
+            }
+            max_wall = max_wall.max(m);
         }
         2.0 * max_ball >= skin || max_ball + max_wall >= skin
     }
@@ -72,7 +81,9 @@ impl Neighbor {
         self.ref_pos.extend_from_slice(&balls.pos);
         self.wall_ref.clear();
         self.wall_ref
-            .extend(walls.iter().map(|w| w.point.dot(w.normal)));
+            .extend(walls.iter().map(|w| w.reference_measure()));
+        self.wall_ref_point.clear();
+        self.wall_ref_point.extend(walls.iter().map(|w| w.point));
         self.keys_bb.clear();
         self.keys_bw.clear();
         let n = balls.len();
@@ -141,6 +152,7 @@ impl Neighbor {
         for i in 0..n {
             let xi = balls.pos[i];
             let ri = balls.radius[i];
+            let bi = balls.body[i];
             let c = coords(xi);
             self.partners.clear();
             for dz in -1i64..=1 {
@@ -164,7 +176,8 @@ impl Neighbor {
                             self.cell_start[idx + 1] as usize,
                         );
                         for &j in &self.cell_items[s..e] {
-                            if (j as usize) <= i {
+                            if (j as usize) <= i || (bi != NO_BODY && balls.body[j as usize] == bi)
+                            {
                                 continue;
                             }
                             let cut = ri + balls.radius[j as usize] + skin;
@@ -189,7 +202,7 @@ impl Neighbor {
         for i in 0..n {
             let (x, r) = (balls.pos[i], balls.radius[i]);
             for (w, wall) in walls.iter().enumerate() {
-                if (x - wall.point).dot(wall.normal) - r < skin {
+                if wall.geometry(x).1 - r < skin {
                     self.keys_bw.push((i as u32, w as u32));
                 }
             }

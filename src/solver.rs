@@ -21,7 +21,10 @@ use crate::contact::store::NO_BOND;
 use crate::energy::EnergyReport;
 use crate::error::{Error, Result};
 use crate::motion::ball_step;
+use crate::world::ball::NO_BODY;
+use crate::world::clump::{ClumpLoad, gather_loads, place_pebbles};
 use crate::world::material::{ball_ball_params, ball_wall_params};
+use crate::world::wall::WallShape;
 use crate::world::{Crack, TimeStep, World};
 use glam::DVec3;
 
@@ -150,11 +153,33 @@ impl World {
         (kt, kr)
     }
 
+    /// Per clump: `(k_tran, k_rot, clump)` from its pebbles' stiffnesses `kt`, `kr`
+    /// (from [`World::ball_stiffness`], a contactless pebble already given its
+    /// self-contact): `k_tran = Σ k_t,p`, `k_rot = Σ (k_r,p + k_t,p |x_p − x_G|²)`.
+    pub(crate) fn clump_stiffness<'a>(
+        &'a self,
+        kt: &'a [f64],
+        kr: &'a [f64],
+    ) -> impl Iterator<Item = (f64, f64, &'a crate::world::clump::Clump)> + 'a {
+        self.clumps.iter().map(move |c| {
+            let (mut t, mut r) = (0.0, 0.0);
+            for &p in &c.pebbles {
+                let p = p as usize;
+                let lever = (self.balls.pos[p] - c.pos).length_squared();
+                t += kt[p];
+                r += kr[p] + kt[p] * lever;
+            }
+            (t, r, c)
+        })
+    }
+
     /// PFC's critical step estimate: the minimum over free balls of `sqrt(m/k_tran)`
     /// and `sqrt(I/k_rot)`, where `k_tran` sums `max(k_n, k_s)` over the ball's
     /// candidate contacts (plus `max(k̄_n, k̄_s) Ā` for a bond) and `k_rot` sums `k_s ℓ²`
     /// (lever arm ℓ = R; a bond adds `max(k̄_s J̄, k̄_n Ī) + k̄_s Ā ℓ²`). Masses are the
-    /// inertial (possibly density-scaled) ones. A ball with no
+    /// inertial (possibly density-scaled) ones. A clump uses its mass, its smallest
+    /// principal moment and its pebbles' summed stiffnesses ([`World::clump_stiffness`]).
+    /// A ball with no
     /// candidate contact is given one contact with a ball like itself, so that a
     /// system in free flight gets the step it will need on impact.
     pub fn critical_timestep(&self) -> Result<f64> {
@@ -172,6 +197,9 @@ impl World {
                 kt[i] = p.kn.max(p.ks);
                 kr[i] = p.ks * b.radius[i] * b.radius[i];
             }
+            if b.body[i] != NO_BODY {
+                continue;
+            }
             let scale = b.mass_scale[i];
             if kt[i] > 0.0 {
                 dt = dt.min(libm::sqrt(b.mass[i] * scale / kt[i]));
@@ -179,6 +207,11 @@ impl World {
             if kr[i] > 0.0 {
                 dt = dt.min(libm::sqrt(b.inertia[i] * scale / kr[i]));
             }
+        }
+        for (kt_c, kr_c, c) in self.clump_stiffness(&kt, &kr) {
+            let s = c.mass_scale;
+            dt = dt.min(libm::sqrt(c.mass * s / kt_c));
+            dt = dt.min(libm::sqrt(c.moments.min_element() * s / kr_c));
         }
         if !dt.is_finite() || dt <= 0.0 {
             return Err(Error::Instability {
@@ -195,7 +228,7 @@ impl World {
     /// Sum of the applied loads on ball `i` at time `t`, walking the sorted load list
     /// from `*cursor`.
     #[inline]
-    fn loads_on(&self, i: usize, t: f64, cursor: &mut usize) -> (DVec3, DVec3) {
+    pub(crate) fn loads_on(&self, i: usize, t: f64, cursor: &mut usize) -> (DVec3, DVec3) {
         let (mut f, mut m) = (DVec3::ZERO, DVec3::ZERO);
         while *cursor < self.loads.len() && (self.loads[*cursor].ball as usize) < i {
             *cursor += 1;
@@ -209,6 +242,19 @@ impl World {
             k += 1;
         }
         (f, m)
+    }
+
+    /// Sum the pebbles' contact and applied loads of every clump at time `t` into `out`.
+    pub(crate) fn gather_clump_loads(&self, t: f64, out: &mut Vec<ClumpLoad>) {
+        let mut cursor = 0usize;
+        let no_loads = self.loads.is_empty();
+        gather_loads(&self.clumps, &self.balls, out, |i| {
+            if no_loads {
+                (DVec3::ZERO, DVec3::ZERO)
+            } else {
+                self.loads_on(i, t, &mut cursor)
+            }
+        });
     }
 
     /// Step 1 of the cycle: move balls and walls, book the work of this step's forces,
@@ -227,6 +273,9 @@ impl World {
         let mut pe = 0.0;
         let gravity_on = g != DVec3::ZERO;
         for i in 0..self.balls.len() {
+            if self.balls.body[i] != NO_BODY {
+                continue;
+            }
             let (lf, lm) = if self.loads.is_empty() {
                 (DVec3::ZERO, DVec3::ZERO)
             } else {
@@ -250,6 +299,30 @@ impl World {
                 pe -= b.mass[i] * g.dot(b.pos[i]);
             }
         }
+        if !self.clumps.is_empty() {
+            let mut loads = std::mem::take(&mut self.clump_loads);
+            self.gather_clump_loads(t, &mut loads);
+            for (c, cl) in self.clumps.iter_mut().zip(&loads) {
+                let s = c.step(cl, g, alpha, dt, dt_prev);
+                c.vel = s.vel;
+                c.ang_mom = s.ang_mom;
+                c.spin = s.spin;
+                c.orient = s.orient;
+                let dx = s.vel * dt;
+                c.pos += dx;
+                c.disp += dx;
+                place_pebbles(c, &mut self.balls);
+                damp.0 += s.damp.0;
+                damp.1 += s.damp.1;
+                load.0 += s.load.0;
+                load.1 += s.load.1;
+                ke_half += s.ke_half;
+                if gravity_on {
+                    pe -= c.mass * g.dot(c.pos);
+                }
+            }
+            self.clump_loads = loads;
+        }
         let mut wall = (0.0, 0.0);
         for w in &mut self.walls {
             let on_balls = -w.force;
@@ -259,6 +332,18 @@ impl World {
             w.point += step;
             w.disp += step;
             w.last_step_disp = step;
+            if let WallShape::Cylinder {
+                radius,
+                radial_velocity,
+            } = &mut w.shape
+            {
+                // The surface moves outward by dR at every contact: work −F_n dR.
+                let dr = *radial_velocity * dt;
+                wall.0 -= 0.5 * w.normal_force * w.last_step_dr;
+                wall.1 -= 0.5 * w.normal_force * dr;
+                *radius += dr;
+                w.last_step_dr = dr;
+            }
         }
         let l = &mut self.ledger;
         let inc_w = l.lead_walls + wall.0;
@@ -323,6 +408,7 @@ impl World {
         b.moment.iter_mut().for_each(|m| *m = DVec3::ZERO);
         for w in &mut self.walls {
             w.force = DVec3::ZERO;
+            w.normal_force = 0.0;
         }
         b.force_mag.iter_mut().for_each(|f| *f = 0.0);
         let mut slip = 0.0;
@@ -436,8 +522,8 @@ impl World {
             let (i, wi) = (c.a[k] as usize, c.b[k] as usize);
             let w = &mut self.walls[wi];
             let (x, r) = (b.pos[i], b.radius[i]);
-            let n = w.normal;
-            let overlap = r - (x - w.point).dot(n);
+            let (n, h) = w.geometry(x);
+            let overlap = r - h;
             if overlap <= 0.0 {
                 if c.active[k] {
                     c.deactivate(k);
@@ -446,7 +532,7 @@ impl World {
             }
             let xc = x - n * (r - 0.5 * overlap);
             let spin = b.spin[i];
-            let v_rel = b.vel[i] + spin.cross(xc - x) - w.velocity;
+            let v_rel = b.vel[i] + spin.cross(xc - x) - w.surface_velocity(n);
             let du = v_rel * dt_incr;
             let dus = du - n * du.dot(n);
             let (f, d) = c.update_linear(k, overlap, overlap, n, dus, 0.5 * spin.dot(n) * dt_incr);
@@ -455,6 +541,7 @@ impl World {
             b.force_mag[i] += f.length();
             b.moment[i] += (xc - x).cross(f);
             w.force -= f;
+            w.normal_force += f.dot(n);
         }
         self.ledger.slip_dissipation += slip;
         self.ledger.bond_break_release += released;
@@ -476,6 +563,9 @@ impl World {
         let mut load_pending = 0.0;
         let mut fix_pending = 0.0;
         for i in 0..self.balls.len() {
+            if self.balls.body[i] != NO_BODY {
+                continue;
+            }
             let (lf, lm) = if self.loads.is_empty() {
                 (DVec3::ZERO, DVec3::ZERO)
             } else {
@@ -488,6 +578,18 @@ impl World {
             load_pending += s.load.0;
             fix_pending += s.fix.0;
             r.gravity_potential -= self.balls.mass[i] * g.dot(self.balls.pos[i]);
+        }
+        if !self.clumps.is_empty() {
+            let mut loads = Vec::new();
+            self.gather_clump_loads(t, &mut loads);
+            for (c, load) in self.clumps.iter().zip(&loads) {
+                let s = c.step(load, g, alpha, dt, dt_prev);
+                r.kinetic_translational += s.ke_trans;
+                r.kinetic_rotational += s.ke_rot;
+                damp_pending += s.damp.0;
+                load_pending += s.load.0;
+                r.gravity_potential -= c.mass * g.dot(c.pos);
+            }
         }
         for list in [&self.contacts, &self.wall_contacts] {
             for k in 0..list.len() {
@@ -509,7 +611,7 @@ impl World {
         let wall_pending: f64 = self
             .walls
             .iter()
-            .map(|w| 0.5 * (-w.force).dot(w.last_step_disp))
+            .map(|w| 0.5 * ((-w.force).dot(w.last_step_disp) - w.normal_force * w.last_step_dr))
             .sum();
         let l = &self.ledger;
         r.work_walls = l.work_walls + l.lead_walls + wall_pending;

@@ -79,7 +79,21 @@ pub struct Balls {
     /// Inertial mass scale (1 except under density scaling, see
     /// [`crate::corrosion`]); gravity acts on the physical mass.
     pub mass_scale: Vec<f64>,
+    /// Rigid body (clump) index the ball is a pebble of, or [`NO_BODY`]. A pebble's
+    /// motion is the clump's ([`crate::world::clump`]); pebbles of one clump never
+    /// touch each other.
+    #[serde(default)]
+    pub body: Vec<u32>,
+    /// Waste-rock id the ball belongs to (clump pebble or bonded-cluster ball), or
+    /// [`NO_ROCK`] for matrix (cement-tailings) balls. Used by monitoring only.
+    #[serde(default)]
+    pub rock: Vec<u32>,
 }
+
+/// `Balls::body` of a free ball.
+pub const NO_BODY: u32 = u32::MAX;
+/// `Balls::rock` of a ball that is not part of a waste rock.
+pub const NO_ROCK: u32 = u32::MAX;
 
 impl Balls {
     /// Number of balls.
@@ -119,6 +133,14 @@ impl Balls {
         self.disp.push(DVec3::ZERO);
         self.force_mag.push(0.0);
         self.mass_scale.push(1.0);
+        self.body.push(NO_BODY);
+        self.rock.push(NO_ROCK);
+    }
+
+    /// Is ball `i` a clump pebble?
+    #[inline]
+    pub fn is_pebble(&self, i: usize) -> bool {
+        self.body[i] != NO_BODY
     }
 
     /// Make the current state the reference for displacements.

@@ -3,6 +3,7 @@
 
 pub mod ball;
 pub mod bond;
+pub mod clump;
 pub mod material;
 pub mod wall;
 
@@ -121,6 +122,9 @@ pub struct World {
     pub materials: Vec<Material>,
     /// Balls.
     pub balls: Balls,
+    /// Rigid clumps (their pebbles are balls).
+    #[serde(default)]
+    pub clumps: Vec<clump::Clump>,
     /// Walls.
     pub walls: Vec<Wall>,
     /// Applied loads, sorted by ball index.
@@ -159,6 +163,8 @@ pub struct World {
     pub(crate) spare: ContactList,
     #[serde(skip)]
     pub(crate) bond_keys: Vec<(u32, u32)>,
+    #[serde(skip)]
+    pub(crate) clump_loads: Vec<clump::ClumpLoad>,
 }
 
 impl World {
@@ -167,6 +173,7 @@ impl World {
         World {
             materials: Vec::new(),
             balls: Balls::default(),
+            clumps: Vec::new(),
             walls: Vec::new(),
             loads: Vec::new(),
             bond_materials: Vec::new(),
@@ -186,6 +193,7 @@ impl World {
             initialized: false,
             spare: ContactList::default(),
             bond_keys: Vec::new(),
+            clump_loads: Vec::new(),
         }
     }
 
@@ -205,6 +213,43 @@ impl World {
             .filter(|c| c.mode == FailureMode::Tension)
             .count();
         (t, self.cracks.len() - t)
+    }
+
+    /// Make existing balls `pebbles` (indices) the pebbles of a new rigid clump with
+    /// the given mass properties (see [`clump::Clump::new`]); their velocities become
+    /// the clump's (at rest). Returns the clump index.
+    ///
+    /// # Panics
+    /// If a pebble is already part of a clump or out of range.
+    pub fn add_clump(
+        &mut self,
+        id: u64,
+        mut pebbles: Vec<u32>,
+        mass: f64,
+        centroid: DVec3,
+        moments: DVec3,
+        orient: glam::DQuat,
+    ) -> usize {
+        pebbles.sort_unstable();
+        let idx = self.clumps.len();
+        let pos: Vec<DVec3> = pebbles
+            .iter()
+            .map(|&p| {
+                assert_eq!(
+                    self.balls.body[p as usize],
+                    ball::NO_BODY,
+                    "ball {p} is already a pebble"
+                );
+                self.balls.body[p as usize] = idx as u32;
+                self.balls.pos[p as usize]
+            })
+            .collect();
+        let c = clump::Clump::new(id, pebbles, &pos, mass, centroid, moments, orient);
+        clump::place_pebbles(&c, &mut self.balls);
+        self.clumps.push(c);
+        self.neighbor.dirty = true;
+        self.initialized = false;
+        idx
     }
 
     /// Index of a ball by user id (linear search; for setup and tests).
