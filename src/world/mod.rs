@@ -3,6 +3,7 @@
 
 pub mod ball;
 pub mod bond;
+pub mod mass;
 pub mod material;
 pub mod wall;
 
