@@ -35,6 +35,7 @@
 //! * [`servo`]: wall servos holding a target force.
 //! * [`rng`]: the pinned random number generator and sampling.
 //! * [`creep_law`]: Nishihara eq (2) and the non-stationary eq (7), and their fitting.
+//! * [`specimen`]: specimen geometry: the centre joint and polyhedral waste rocks.
 #![forbid(unsafe_code)]
 
 pub mod contact;
@@ -50,6 +51,7 @@ pub mod procedure;
 pub mod rng;
 pub mod servo;
 pub mod solver;
+pub mod specimen;
 pub mod world;
 
 pub use error::{Error, Result};
