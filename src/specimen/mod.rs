@@ -4,3 +4,4 @@
 //! assembly.
 
 pub mod polyhedron;
+pub mod rocks;

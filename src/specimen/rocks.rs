@@ -1,0 +1,598 @@
+//! The centre joint and the waste-rock layout of a cylinder specimen (radius R, height
+//! H, axis z, base at z = 0).
+//!
+//! Rocks are Voronoi cells of seeded points on each side of the joint, clipped to the
+//! specimen, with every shared face pulled back by half a per-pair gap drawn from
+//! U[gap_min, gap_max], so the gap across each shared face is exactly that draw (the
+//! issue's "Voronoi cells of seeded points inside each half of the specimen, each shrunk
+//! by half the gap"). Everything is deterministic: the project's [`Rng`], sorted
+//! orders, no hash maps, only `+ − × ÷ √` and `libm` trigonometry.
+
+use super::polyhedron::{ConvexPolyhedron, Plane};
+use crate::rng::Rng;
+use glam::DVec3;
+use std::collections::{BTreeMap, BTreeSet};
+use std::f64::consts::PI;
+
+/// The centre joint: a plane through `centre` at `angle_from_axis_rad` θ from the
+/// specimen axis (θ = 0 a vertical joint containing the axis, θ = 90° a horizontal
+/// one), so its unit normal makes 90° − θ with the axis; a slab of cement-tailings of
+/// `thickness` t centred on it, covering a fraction `penetration` p ∈ (0, 1] of the
+/// joint's trace across the specimen.
+///
+/// Penetration convention (ours; the paper only says the joint "penetrates through most
+/// part of" the specimen): along the in-plane dip direction `e_u` (the axis projected on
+/// the plane, pointing up), the trace spans `u ∈ [−L/2, L/2]` about the centre with
+/// `L/2 = min(R / sin θ, H / (2 cos θ))`; the slab covers `u ≤ −L/2 + pL`, i.e. it enters
+/// from the lower end and stops short of the upper one. Beyond it rocks of the two
+/// sides meet across the joint plane with only a normal gap.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct JointGeometry {
+    /// A point of the joint plane (the specimen centre).
+    pub centre: DVec3,
+    /// Unit normal, pointing to side +1.
+    pub normal: DVec3,
+    /// θ, the joint's angle from the specimen axis, rad.
+    pub angle_from_axis_rad: f64,
+    /// Slab thickness t, m.
+    pub thickness: f64,
+    /// Fraction p of the trace the slab covers, (0, 1].
+    pub penetration: f64,
+}
+
+impl JointGeometry {
+    /// The joint at θ from the axis, its normal's horizontal part pointing at azimuth φ:
+    /// `n = (cos θ cos φ, cos θ sin φ, sin θ)`, so `n·z = sin θ = cos(90° − θ)`.
+    pub fn new(
+        centre: DVec3,
+        angle_from_axis_rad: f64,
+        azimuth_rad: f64,
+        thickness: f64,
+        penetration: f64,
+    ) -> JointGeometry {
+        let (st, ct) = (
+            libm::sin(angle_from_axis_rad),
+            libm::cos(angle_from_axis_rad),
+        );
+        let (sp, cp) = (libm::sin(azimuth_rad), libm::cos(azimuth_rad));
+        JointGeometry {
+            centre,
+            normal: DVec3::new(ct * cp, ct * sp, st),
+            angle_from_axis_rad,
+            thickness,
+            penetration,
+        }
+    }
+
+    /// Angle between a plane with normal `n` and the z axis, rad:
+    /// `θ = atan2(|n_z|, √(n_x² + n_y²))` (90° minus the normal's angle to the axis; the
+    /// atan2 form keeps full precision at every angle).
+    pub fn angle_from_axis_of(n: DVec3) -> f64 {
+        libm::atan2(n.z.abs(), (n.x * n.x + n.y * n.y).sqrt())
+    }
+
+    /// θ measured back from [`Self::normal`].
+    pub fn measured_angle_from_axis(&self) -> f64 {
+        Self::angle_from_axis_of(self.normal)
+    }
+
+    /// Signed distance from the joint plane, positive on side +1: `n·(x − c)`.
+    pub fn signed_distance(&self, x: DVec3) -> f64 {
+        self.normal.dot(x - self.centre)
+    }
+
+    /// Side of the joint plane: +1, −1, or 0 exactly on it.
+    pub fn side(&self, x: DVec3) -> i8 {
+        let s = self.signed_distance(x);
+        if s > 0.0 {
+            1
+        } else if s < 0.0 {
+            -1
+        } else {
+            0
+        }
+    }
+
+    /// In-plane dip direction `e_u = normalize(z − (z·n) n)` (horizontal if the joint is).
+    pub fn dip_direction(&self) -> DVec3 {
+        let e = DVec3::Z - self.normal.z * self.normal;
+        if e.length_squared() > 1e-24 {
+            e.normalize()
+        } else {
+            self.normal.any_orthonormal_vector()
+        }
+    }
+
+    /// Half-length of the trace along `e_u` for a joint through the centre of a
+    /// cylinder of `radius`, `height`: `min(R / sin θ, H / (2 cos θ))` with θ measured
+    /// back from the normal.
+    pub fn trace_half_length(&self, radius: f64, height: f64) -> f64 {
+        let th = self.measured_angle_from_axis();
+        (radius / libm::sin(th)).min(height / (2.0 * libm::cos(th)))
+    }
+
+    /// `u` where the slab stops: `−L/2 + pL`.
+    pub fn slab_end(&self, radius: f64, height: f64) -> f64 {
+        let l = 2.0 * self.trace_half_length(radius, height);
+        -0.5 * l + self.penetration * l
+    }
+
+    /// Whether `x` is in the joint slab: `|n·(x − c)| ≤ t/2` and `e_u·(x − c) ≤ u_end`.
+    pub fn in_slab(&self, x: DVec3, radius: f64, height: f64) -> bool {
+        self.signed_distance(x).abs() <= 0.5 * self.thickness
+            && self.dip_direction().dot(x - self.centre) <= self.slab_end(radius, height)
+    }
+}
+
+/// What to lay out.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RockLayoutSpec {
+    /// Cylinder radius R, m.
+    pub radius: f64,
+    /// Cylinder height H, m.
+    pub height: f64,
+    /// The centre joint.
+    pub joint: JointGeometry,
+    /// Smallest gap between neighbouring rocks, m.
+    pub gap_min: f64,
+    /// Largest gap between neighbouring rocks, m.
+    pub gap_max: f64,
+    /// Mean equivalent (equal-volume sphere) diameter aimed at, m.
+    pub rock_size: f64,
+    /// Rock volume over cylinder volume aimed at.
+    pub rock_volume_fraction_target: f64,
+    /// Seed of the layout.
+    pub seed: u64,
+    /// Clearance kept between rocks and the curved wall and the platens, m.
+    pub wall_margin: f64,
+    /// Number of tangent planes approximating the curved wall (≥ 8).
+    pub wall_planes: usize,
+    /// Rocks smaller than this fraction of `π rock_size³ / 6` are dropped.
+    pub min_rock_volume_ratio: f64,
+}
+
+impl RockLayoutSpec {
+    /// The paper's φ75 × 150 mm specimen with 5-10 mm rock gaps at joint angle θ (deg,
+    /// from the axis): Type-I 45°, Type-II 65°. Our choices where the paper is silent:
+    /// joint slab 8 mm thick and penetrating 80 % of the trace, rocks of 20 mm
+    /// equivalent diameter, a 2.5 mm wall clearance, target rock fraction 0.30 (these
+    /// gaps and sizes leave about 0.34 before any rock is dropped).
+    pub fn paper(angle_from_axis_deg: f64, seed: u64) -> RockLayoutSpec {
+        let (radius, height) = (0.0375, 0.15);
+        RockLayoutSpec {
+            radius,
+            height,
+            joint: JointGeometry::new(
+                DVec3::new(0.0, 0.0, 0.5 * height),
+                angle_from_axis_deg.to_radians(),
+                0.0,
+                0.008,
+                0.8,
+            ),
+            gap_min: 0.005,
+            gap_max: 0.010,
+            rock_size: 0.020,
+            rock_volume_fraction_target: 0.30,
+            seed,
+            wall_margin: 0.0025,
+            wall_planes: 32,
+            min_rock_volume_ratio: 0.15,
+        }
+    }
+}
+
+/// One rock.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Rock {
+    /// Index in [`RockLayout::rocks`].
+    pub id: u32,
+    /// Side of the joint, ±1.
+    pub side: i8,
+    /// Index of its Voronoi seed in [`RockLayout::seeds`].
+    pub seed_index: usize,
+    /// The rock's shape.
+    pub poly: ConvexPolyhedron,
+    /// `(neighbour seed index, index in poly.planes)` of its bisector planes.
+    pub bisectors: Vec<(usize, usize)>,
+}
+
+/// Figures of a layout.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct LayoutStats {
+    /// Seeds on sides −1 and +1.
+    pub seeds_per_side: [usize; 2],
+    /// Volume of the clipping region (polygonal prism between the inset platens).
+    pub region_volume: f64,
+    /// Σ volumes of the unshrunk Voronoi cells (equals `region_volume` if they tile).
+    pub tiled_volume: f64,
+    /// π R² H.
+    pub cylinder_volume: f64,
+    /// Σ rock volumes after shrinking and dropping.
+    pub rock_volume: f64,
+    /// `rock_volume / cylinder_volume`.
+    pub volume_fraction: f64,
+    /// Fraction before any cell was dropped for the target.
+    pub volume_fraction_before_drop: f64,
+    /// Cells dropped as too small (or empty after shrinking).
+    pub dropped_small: usize,
+    /// Cells dropped to approach the volume-fraction target.
+    pub dropped_for_fraction: usize,
+    /// Rocks bordering the joint slab.
+    pub slab_rocks: usize,
+    /// Mean equivalent diameter of the rocks, m.
+    pub mean_equivalent_diameter: f64,
+}
+
+/// A rock layout.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RockLayout {
+    /// The rocks, ids 0..n.
+    pub rocks: Vec<Rock>,
+    /// `(rock a, rock b, gap)` for rocks whose unshrunk cells share a face (a < b).
+    pub pair_gaps: Vec<(usize, usize, f64)>,
+    /// All Voronoi seeds and their sides.
+    pub seeds: Vec<(DVec3, i8)>,
+    /// Volume of each unshrunk Voronoi cell, per seed.
+    pub unshrunk_volumes: Vec<f64>,
+    /// Figures.
+    pub stats: LayoutStats,
+}
+
+/// The clipping planes shared by every cell: `wall_planes` tangent planes at distance
+/// `(R − margin) cos(π/N)` (so the polygon's corners lie on radius R − margin, inside
+/// the cylinder) and the platens inset by the margin.
+fn boundary_planes(spec: &RockLayoutSpec) -> Vec<Plane> {
+    let n = spec.wall_planes.max(8);
+    let r_t = (spec.radius - spec.wall_margin) * libm::cos(PI / n as f64);
+    let mut planes: Vec<Plane> = (0..n)
+        .map(|k| {
+            let phi = 2.0 * PI * k as f64 / n as f64;
+            Plane {
+                n: DVec3::new(libm::cos(phi), libm::sin(phi), 0.0),
+                d: r_t,
+            }
+        })
+        .collect();
+    planes.push(Plane {
+        n: -DVec3::Z,
+        d: -spec.wall_margin,
+    });
+    planes.push(Plane {
+        n: DVec3::Z,
+        d: spec.height - spec.wall_margin,
+    });
+    planes
+}
+
+/// Half-space of side `s` of the joint plane, moved into the side by `offset`:
+/// `s n·(x − c) ≥ offset`, written `(−s n)·x ≤ −s n·c − offset`.
+fn side_plane(joint: &JointGeometry, s: i8, offset: f64) -> Plane {
+    let n = -(s as f64) * joint.normal;
+    Plane {
+        n,
+        d: n.dot(joint.centre) - offset,
+    }
+}
+
+/// The bisector of seeds a < b as seen from `from` (a or b): computed once from the
+/// ordered pair and negated exactly for b, so the two cells' planes coincide bitwise.
+fn bisector(seeds: &[(DVec3, i8)], a: usize, b: usize, from: usize) -> Plane {
+    let (lo, hi) = (a.min(b), a.max(b));
+    let n = (seeds[hi].0 - seeds[lo].0).normalize();
+    let d = n.dot(0.5 * (seeds[lo].0 + seeds[hi].0));
+    if from == lo {
+        Plane { n, d }
+    } else {
+        Plane { n: -n, d: -d }
+    }
+}
+
+/// A shrunk cell and its `(neighbour seed, plane index)` bisectors.
+type ShrunkCell = (ConvexPolyhedron, Vec<(usize, usize)>);
+
+/// Lay out the rocks.
+///
+/// Steps: (1) per side, `n_s = round(V_s / V_c)` seeds, `V_c = π (rock_size + ḡ)³ / 6`
+/// (a cell loses about ḡ of diameter to its gaps), placed uniformly in the side's part
+/// of the inscribed cylinder by rejection with a minimum spacing `0.75 V_c^{1/3}` (eased
+/// by 3 % after every 1000 failed tries) so cells are not slivers; (2) each seed's
+/// same-side neighbours: grow the nearest-first list until it holds every seed closer
+/// than `2ρ + 2 gap_max`, ρ the cell's farthest vertex from its seed (a farther seed's
+/// bisector cannot cut the cell, and the cell stays ≥ gap_max from it), then make the
+/// relation symmetric; (3) the cell = boundary planes ∩ the side's half-space ∩
+/// bisectors; (4) one gap `g_ab ~ U[gap_min, gap_max]` per neighbour pair (a < b, in
+/// order), each bisector moved in by `g_ab / 2` on both sides; the joint plane moved in
+/// by t/2 for cells meeting the slab, by `g_a / 2` (a per-cell draw) otherwise, so gaps
+/// across the joint beyond the slab lie in [gap_min, gap_max] too; (5) rocks smaller
+/// than `min_rock_volume_ratio · π rock_size³/6` dropped; then, while it brings the
+/// fraction closer to the target, rocks are dropped in a seeded random order (the size
+/// distribution is kept; a target above what the gaps allow is reported, not reached).
+pub fn layout_rocks(spec: &RockLayoutSpec) -> RockLayout {
+    assert!(spec.radius > spec.wall_margin && spec.height > 2.0 * spec.wall_margin);
+    assert!(0.0 < spec.gap_min && spec.gap_min <= spec.gap_max);
+    assert!(spec.joint.penetration > 0.0 && spec.joint.penetration <= 1.0);
+    let mut rng = Rng::new(spec.seed);
+    let joint = &spec.joint;
+    let boundary = boundary_planes(spec);
+    let g_mean = 0.5 * (spec.gap_min + spec.gap_max);
+    let v_cell = PI / 6.0 * (spec.rock_size + g_mean).powi(3);
+    let r_in = (spec.radius - spec.wall_margin) * libm::cos(PI / boundary.len() as f64);
+    let r_in = r_in.min(spec.radius - spec.wall_margin);
+
+    // (1) seeds.
+    let mut seeds: Vec<(DVec3, i8)> = Vec::new();
+    let mut stats = LayoutStats {
+        cylinder_volume: PI * spec.radius * spec.radius * spec.height,
+        ..LayoutStats::default()
+    };
+    for (si, s) in [-1i8, 1].into_iter().enumerate() {
+        let mut region = boundary.clone();
+        region.push(side_plane(joint, s, 0.0));
+        let v_s = ConvexPolyhedron::from_planes(region).map_or(0.0, |p| p.volume());
+        stats.region_volume += v_s;
+        let n_s = ((v_s / v_cell).round() as usize).max(1);
+        let mut dmin = 0.75 * libm::cbrt(v_cell);
+        let start = seeds.len();
+        let mut fails = 0;
+        while seeds.len() - start < n_s {
+            let x = DVec3::new(
+                rng.uniform_in(-r_in, r_in),
+                rng.uniform_in(-r_in, r_in),
+                rng.uniform_in(spec.wall_margin, spec.height - spec.wall_margin),
+            );
+            let ok = x.x * x.x + x.y * x.y < r_in * r_in
+                && joint.side(x) == s
+                && seeds[start..]
+                    .iter()
+                    .all(|(y, _)| (*y - x).length_squared() >= dmin * dmin);
+            if ok {
+                seeds.push((x, s));
+                fails = 0;
+            } else {
+                fails += 1;
+                if fails >= 1000 {
+                    dmin *= 0.97;
+                    fails = 0;
+                }
+            }
+        }
+        stats.seeds_per_side[si] = n_s;
+    }
+    let ns = seeds.len();
+
+    let cell_planes = |i: usize, nbrs: &[usize]| {
+        let mut planes = boundary.clone();
+        planes.push(side_plane(joint, seeds[i].1, 0.0));
+        for &j in nbrs {
+            planes.push(bisector(&seeds, i, j, i));
+        }
+        planes
+    };
+
+    // (2) neighbours.
+    let mut nbrs: Vec<BTreeSet<usize>> = vec![BTreeSet::new(); ns];
+    for i in 0..ns {
+        let mut others: Vec<(f64, usize)> = (0..ns)
+            .filter(|&j| j != i && seeds[j].1 == seeds[i].1)
+            .map(|j| ((seeds[j].0 - seeds[i].0).length(), j))
+            .collect();
+        others.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+        let mut k = others.len().min(16);
+        loop {
+            let list: Vec<usize> = others[..k].iter().map(|o| o.1).collect();
+            let rho = ConvexPolyhedron::from_planes(cell_planes(i, &list)).map_or(0.0, |p| {
+                p.vertices
+                    .iter()
+                    .fold(0.0f64, |m, v| m.max((*v - seeds[i].0).length()))
+            });
+            let reach = 2.0 * rho + 2.0 * spec.gap_max;
+            let need = others.partition_point(|o| o.0 < reach);
+            if need <= k {
+                break;
+            }
+            k = need;
+        }
+        for o in &others[..k] {
+            nbrs[i].insert(o.1);
+        }
+    }
+    for i in 0..ns {
+        let list: Vec<usize> = nbrs[i].iter().copied().collect();
+        for j in list {
+            nbrs[j].insert(i);
+        }
+    }
+
+    // (4) gap draws: pairs in (a, b) order, then one per cell for the joint.
+    let mut pair_gap: BTreeMap<(usize, usize), f64> = BTreeMap::new();
+    for (a, set) in nbrs.iter().enumerate() {
+        for &b in set.range(a + 1..) {
+            pair_gap.insert((a, b), rng.uniform_in(spec.gap_min, spec.gap_max));
+        }
+    }
+    let cell_gap: Vec<f64> = (0..ns)
+        .map(|_| rng.uniform_in(spec.gap_min, spec.gap_max))
+        .collect();
+
+    // (3) cells, shared faces, (4) shrinking.
+    let e_u = joint.dip_direction();
+    let u_end = joint.slab_end(spec.radius, spec.height);
+    let n_fixed = boundary.len() + 1;
+    let mut unshrunk_volumes = vec![0.0; ns];
+    let mut shared: BTreeSet<(usize, usize)> = BTreeSet::new();
+    let mut shrunk: Vec<Option<ShrunkCell>> = Vec::new();
+    for i in 0..ns {
+        let list: Vec<usize> = nbrs[i].iter().copied().collect();
+        let planes = cell_planes(i, &list);
+        let Some(cell) = ConvexPolyhedron::from_planes(planes.clone()) else {
+            shrunk.push(None);
+            continue;
+        };
+        unshrunk_volumes[i] = cell.volume();
+        for (k, _) in cell.faces() {
+            if k >= n_fixed {
+                let j = list[k - n_fixed];
+                shared.insert((i.min(j), i.max(j)));
+            }
+        }
+        let s = seeds[i].1;
+        let mut slab = planes.clone();
+        slab.push(Plane {
+            n: e_u,
+            d: e_u.dot(joint.centre) + u_end,
+        });
+        slab.push(side_plane(joint, -s, -0.5 * joint.thickness));
+        let meets_slab = ConvexPolyhedron::from_planes(slab).is_some();
+        let joint_offset = if meets_slab {
+            0.5 * joint.thickness
+        } else {
+            0.5 * cell_gap[i]
+        };
+        let mut sp = planes;
+        sp[n_fixed - 1] = side_plane(joint, s, joint_offset);
+        for (m, &j) in list.iter().enumerate() {
+            sp[n_fixed + m].d -= 0.5 * pair_gap[&(i.min(j), i.max(j))];
+        }
+        let bis = list
+            .iter()
+            .enumerate()
+            .map(|(m, &j)| (j, n_fixed + m))
+            .collect();
+        shrunk.push(ConvexPolyhedron::from_planes(sp).map(|p| (p, bis)));
+        if meets_slab {
+            stats.slab_rocks += 1;
+        }
+    }
+    stats.tiled_volume = unshrunk_volumes.iter().sum();
+
+    // (5) dropping.
+    let v_small = spec.min_rock_volume_ratio * PI / 6.0 * spec.rock_size.powi(3);
+    let mut keep: Vec<Option<f64>> = shrunk
+        .iter()
+        .map(|c| c.as_ref().map(|(p, _)| p.volume()))
+        .collect();
+    for k in keep.iter_mut() {
+        if k.is_some_and(|v| v < v_small) || k.is_none() {
+            *k = None;
+            stats.dropped_small += 1;
+        }
+    }
+    let mut frac: f64 = keep.iter().flatten().sum::<f64>() / stats.cylinder_volume;
+    stats.volume_fraction_before_drop = frac;
+    // Fisher-Yates order of the candidates.
+    let mut order: Vec<usize> = (0..ns).filter(|&i| keep[i].is_some()).collect();
+    for k in (1..order.len()).rev() {
+        let j = (rng.uniform() * (k + 1) as f64) as usize;
+        order.swap(k, j.min(k));
+    }
+    let target = spec.rock_volume_fraction_target;
+    for i in order {
+        let f = keep[i].unwrap() / stats.cylinder_volume;
+        if (frac - f - target).abs() < (frac - target).abs() {
+            keep[i] = None;
+            frac -= f;
+            stats.dropped_for_fraction += 1;
+        }
+    }
+
+    let mut rocks = Vec::new();
+    let mut rock_of_seed = vec![usize::MAX; ns];
+    for (i, c) in shrunk.into_iter().enumerate() {
+        if keep[i].is_none() {
+            continue;
+        }
+        let (poly, bisectors) = c.unwrap();
+        rock_of_seed[i] = rocks.len();
+        rocks.push(Rock {
+            id: rocks.len() as u32,
+            side: seeds[i].1,
+            seed_index: i,
+            poly,
+            bisectors,
+        });
+    }
+    let pair_gaps = shared
+        .iter()
+        .filter(|(a, b)| rock_of_seed[*a] != usize::MAX && rock_of_seed[*b] != usize::MAX)
+        .map(|&(a, b)| (rock_of_seed[a], rock_of_seed[b], pair_gap[&(a, b)]))
+        .collect();
+    stats.rock_volume = rocks.iter().map(|r| r.poly.volume()).sum();
+    stats.volume_fraction = stats.rock_volume / stats.cylinder_volume;
+    stats.mean_equivalent_diameter = if rocks.is_empty() {
+        0.0
+    } else {
+        rocks
+            .iter()
+            .map(|r| r.poly.equivalent_diameter())
+            .sum::<f64>()
+            / rocks.len() as f64
+    };
+    RockLayout {
+        rocks,
+        pair_gaps,
+        seeds,
+        unshrunk_volumes,
+        stats,
+    }
+}
+
+/// The rock each ball belongs to: the first rock whose polyhedron contains the ball's
+/// centre (PFC-style carving of a packed assembly: balls are not moved or resized, so a
+/// rock's surface is the set of its balls and may poke out by up to one radius, which
+/// the 5-10 mm gaps absorb). `radii` is only checked for length; `None` means cement.
+/// Rocks are disjoint, so at most one contains a centre.
+pub fn assign(layout: &RockLayout, positions: &[DVec3], radii: &[f64]) -> Vec<Option<u32>> {
+    assert_eq!(positions.len(), radii.len(), "one radius per ball");
+    let spheres: Vec<(DVec3, f64)> = layout
+        .rocks
+        .iter()
+        .map(|r| {
+            let c = r.poly.vertex_mean();
+            let rad = r
+                .poly
+                .vertices
+                .iter()
+                .fold(0.0f64, |m, v| m.max((*v - c).length()));
+            (c, rad)
+        })
+        .collect();
+    positions
+        .iter()
+        .map(|&x| {
+            layout
+                .rocks
+                .iter()
+                .zip(&spheres)
+                .find(|(r, (c, rad))| (x - *c).length() <= *rad && r.poly.contains(x))
+                .map(|(r, _)| r.id)
+        })
+        .collect()
+}
+
+/// The gap across each shared face of [`RockLayout::pair_gaps`], measured from the
+/// rocks' own planes: rock a holds `n·x ≤ d_a`, rock b `−n·x ≤ d_b` on the same
+/// bisector, so the slab between them is `−(d_a + d_b)` thick.
+pub fn measured_gaps(layout: &RockLayout) -> Vec<f64> {
+    layout
+        .pair_gaps
+        .iter()
+        .map(|&(a, b, _)| {
+            let (ra, rb) = (&layout.rocks[a], &layout.rocks[b]);
+            let pa = ra
+                .bisectors
+                .iter()
+                .find(|(j, _)| *j == rb.seed_index)
+                .expect("neighbours share a bisector")
+                .1;
+            let pb = rb
+                .bisectors
+                .iter()
+                .find(|(j, _)| *j == ra.seed_index)
+                .expect("neighbours share a bisector")
+                .1;
+            let (qa, qb) = (ra.poly.planes[pa], rb.poly.planes[pb]);
+            debug_assert!(qa.n == -qb.n);
+            -(qa.d + qb.d)
+        })
+        .collect()
+}
