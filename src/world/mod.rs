@@ -4,6 +4,7 @@
 pub mod ball;
 pub mod bond;
 pub mod clump;
+pub mod mass;
 pub mod material;
 pub mod wall;
 
