@@ -107,6 +107,8 @@ pub enum PscEnd {
     TimeLimit,
     /// The corrosion-step guard was reached.
     StepLimit,
+    /// The observer ended the run ([`run_psc_until`]).
+    Stopped,
 }
 
 /// The outcome of a PSC run.
@@ -377,6 +379,20 @@ pub fn run_psc(
     settings: &PscSettings,
     mut observer: impl FnMut(&World),
 ) -> Result<PscOutcome> {
+    run_psc_until(world, settings, |w| {
+        observer(w);
+        false
+    })
+}
+
+/// [`run_psc`] with an observer that may end the run: it is called at every
+/// equilibrium (and at the last, failed one) and returns `true` to stop with
+/// [`PscEnd::Stopped`] (a caller's own failure criterion, e.g. a strain limit).
+pub fn run_psc_until(
+    world: &mut World,
+    settings: &PscSettings,
+    mut observer: impl FnMut(&World) -> bool,
+) -> Result<PscOutcome> {
     if !world.initialized {
         world.prepare()?;
     }
@@ -401,9 +417,12 @@ pub fn run_psc(
             settings.check_interval,
             settings.max_eq_steps,
         )?;
-        observer(world);
+        let stop = observer(world);
         if !ok {
             return Ok(outcome(world, PscEnd::Failure, steps));
+        }
+        if stop {
+            return Ok(outcome(world, PscEnd::Stopped, steps));
         }
         if world.psc_time >= settings.time_limit {
             return Ok(outcome(world, PscEnd::TimeLimit, steps));

@@ -44,6 +44,7 @@ pub mod creep_law;
 pub mod energy;
 pub mod error;
 pub mod io;
+pub mod monitor;
 pub mod motion;
 pub mod neighbor;
 pub mod packing;

@@ -3,6 +3,11 @@
 
 use backfill_creep::io::{checkpoint, scenario};
 use backfill_creep::procedure::simulate::simulate;
+use backfill_creep::procedure::specimen;
+use backfill_creep::procedure::ucs::{UcsSettings, run_ucs, write_ucs};
+use backfill_creep::specimen::spec::{
+    HomogeneousMaterial, Resolution, RockModel, SpecimenSpec, SpecimenType,
+};
 use backfill_creep::{Result, creep_law};
 use clap::{Parser, Subcommand};
 use std::path::PathBuf;
@@ -30,6 +35,49 @@ enum Command {
         /// Write a checkpoint of the final state here.
         #[arg(long)]
         checkpoint: Option<PathBuf>,
+    },
+    /// Build a Type-I or Type-II specimen: writes specimen.json (for later commands),
+    /// report.json and specimen.vtu.
+    Specimen {
+        /// Specimen type.
+        #[arg(long = "type", value_enum)]
+        specimen_type: SpecimenType,
+        /// Resolution preset.
+        #[arg(long, value_enum, default_value = "default")]
+        resolution: Resolution,
+        /// Seed of genesis.
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        /// Rock model.
+        #[arg(long, value_enum)]
+        rock_model: Option<RockModel>,
+        /// Output folder.
+        #[arg(long)]
+        out: PathBuf,
+    },
+    /// Unconfined compression at a constant strain rate: writes ucs.csv and ucs.json.
+    Ucs {
+        /// A specimen file written by `specimen`.
+        #[arg(long, conflicts_with_all = ["specimen_type", "material"])]
+        specimen: Option<PathBuf>,
+        /// Build a Type-I or Type-II specimen first.
+        #[arg(long = "type", value_enum, conflicts_with = "material")]
+        specimen_type: Option<SpecimenType>,
+        /// Build a homogeneous specimen of one material first.
+        #[arg(long, value_enum)]
+        material: Option<HomogeneousMaterial>,
+        /// Resolution preset (with --type or --material).
+        #[arg(long, value_enum, default_value = "default")]
+        resolution: Resolution,
+        /// Seed of genesis (with --type or --material).
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        /// Axial strain rate, 1/s.
+        #[arg(long)]
+        strain_rate: Option<f64>,
+        /// Output folder.
+        #[arg(long)]
+        out: PathBuf,
     },
     /// Creep laws: evaluate and fit Nishihara eq (2) and the non-stationary eq (7).
     #[command(subcommand)]
@@ -65,6 +113,81 @@ fn run(cli: Cli) -> Result<()> {
                 s.balls,
                 s.energy.balance_error_relative,
                 s.wall_time_s,
+                out.display()
+            );
+            Ok(())
+        }
+        Command::Specimen {
+            specimen_type,
+            resolution,
+            seed,
+            rock_model,
+            out,
+        } => {
+            let mut spec = SpecimenSpec::preset(specimen_type, resolution);
+            spec.seed = seed;
+            if let Some(m) = rock_model {
+                spec.rock_model = m;
+            }
+            let t0 = std::time::Instant::now();
+            let s = specimen::make_specimen(&spec, &out)?;
+            eprintln!("{}", specimen::summary_text(&s));
+            eprintln!(
+                "specimen: {:.1} s wall time; files in {}",
+                t0.elapsed().as_secs_f64(),
+                out.display()
+            );
+            Ok(())
+        }
+        Command::Ucs {
+            specimen: file,
+            specimen_type,
+            material,
+            resolution,
+            seed,
+            strain_rate,
+            out,
+        } => {
+            let t0 = std::time::Instant::now();
+            let s = match (file, specimen_type, material) {
+                (Some(f), _, _) => backfill_creep::specimen::genesis::load(&f)?,
+                (None, Some(t), _) => {
+                    let mut spec = SpecimenSpec::preset(t, resolution);
+                    spec.seed = seed;
+                    specimen::make_specimen(&spec, &out)?
+                }
+                (None, None, Some(m)) => {
+                    let mut spec = SpecimenSpec::homogeneous(m, resolution);
+                    spec.seed = seed;
+                    specimen::make_specimen(&spec, &out)?
+                }
+                (None, None, None) => {
+                    return Err(backfill_creep::Error::argument(
+                        "--specimen",
+                        "give one of --specimen FILE, --type I|II or --material cement|phyllite",
+                    ));
+                }
+            };
+            let mut settings = UcsSettings::default();
+            if let Some(r) = strain_rate {
+                settings.strain_rate_per_s = r;
+            }
+            settings
+                .validate("--strain-rate")
+                .map_err(|e| backfill_creep::Error::argument("--strain-rate", e.to_string()))?;
+            let r = run_ucs(&s, &settings)?;
+            write_ucs(&r, &out)?;
+            eprintln!(
+                "ucs: peak {:.3} MPa at strain {:.3e}, E {:.2} GPa, Poisson {:.3}, cracks {} \
+                 tension + {} shear, {} steps, {:.1} s; files in {}",
+                r.peak_stress_pa / 1e6,
+                r.strain_at_peak,
+                r.youngs_modulus_pa / 1e9,
+                r.poisson_ratio,
+                r.cracks_tension,
+                r.cracks_shear,
+                r.steps,
+                t0.elapsed().as_secs_f64(),
                 out.display()
             );
             Ok(())

@@ -14,7 +14,7 @@
 //!
 //! The time-step loop allocates nothing once the contact buffers have grown.
 
-use crate::contact::geometry::rotate_into_plane;
+use crate::contact::geometry::PlaneRotation;
 use crate::contact::linear::strain_energy;
 use crate::contact::parallel_bond::{self, Increment};
 use crate::contact::store::NO_BOND;
@@ -460,8 +460,9 @@ impl World {
                 let r = bonds.radius[m];
                 let n_old = bonds.normal[m];
                 let bf = &mut bonds.force[m];
-                bf.fs = rotate_into_plane(bf.fs, n_old, n, twist);
-                bf.mb = rotate_into_plane(bf.mb, n_old, n, twist);
+                let rot = PlaneRotation::new(n_old, n, twist);
+                bf.fs = rot.apply(bf.fs);
+                bf.mb = rot.apply(bf.mb);
                 let dth = (wj - wi) * dt_incr;
                 let dtt = dth.dot(n);
                 let inc = Increment {

@@ -22,31 +22,95 @@ use glam::DVec3;
 /// has the length of `v`.
 #[inline]
 pub fn rotate_into_plane(v: DVec3, n_old: DVec3, n: DVec3, twist: f64) -> DVec3 {
-    let len2 = v.length_squared();
-    if len2 == 0.0 {
+    if v.length_squared() == 0.0 {
         return v;
     }
-    let axis = n_old.cross(n);
-    let s = axis.length();
-    let mut r = v;
-    if s > 0.0 {
+    PlaneRotation::new(n_old, n, twist).apply(v)
+}
+
+/// `sin θ`, `cos θ`: Taylor polynomials for `|θ| < 1e-2` (truncation below 1e-22
+/// relative, far under round-off; the twist of one step is always that small), `libm`
+/// otherwise. Both paths are portable, so results stay bitwise reproducible.
+#[inline]
+fn sin_cos(t: f64) -> (f64, f64) {
+    if t.abs() < 1e-2 {
+        let t2 = t * t;
+        let s = t * (1.0 - t2 / 6.0 * (1.0 - t2 / 20.0 * (1.0 - t2 / 42.0)));
+        let c = 1.0 - t2 / 2.0 * (1.0 - t2 / 12.0 * (1.0 - t2 / 30.0 * (1.0 - t2 / 56.0)));
+        (s, c)
+    } else {
+        (libm::sin(t), libm::cos(t))
+    }
+}
+
+/// The rotation of [`rotate_into_plane`], prepared once for several vectors.
+#[derive(Clone, Copy, Debug)]
+pub struct PlaneRotation {
+    n: DVec3,
+    k: DVec3,
+    s: f64,
+    c: f64,
+    one_minus_c: f64,
+    st: f64,
+    ct: f64,
+    turn: bool,
+    twist: bool,
+}
+
+impl PlaneRotation {
+    /// Shortest arc from `n_old` to `n`, then `twist` about `n`.
+    #[inline]
+    pub fn new(n_old: DVec3, n: DVec3, twist: f64) -> Self {
+        let axis = n_old.cross(n);
+        let s = axis.length();
         let c = n_old.dot(n);
-        let k = axis / s;
-        // 1 - cos computed without cancellation: s^2 / (1 + c).
-        let one_minus_c = if c > 0.0 { s * s / (1.0 + c) } else { 1.0 - c };
-        r = v * c + k.cross(v) * s + k * (k.dot(v) * one_minus_c);
+        let (k, one_minus_c) = if s > 0.0 {
+            // 1 - cos computed without cancellation: s^2 / (1 + c).
+            (axis / s, if c > 0.0 { s * s / (1.0 + c) } else { 1.0 - c })
+        } else {
+            (DVec3::ZERO, 0.0)
+        };
+        let (st, ct) = if twist != 0.0 {
+            sin_cos(twist)
+        } else {
+            (0.0, 1.0)
+        };
+        PlaneRotation {
+            n,
+            k,
+            s,
+            c,
+            one_minus_c,
+            st,
+            ct,
+            turn: s > 0.0,
+            twist: twist != 0.0,
+        }
     }
-    if twist != 0.0 {
-        let (st, ct) = (libm::sin(twist), libm::cos(twist));
-        r = r * ct + n.cross(r) * st;
+
+    /// Rotate `v`, project it onto the new plane and restore its length.
+    #[inline]
+    pub fn apply(&self, v: DVec3) -> DVec3 {
+        let len2 = v.length_squared();
+        if len2 == 0.0 {
+            return v;
+        }
+        let mut r = v;
+        if self.turn {
+            let k = self.k;
+            r = v * self.c + k.cross(v) * self.s + k * (k.dot(v) * self.one_minus_c);
+        }
+        if self.twist {
+            r = r * self.ct + self.n.cross(r) * self.st;
+        }
+        // Back into the plane, at the original length.
+        r -= self.n * r.dot(self.n);
+        let l2 = r.length_squared();
+        if l2 > 0.0 {
+            r *= libm::sqrt(len2 / l2);
+        }
+        r
     }
-    // Back into the plane, at the original length.
-    r -= n * r.dot(n);
-    let l2 = r.length_squared();
-    if l2 > 0.0 {
-        r *= libm::sqrt(len2 / l2);
-    }
-    r
 }
 
 #[cfg(test)]
@@ -61,6 +125,15 @@ mod tests {
         let r = rotate_into_plane(v, n_old, n, 0.7);
         assert!((r.length() - v.length()).abs() < 1e-14);
         assert!(r.dot(n).abs() < 1e-14);
+    }
+
+    #[test]
+    fn small_angle_sin_cos_match_libm() {
+        for &t in &[1e-9, -3e-5, 1e-3, -7e-3, 9.99e-3] {
+            let (s, c) = sin_cos(t);
+            assert!((s - libm::sin(t)).abs() <= 2e-16 * t.abs(), "sin {t}");
+            assert!((c - libm::cos(t)).abs() <= 2e-16, "cos {t}");
+        }
     }
 
     #[test]

@@ -1,3 +1,5 @@
 //! Procedures: functions over a [`crate::World`] that run the solver and write outputs.
 
 pub mod simulate;
+pub mod specimen;
+pub mod ucs;

@@ -3,7 +3,7 @@
 use glam::DVec3;
 
 /// A half-space `n·x ≤ d` (`n` a unit normal pointing out of the solid).
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Plane {
     /// Outward unit normal.
     pub n: DVec3,
@@ -26,7 +26,7 @@ impl Plane {
 
 /// A bounded convex polyhedron: the intersection of its half-spaces, and the vertices
 /// of that intersection.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct ConvexPolyhedron {
     /// The half-spaces, in the order given (redundant ones kept: shrinking can make a
     /// redundant plane active).

@@ -26,7 +26,7 @@ use std::f64::consts::PI;
 /// `L/2 = min(R / sin θ, H / (2 cos θ))`; the slab covers `u ≤ −L/2 + pL`, i.e. it enters
 /// from the lower end and stops short of the upper one. Beyond it rocks of the two
 /// sides meet across the joint plane with only a normal gap.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct JointGeometry {
     /// A point of the joint plane (the specimen centre).
     pub centre: DVec3,
@@ -125,7 +125,7 @@ impl JointGeometry {
 }
 
 /// What to lay out.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct RockLayoutSpec {
     /// Cylinder radius R, m.
     pub radius: f64,
@@ -182,7 +182,7 @@ impl RockLayoutSpec {
 }
 
 /// One rock.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Rock {
     /// Index in [`RockLayout::rocks`].
     pub id: u32,
@@ -197,7 +197,7 @@ pub struct Rock {
 }
 
 /// Figures of a layout.
-#[derive(Clone, Debug, Default, PartialEq)]
+#[derive(Clone, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct LayoutStats {
     /// Seeds on sides −1 and +1.
     pub seeds_per_side: [usize; 2],
@@ -224,7 +224,7 @@ pub struct LayoutStats {
 }
 
 /// A rock layout.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct RockLayout {
     /// The rocks, ids 0..n.
     pub rocks: Vec<Rock>,

@@ -217,7 +217,11 @@ impl crate::world::World {
         );
         l.intact.insert(at, true);
         l.linear_ref.insert(at, linear_ref);
-        l.sort();
+        // The list was sorted: only an out-of-order tail needs the full sort (so a
+        // rule that adds pairs in key order costs O(1) per bond).
+        if at > 0 && (l.a[at - 1], l.b[at - 1]) > (a as u32, b as u32) {
+            l.sort();
+        }
         self.neighbor.dirty = true;
         self.initialized = false;
         true
@@ -226,31 +230,48 @@ impl crate::world::World {
     /// Apply an installation rule; strengths drawn in pair order from `seed`.
     /// Returns the number of bonds made.
     pub fn install_bonds(&mut self, rule: &BondInstall, seed: u64) -> usize {
-        let n = self.balls.len();
-        let mut pairs = Vec::new();
-        let mut nb = crate::neighbor::Neighbor::default();
-        nb.build(&self.balls, &[], rule.gap.max(0.0) + 1e-12, &[]);
-        for &(a, b) in &nb.keys_bb {
-            let (a, b) = (a as usize, b as usize);
-            let gap = (self.balls.pos[b] - self.balls.pos[a]).length()
-                - self.balls.radius[a]
-                - self.balls.radius[b];
-            if gap > rule.gap {
-                continue;
-            }
-            if let Some((m1, m2)) = rule.between {
-                let (ma, mb) = (self.balls.material[a], self.balls.material[b]);
+        let between = rule.between;
+        let material = rule.material;
+        self.install_bonds_with(rule.gap, rule.linear, seed, |w, a, b| {
+            if let Some((m1, m2)) = between {
+                let (ma, mb) = (w.balls.material[a], w.balls.material[b]);
                 if !((ma, mb) == (m1, m2) || (ma, mb) == (m2, m1)) {
-                    continue;
+                    return None;
                 }
             }
-            pairs.push((a, b));
+            Some(material)
+        })
+    }
+
+    /// Bond every pair (in key order) with gap `≤ gap` for which `choose(world, a, b)`
+    /// names a bond material; strengths drawn in pair order from `seed`. Pebbles of
+    /// one clump are never bonded to each other. Returns the number of bonds made.
+    pub fn install_bonds_with(
+        &mut self,
+        gap: f64,
+        linear: LinearAtBonding,
+        seed: u64,
+        mut choose: impl FnMut(&Self, usize, usize) -> Option<u32>,
+    ) -> usize {
+        let mut pairs = Vec::new();
+        let mut nb = crate::neighbor::Neighbor::default();
+        nb.build(&self.balls, &[], gap.max(0.0) + 1e-12, &[]);
+        for &(a, b) in &nb.keys_bb {
+            let (a, b) = (a as usize, b as usize);
+            let g = (self.balls.pos[b] - self.balls.pos[a]).length()
+                - self.balls.radius[a]
+                - self.balls.radius[b];
+            if g > gap {
+                continue;
+            }
+            if let Some(m) = choose(self, a, b) {
+                pairs.push((a, b, m));
+            }
         }
-        debug_assert!(pairs.iter().all(|&(a, b)| a < n && b < n));
         let mut rng = crate::rng::Rng::new(seed);
         let mut made = 0;
-        for (a, b) in pairs {
-            if self.add_bond(a, b, rule.material, rule.linear, &mut rng) {
+        for (a, b, m) in pairs {
+            if self.add_bond(a, b, m, linear, &mut rng) {
                 made += 1;
             }
         }

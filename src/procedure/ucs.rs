@@ -1,0 +1,243 @@
+//! Unconfined compression (UCS) of a specimen: the platens close at a constant
+//! velocity, the lateral surface is free (the vessel was removed at genesis), local
+//! damping 0.7 (PFC practice for quasi-static tests, `shared/reference/pfc-psc.md` §5).
+//!
+//! Measured: the stress-strain curve (axial stress = mean platen force over `π R²`,
+//! compression positive; axial strain from the platens, shortening positive; lateral
+//! strain from the outer balls, [`crate::monitor::LateralGauge`]), the peak strength,
+//! Young's modulus (least-squares slope of stress over axial strain between 10 % and
+//! 50 % of the peak, before it), Poisson's ratio (slope of lateral over axial strain in
+//! the same window) and the cracks. The test stops when the stress has fallen below
+//! `stop_fraction` of the peak after it, or at `max_strain`.
+
+use crate::error::{Error, Result};
+use crate::specimen::genesis::{BOTTOM, Specimen, TOP};
+use glam::DVec3;
+use serde::{Deserialize, Serialize};
+
+/// Settings of a UCS test.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct UcsSettings {
+    /// Axial strain rate, 1/s (each platen moves at `ε̇ H / 2`).
+    pub strain_rate_per_s: f64,
+    /// Local damping during the test.
+    pub damping: f64,
+    /// Stop when the stress falls below this fraction of the peak after the peak.
+    pub stop_fraction: f64,
+    /// Stop at this axial strain.
+    pub max_strain: f64,
+    /// Record a curve point every this many steps.
+    pub record_every: u64,
+}
+
+impl Default for UcsSettings {
+    fn default() -> Self {
+        UcsSettings {
+            strain_rate_per_s: 0.1,
+            damping: 0.7,
+            stop_fraction: 0.7,
+            max_strain: 0.03,
+            record_every: 50,
+        }
+    }
+}
+
+impl UcsSettings {
+    /// Check ranges; `origin` names the source in errors.
+    pub fn validate(&self, origin: &str) -> Result<()> {
+        let err = |field: &str, message: String| Error::Scenario {
+            file: origin.into(),
+            field: format!("ucs.{field}"),
+            message,
+        };
+        if !(self.strain_rate_per_s > 0.0 && self.strain_rate_per_s.is_finite()) {
+            return Err(err(
+                "strain_rate_per_s",
+                format!("{} is out of range; accepted: > 0", self.strain_rate_per_s),
+            ));
+        }
+        if !(0.0..1.0).contains(&self.damping) {
+            return Err(err(
+                "damping",
+                format!(
+                    "{} is out of range; accepted: 0 to 1 (exclusive)",
+                    self.damping
+                ),
+            ));
+        }
+        if !(self.stop_fraction > 0.0 && self.stop_fraction < 1.0) {
+            return Err(err(
+                "stop_fraction",
+                format!("{} is out of range; accepted: (0, 1)", self.stop_fraction),
+            ));
+        }
+        if !(self.max_strain > 0.0 && self.max_strain < 0.5) {
+            return Err(err(
+                "max_strain",
+                format!("{} is out of range; accepted: (0, 0.5)", self.max_strain),
+            ));
+        }
+        if self.record_every == 0 {
+            return Err(err(
+                "record_every",
+                "0 is out of range; accepted: >= 1".into(),
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// One point of the curve.
+#[derive(Clone, Copy, Debug, Serialize, Deserialize, PartialEq)]
+pub struct UcsPoint {
+    /// Step.
+    pub step: u64,
+    /// Axial strain, shortening positive.
+    pub axial_strain: f64,
+    /// Lateral strain, expansion positive.
+    pub lateral_strain: f64,
+    /// Axial stress, Pa, compression positive.
+    pub axial_stress_pa: f64,
+    /// Tension cracks so far.
+    pub cracks_tension: usize,
+    /// Shear cracks so far.
+    pub cracks_shear: usize,
+}
+
+/// The result of a UCS test.
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+pub struct UcsResult {
+    /// Settings used.
+    pub settings: UcsSettings,
+    /// Peak axial stress, Pa.
+    pub peak_stress_pa: f64,
+    /// Axial strain at the peak.
+    pub strain_at_peak: f64,
+    /// Young's modulus, Pa.
+    pub youngs_modulus_pa: f64,
+    /// Poisson's ratio.
+    pub poisson_ratio: f64,
+    /// Tension cracks at the end.
+    pub cracks_tension: usize,
+    /// Shear cracks at the end.
+    pub cracks_shear: usize,
+    /// Steps taken.
+    pub steps: u64,
+    /// The curve.
+    pub curve: Vec<UcsPoint>,
+}
+
+/// Run a UCS test on a copy of `specimen`.
+pub fn run_ucs(specimen: &Specimen, settings: &UcsSettings) -> Result<UcsResult> {
+    settings.validate("ucs")?;
+    let mut s = specimen.clone();
+    let v = 0.5 * settings.strain_rate_per_s * s.height_ref_m;
+    s.world.settings.damping = settings.damping;
+    s.world.walls[BOTTOM].velocity = DVec3::Z * v;
+    s.world.walls[TOP].velocity = -DVec3::Z * v;
+    s.world.servos.clear();
+    s.world.prepare()?;
+    let start = s.world.step;
+    let mut curve = Vec::new();
+    let mut peak = 0.0f64;
+    let mut at_peak = 0.0;
+    let record = |s: &Specimen, curve: &mut Vec<UcsPoint>| {
+        let (t, sh) = s.world.crack_counts();
+        let p = UcsPoint {
+            step: s.world.step,
+            axial_strain: s.axial_strain(),
+            lateral_strain: s.lateral.strain(&s.world),
+            axial_stress_pa: s.axial_stress(),
+            cracks_tension: t,
+            cracks_shear: sh,
+        };
+        curve.push(p);
+        p
+    };
+    record(&s, &mut curve);
+    loop {
+        s.world.run(settings.record_every)?;
+        let p = record(&s, &mut curve);
+        if p.axial_stress_pa > peak {
+            peak = p.axial_stress_pa;
+            at_peak = p.axial_strain;
+        }
+        if (peak > 0.0 && p.axial_stress_pa < settings.stop_fraction * peak)
+            || p.axial_strain >= settings.max_strain
+        {
+            break;
+        }
+    }
+    let peak_idx = curve
+        .iter()
+        .position(|p| p.axial_stress_pa == peak)
+        .unwrap_or(0);
+    let window: Vec<&UcsPoint> = curve[..=peak_idx]
+        .iter()
+        .filter(|p| p.axial_stress_pa >= 0.1 * peak && p.axial_stress_pa <= 0.5 * peak)
+        .collect();
+    let slope = |x: &dyn Fn(&UcsPoint) -> f64, y: &dyn Fn(&UcsPoint) -> f64| -> f64 {
+        let n = window.len() as f64;
+        if window.len() < 2 {
+            return 0.0;
+        }
+        let mx = window.iter().map(|p| x(p)).sum::<f64>() / n;
+        let my = window.iter().map(|p| y(p)).sum::<f64>() / n;
+        let sxy: f64 = window.iter().map(|p| (x(p) - mx) * (y(p) - my)).sum();
+        let sxx: f64 = window.iter().map(|p| (x(p) - mx).powi(2)).sum();
+        sxy / sxx
+    };
+    let e = slope(&|p| p.axial_strain, &|p| p.axial_stress_pa);
+    let nu = slope(&|p| p.axial_strain, &|p| p.lateral_strain);
+    let (t, sh) = s.world.crack_counts();
+    Ok(UcsResult {
+        settings: settings.clone(),
+        peak_stress_pa: peak,
+        strain_at_peak: at_peak,
+        youngs_modulus_pa: e,
+        poisson_ratio: nu,
+        cracks_tension: t,
+        cracks_shear: sh,
+        steps: s.world.step - start,
+        curve,
+    })
+}
+
+/// Write ucs.csv (the curve) and ucs.json (the result with its curve) into `out`.
+pub fn write_ucs(r: &UcsResult, out: &std::path::Path) -> Result<()> {
+    std::fs::create_dir_all(out).map_err(|e| Error::io(out, e))?;
+    let p = out.join("ucs.csv");
+    let mut w = csv::Writer::from_path(&p).map_err(|e| Error::Data {
+        path: p.display().to_string(),
+        message: e.to_string(),
+    })?;
+    let io = |e: csv::Error| Error::Data {
+        path: p.display().to_string(),
+        message: e.to_string(),
+    };
+    w.write_record([
+        "step",
+        "axial_strain",
+        "lateral_strain",
+        "axial_stress_Pa",
+        "cracks_tension",
+        "cracks_shear",
+    ])
+    .map_err(io)?;
+    for c in &r.curve {
+        w.write_record([
+            c.step.to_string(),
+            format!("{:e}", c.axial_strain),
+            format!("{:e}", c.lateral_strain),
+            format!("{:e}", c.axial_stress_pa),
+            c.cracks_tension.to_string(),
+            c.cracks_shear.to_string(),
+        ])
+        .map_err(io)?;
+    }
+    w.flush().map_err(|e| Error::io(&p, e))?;
+    let j = out.join("ucs.json");
+    let text = serde_json::to_string_pretty(r).expect("result serialises");
+    std::fs::write(&j, text).map_err(|e| Error::io(&j, e))
+}

@@ -1,0 +1,592 @@
+//! Specimen genesis: from a [`SpecimenSpec`] to a bonded cylinder of cement-tailings
+//! backfill holding waste rocks on both sides of a centre joint.
+//!
+//! The procedure follows PFC's material genesis by radius expansion (Potyondy & Cundall
+//! 2004 §3.1; FishTank, `shared/reference/pfc-psc.md` §5):
+//!
+//! 1. **Vessel**: an analytic cylinder wall ([`crate::world::wall::WallShape::Cylinder`])
+//!    of radius `R` and two platens at `z = 0` and `z = H`, frictionless and with no
+//!    shear stiffness.
+//! 2. **Cloud**: `N` radii drawn uniform in `[R_min, ratio R_min]` until their volume
+//!    reaches `(1 − n) V_vessel`, then all scaled by one factor so the sum is exact: the
+//!    target porosity `n = 1 − Σ V_ball / V_vessel` is met by construction. Centres
+//!    uniform in the vessel (each ball's final sphere inside it), radii shrunk to a
+//!    fraction `f₀` of the final ones, overlaps allowed.
+//! 3. **Radius expansion** in `expansion_stages` steps back to the final radii,
+//!    frictionless, local damping 0.7, velocities zeroed after each stage ("calm"),
+//!    then cycles to the equilibrium ratio.
+//! 4. **Floaters** (fewer than `floater_contacts` touching neighbours or walls) are
+//!    grown until they touch that many (their radius grows by the gap to their k-th
+//!    nearest surface); the few a growth cap leaves are deleted; re-equilibrate.
+//! 5. **Rocks**: the rock layout ([`crate::specimen::rocks`]) carves the packing: a
+//!    ball whose centre lies in a rock polyhedron becomes phyllite and part of that
+//!    rock, a rigid clump ([`crate::world::clump`]) or a bonded cluster; every other
+//!    ball is cement-tailings. The joint band and the gaps between rocks are therefore
+//!    filled with cement-tailings balls.
+//! 6. **Bonds** at gap `≤ install_gap_ratio · R_min`: phyllite bonds inside a cluster
+//!    rock, cement-tailings bonds everywhere else (matrix, rock-matrix interface);
+//!    pebbles of one clump are not bonded.
+//! 7. **Release**: the vessel's cylinder is removed, the platens stay in place, the
+//!    specimen is equilibrated and displacements are zeroed.
+//!
+//! Everything is seeded from `spec.seed` through [`crate::rng::Rng`] and iterates in
+//! index order, so one seed gives a bitwise-identical specimen on any machine.
+
+use crate::error::{Error, Result};
+use crate::monitor::LateralGauge;
+use crate::rng::Rng;
+use crate::specimen::report::{self, SpecimenReport};
+use crate::specimen::rocks::{JointGeometry, RockLayout, RockLayoutSpec, assign, layout_rocks};
+use crate::specimen::spec::{RockModel, SpecimenSpec};
+use crate::world::ball::{Fixity, NO_ROCK};
+use crate::world::material::{Material, Stiffness};
+use crate::world::wall::Wall;
+use crate::world::{Settings, TimeStep, World};
+use glam::DVec3;
+use serde::{Deserialize, Serialize};
+use std::f64::consts::PI;
+
+/// Material indices of a specimen world.
+pub const CEMENT: u32 = 0;
+/// Phyllite (waste-rock) particles.
+pub const PHYLLITE: u32 = 1;
+/// Vessel and platens.
+pub const PLATEN: u32 = 2;
+/// Bond material index of the cement-tailings bond.
+pub const CEMENT_BOND: u32 = 0;
+/// Bond material index of the phyllite bond.
+pub const PHYLLITE_BOND: u32 = 1;
+
+/// A built specimen: the world (balls, clumps, bonds, platens), what it was made from,
+/// and its report.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct Specimen {
+    /// The description it was built from.
+    pub spec: SpecimenSpec,
+    /// The state: platens are walls 0 (bottom, normal +z) and 1 (top, normal −z).
+    pub world: World,
+    /// The rock layout that carved it.
+    pub layout: RockLayout,
+    /// Lateral strain gauge (the outer balls).
+    pub lateral: LateralGauge,
+    /// Height between the platens in the reference state, m.
+    pub height_ref_m: f64,
+    /// The report.
+    pub report: SpecimenReport,
+}
+
+/// Index of the bottom platen.
+pub const BOTTOM: usize = 0;
+/// Index of the top platen.
+pub const TOP: usize = 1;
+
+impl Specimen {
+    /// Current height between the platens, m.
+    pub fn height(&self) -> f64 {
+        let w = &self.world.walls;
+        (w[TOP].point - w[BOTTOM].point).dot(DVec3::Z)
+    }
+    /// Axial strain from the platens, positive in shortening.
+    pub fn axial_strain(&self) -> f64 {
+        (self.height_ref_m - self.height()) / self.height_ref_m
+    }
+    /// Mean axial stress on the platens, Pa, compression positive.
+    pub fn axial_stress(&self) -> f64 {
+        let w = &self.world.walls;
+        0.5 * (w[BOTTOM].normal_force + w[TOP].normal_force) / (PI * self.spec.radius_m.powi(2))
+    }
+}
+
+/// Statistics of a genesis run (part of the report).
+#[derive(Clone, Debug, Default, Serialize, Deserialize, PartialEq)]
+pub struct GenesisStats {
+    /// Cycles of the whole genesis.
+    pub cycles: u64,
+    /// Floaters grown to touch their neighbours.
+    pub floaters_grown: usize,
+    /// Floaters deleted (growth capped).
+    pub floaters_deleted: usize,
+    /// Mean isotropic stress on the vessel before bonding, Pa.
+    pub isotropic_stress_pa: f64,
+    /// Porosity in the vessel before bonding.
+    pub porosity_before_release: f64,
+    /// Equilibrium ratio at the end.
+    pub final_equilibrium_ratio: f64,
+}
+
+fn set_radius(w: &mut World, i: usize, r: f64) {
+    let rho = w.materials[w.balls.material[i] as usize].density;
+    let b = &mut w.balls;
+    b.radius[i] = r;
+    b.mass[i] = rho * 4.0 / 3.0 * PI * r * r * r;
+    b.inertia[i] = 0.4 * b.mass[i] * r * r;
+    w.neighbor.dirty = true;
+}
+
+fn calm(w: &mut World) {
+    w.balls.vel.iter_mut().for_each(|v| *v = DVec3::ZERO);
+    w.balls.spin.iter_mut().for_each(|v| *v = DVec3::ZERO);
+    for c in &mut w.clumps {
+        c.vel = DVec3::ZERO;
+        c.set_spin(DVec3::ZERO);
+    }
+}
+
+/// Neighbours (balls and walls) of every ball within surface gap `gap` (the bonding
+/// neighbours: a ball with fewer than `floater_contacts` of them is a floater of the
+/// bonded material).
+fn near(w: &World, gap: f64, reach: f64) -> Vec<u32> {
+    let all: Vec<usize> = (0..w.balls.len()).collect();
+    surface_gaps(w, &all, reach)
+        .into_iter()
+        .map(|g| g.iter().filter(|&&x| x <= gap).count() as u32)
+        .collect()
+}
+
+/// Equilibrate to `loose` times the spec's equilibrium ratio; returns the cycles used.
+fn settle(w: &mut World, spec: &SpecimenSpec, loose: f64) -> Result<u64> {
+    let s0 = w.step;
+    w.equilibrate(
+        spec.genesis.equilibrium_ratio * loose,
+        50,
+        spec.genesis.max_equilibrium_steps,
+    )?;
+    Ok(w.step - s0)
+}
+
+/// Build the specimen `spec` describes.
+pub fn build(spec: &SpecimenSpec) -> Result<Specimen> {
+    spec.validate("specimen")?;
+    let g = &spec.genesis;
+    let (rc, h) = (spec.radius_m, spec.height_m);
+    let v_vessel = PI * rc * rc * h;
+    let rmin = spec.ball_radius_min_m;
+    let rmax = rmin * spec.ball_radius_ratio;
+    let mut rng = Rng::new(spec.seed);
+
+    // 2. Radii with the exact target solid volume.
+    let target = (1.0 - spec.porosity) * v_vessel;
+    let mut radii = Vec::new();
+    let mut vol = 0.0;
+    while vol < target {
+        let r = rng.uniform_in(rmin, rmax);
+        vol += 4.0 / 3.0 * PI * r * r * r;
+        radii.push(r);
+    }
+    let scale = libm::cbrt(target / vol);
+    radii.iter_mut().for_each(|r| *r *= scale);
+
+    let mut w = World::new(Settings {
+        timestep: TimeStep::Auto {
+            safety: g.timestep_safety,
+        },
+        damping: 0.7,
+        skin: 0.25 * rmin,
+        ..Settings::default()
+    });
+    let mut cement = spec.cement.clone();
+    cement.friction = 0.0;
+    w.materials.push(cement);
+    w.materials.push(spec.phyllite.clone());
+    // Vessel and platens: ball-facet stiffness π R E* with E* = (4/π) E_c of the
+    // stiffer particle, i.e. the PFC4 ball spring 4 R E_c; no shear stiffness unless
+    // the platens have friction.
+    let e_wall = 4.0 / PI * stiffest_modulus(&spec.phyllite, &spec.cement);
+    w.materials.push(Material {
+        name: "platen".into(),
+        density: 0.0,
+        friction: spec.platen_friction,
+        stiffness: Stiffness::EffectiveModulus {
+            emod_pa: e_wall,
+            kratio: if spec.platen_friction > 0.0 { 1.0 } else { 0.0 },
+        },
+    });
+    w.walls
+        .push(Wall::new(1, DVec3::ZERO, DVec3::Z, DVec3::ZERO, PLATEN));
+    w.walls.push(Wall::new(
+        2,
+        DVec3::new(0.0, 0.0, h),
+        -DVec3::Z,
+        DVec3::ZERO,
+        PLATEN,
+    ));
+    w.walls
+        .push(Wall::cylinder(3, DVec3::ZERO, DVec3::Z, rc, PLATEN));
+    let f0 = g.initial_radius_fraction;
+    for (k, &r) in radii.iter().enumerate() {
+        let rho_max = rc - r;
+        let rho = rho_max * libm::sqrt(rng.uniform());
+        let phi = 2.0 * PI * rng.uniform();
+        let z = r + (h - 2.0 * r) * rng.uniform();
+        let x = DVec3::new(rho * libm::cos(phi), rho * libm::sin(phi), z);
+        w.balls.push(
+            k as u64 + 1,
+            x,
+            DVec3::ZERO,
+            DVec3::ZERO,
+            r * f0,
+            spec.cement.density,
+            CEMENT,
+            Fixity::FREE,
+        );
+    }
+
+    // 3. Radius expansion.
+    w.prepare()?;
+    for stage in 1..=g.expansion_stages {
+        let f = f0 + (1.0 - f0) * stage as f64 / g.expansion_stages as f64;
+        for (i, &r) in radii.iter().enumerate() {
+            set_radius(&mut w, i, r * f);
+        }
+        let mut done = 0;
+        while done < g.steps_per_stage {
+            w.run(5)?;
+            done += 5;
+        }
+        calm(&mut w);
+    }
+    settle(&mut w, spec, 5.0)?;
+    // 3b-4. Grain scaling to the isotropic stress, then floaters grown; twice, as a
+    // grown floater loads its neighbours.
+    let mut stats = GenesisStats::default();
+    let need = g.floater_contacts as usize;
+    let install_gap = spec.install_gap_ratio * rmin;
+    scale_to_stress(&mut w, spec, v_vessel)?;
+    for round in 0..3 {
+        let t = near(&w, install_gap, 2.0 * rmax);
+        let floaters: Vec<usize> = (0..w.balls.len())
+            .filter(|&i| (t[i] as usize) < need)
+            .collect();
+        if floaters.is_empty() || round == 2 {
+            break;
+        }
+        let gaps = surface_gaps(&w, &floaters, 2.0 * rmax);
+        for (i, gs) in floaters.iter().zip(gaps) {
+            if gs.len() >= need {
+                let grow = (gs[need - 1] - 0.5 * install_gap).max(0.0);
+                let r = w.balls.radius[*i] + grow;
+                if r <= rmax * 1.25 {
+                    set_radius(&mut w, *i, r);
+                    stats.floaters_grown += 1;
+                }
+            }
+        }
+        settle(&mut w, spec, 5.0)?;
+    }
+    settle(&mut w, spec, 1.0)?;
+    let t = near(&w, install_gap, 2.0 * rmax);
+    let keep: Vec<bool> = (0..w.balls.len())
+        .map(|i| (t[i] as usize) >= need)
+        .collect();
+    stats.floaters_deleted = keep.iter().filter(|k| !**k).count();
+    if stats.floaters_deleted > 0 {
+        retain_balls(&mut w, &keep);
+        settle(&mut w, spec, 1.0)?;
+    }
+    stats.isotropic_stress_pa = vessel_stress(&w, rc, h);
+    stats.porosity_before_release = 1.0
+        - w.balls
+            .radius
+            .iter()
+            .map(|r| 4.0 / 3.0 * PI * r * r * r)
+            .sum::<f64>()
+            / v_vessel;
+
+    // 5. Rocks.
+    let joint = JointGeometry::new(
+        DVec3::new(0.0, 0.0, 0.5 * h),
+        spec.joint_angle_from_axis(),
+        0.0,
+        spec.joint_thickness_m,
+        spec.joint_penetration,
+    );
+    let layout = layout_rocks(&RockLayoutSpec {
+        radius: rc,
+        height: h,
+        joint,
+        gap_min: spec.rock_gap_min_m,
+        gap_max: spec.rock_gap_max_m,
+        rock_size: spec.rock_size_m,
+        rock_volume_fraction_target: spec.rock_volume_fraction,
+        seed: spec.seed ^ 0x5eed_0f0c_u64,
+        wall_margin: 0.5 * rmin,
+        wall_planes: 32,
+        min_rock_volume_ratio: 0.15,
+    });
+    let rock_of = assign(&layout, &w.balls.pos, &w.balls.radius);
+    w.materials[CEMENT as usize] = spec.cement.clone();
+    for (i, r) in rock_of.iter().enumerate() {
+        if let Some(r) = r {
+            w.balls.rock[i] = *r;
+            w.balls.material[i] = PHYLLITE;
+            let rad = w.balls.radius[i];
+            set_radius(&mut w, i, rad);
+        }
+    }
+    // New materials: contact parameters are taken afresh at the next build.
+    w.contacts = Default::default();
+    w.wall_contacts = Default::default();
+    w.neighbor.dirty = true;
+    w.initialized = false;
+
+    if spec.rock_model == RockModel::Clump {
+        make_clumps(&mut w, &layout, spec.phyllite.density);
+    }
+
+    // 6. Bonds.
+    w.bond_materials.push(spec.cement_bond.clone());
+    w.bond_materials.push(spec.phyllite_bond.clone());
+    let cluster = spec.rock_model == RockModel::Cluster;
+    w.install_bonds_with(
+        spec.install_gap_ratio * rmin,
+        spec.linear_at_bonding,
+        spec.seed ^ 0xb00d5,
+        |w, a, b| {
+            let (ra, rb) = (w.balls.rock[a], w.balls.rock[b]);
+            if cluster && ra != NO_ROCK && ra == rb {
+                Some(PHYLLITE_BOND)
+            } else {
+                Some(CEMENT_BOND)
+            }
+        },
+    );
+
+    // 7. Release.
+    w.walls.truncate(2);
+    w.wall_contacts = Default::default();
+    w.neighbor.dirty = true;
+    w.initialized = false;
+    w.prepare()?;
+    settle(&mut w, spec, 1.0)?;
+    calm(&mut w);
+    w.prepare()?;
+    stats.final_equilibrium_ratio = w.equilibrium_ratio();
+    stats.cycles = w.step;
+    reset_reference(&mut w);
+    let lateral = LateralGauge::outer_balls(&w, DVec3::ZERO, DVec3::Z, rc, 2.0 * rmax);
+    let height_ref_m = (w.walls[TOP].point - w.walls[BOTTOM].point).dot(DVec3::Z);
+    let report = report::report(&w, spec, &layout, stats);
+    Ok(Specimen {
+        spec: spec.clone(),
+        world: w,
+        layout,
+        lateral,
+        height_ref_m,
+        report,
+    })
+}
+
+/// Grain scaling (FishTank, pfc-psc.md §5, 4b) until the vessel's mean stress is
+/// within 50 % of the target (a packing this close to jamming is
+/// fragile: a tighter tolerance costs many cycles and changes the porosity by < 1e-4): `α = 3 V (σ₀ − σ) / Σ_balls Σ_contacts ℓ k_n Φ`, all radii
+/// × (1 + α) (|α| ≤ 5 % a round), re-settled after each round.
+fn scale_to_stress(w: &mut World, spec: &SpecimenSpec, v_vessel: f64) -> Result<()> {
+    let s0 = spec.isotropic_stress_pa;
+    for _ in 0..10 {
+        let sigma = vessel_stress(w, spec.radius_m, spec.height_m);
+        if (sigma - s0).abs() <= 0.5 * s0 {
+            break;
+        }
+        let denom = stiffness_moment(w);
+        let alpha = if denom > 0.0 {
+            (3.0 * v_vessel * (s0 - sigma) / denom).clamp(-0.05, 0.05)
+        } else {
+            0.01
+        };
+        for i in 0..w.balls.len() {
+            let r = w.balls.radius[i] * (1.0 + alpha);
+            set_radius(w, i, r);
+        }
+        settle(w, spec, 5.0)?;
+    }
+    Ok(())
+}
+
+/// Mean stress on the vessel, `(2 σ_lateral + σ_axial) / 3`, Pa.
+fn vessel_stress(w: &World, rc: f64, h: f64) -> f64 {
+    let lateral = w.walls[2].normal_force / (2.0 * PI * rc * h);
+    let axial = 0.5 * (w.walls[0].normal_force + w.walls[1].normal_force) / (PI * rc * rc);
+    (2.0 * lateral + axial) / 3.0
+}
+
+/// `Σ_balls Σ_contacts ℓ k_n Φ` of the grain-scaling rule: ℓ the distance from the
+/// ball's centre to the contact point, Φ = R_ball + R_other (ball-ball) or R_ball
+/// (ball-wall); active contacts only.
+fn stiffness_moment(w: &World) -> f64 {
+    let b = &w.balls;
+    let mut sum = 0.0;
+    for k in 0..w.contacts.len() {
+        if !w.contacts.active[k] {
+            continue;
+        }
+        let (i, j) = (w.contacts.a[k] as usize, w.contacts.b[k] as usize);
+        let d = (b.pos[j] - b.pos[i]).length();
+        let overlap = b.radius[i] + b.radius[j] - d;
+        let phi = b.radius[i] + b.radius[j];
+        let kn = w.contacts.params[k].kn;
+        sum += kn * phi * ((b.radius[i] - 0.5 * overlap) + (b.radius[j] - 0.5 * overlap));
+    }
+    for k in 0..w.wall_contacts.len() {
+        if !w.wall_contacts.active[k] {
+            continue;
+        }
+        let i = w.wall_contacts.a[k] as usize;
+        sum += w.wall_contacts.params[k].kn * b.radius[i] * b.radius[i];
+    }
+    sum
+}
+
+fn stiffest_modulus(a: &Material, b: &Material) -> f64 {
+    let e = |m: &Material| match m.stiffness {
+        Stiffness::EffectiveModulus { emod_pa, .. } => emod_pa * PI / 4.0,
+        Stiffness::BallModulus { emod_pa, .. } => emod_pa,
+        Stiffness::Direct { .. } => 0.0,
+    };
+    e(a).max(e(b))
+}
+
+/// Zero every displacement and the ledger's reference (the specimen's reference state).
+pub fn reset_reference(w: &mut World) {
+    w.balls.reset_displacements();
+    for c in &mut w.clumps {
+        c.disp = DVec3::ZERO;
+    }
+    for wall in &mut w.walls {
+        wall.disp = DVec3::ZERO;
+    }
+}
+
+/// For each ball of `which`, the gaps to the surfaces of balls and walls within
+/// `reach`, ascending.
+fn surface_gaps(w: &World, which: &[usize], reach: f64) -> Vec<Vec<f64>> {
+    let mut nb = crate::neighbor::Neighbor::default();
+    nb.build(&w.balls, &w.walls, reach, &[]);
+    let mut out: Vec<Vec<f64>> = vec![Vec::new(); which.len()];
+    let pos_of = |i: usize| which.binary_search(&i).ok();
+    let b = &w.balls;
+    for &(i, j) in &nb.keys_bb {
+        let (i, j) = (i as usize, j as usize);
+        let gap = (b.pos[j] - b.pos[i]).length() - b.radius[i] - b.radius[j];
+        if let Some(k) = pos_of(i) {
+            out[k].push(gap);
+        }
+        if let Some(k) = pos_of(j) {
+            out[k].push(gap);
+        }
+    }
+    for &(i, wi) in &nb.keys_bw {
+        if let Some(k) = pos_of(i as usize) {
+            let (_, hgt) = w.walls[wi as usize].geometry(b.pos[i as usize]);
+            out[k].push(hgt - b.radius[i as usize]);
+        }
+    }
+    for g in &mut out {
+        g.sort_by(f64::total_cmp);
+    }
+    out
+}
+
+/// Keep only the balls flagged in `keep` (before any bond, clump or load exists).
+fn retain_balls(w: &mut World, keep: &[bool]) {
+    assert!(w.bonds.is_empty() && w.clumps.is_empty() && w.loads.is_empty());
+    let old = std::mem::take(&mut w.balls);
+    for (i, &k) in keep.iter().enumerate() {
+        if k {
+            w.balls.push(
+                old.id[i],
+                old.pos[i],
+                old.vel[i],
+                old.spin[i],
+                old.radius[i],
+                w.materials[old.material[i] as usize].density,
+                old.material[i],
+                old.fixity[i],
+            );
+        }
+    }
+    w.contacts = Default::default();
+    w.wall_contacts = Default::default();
+    w.neighbor.dirty = true;
+    w.initialized = false;
+}
+
+/// Turn every rock's balls into a rigid clump (mass properties of the union of its
+/// pebbles, overlaps counted once).
+fn make_clumps(w: &mut World, layout: &RockLayout, density: f64) {
+    let mut members: Vec<Vec<u32>> = vec![Vec::new(); layout.rocks.len()];
+    for i in 0..w.balls.len() {
+        let r = w.balls.rock[i];
+        if r != NO_ROCK {
+            let k = layout
+                .rocks
+                .iter()
+                .position(|rk| rk.id == r)
+                .expect("assigned rock ids come from the layout");
+            members[k].push(i as u32);
+        }
+    }
+    for (k, pebbles) in members.into_iter().enumerate() {
+        if pebbles.is_empty() {
+            continue;
+        }
+        let centres: Vec<DVec3> = pebbles.iter().map(|&p| w.balls.pos[p as usize]).collect();
+        let radii: Vec<f64> = pebbles
+            .iter()
+            .map(|&p| w.balls.radius[p as usize])
+            .collect();
+        let mp = crate::world::mass::mass_properties(&centres, &radii, density, 0.01);
+        let (moments, orient) = crate::world::mass::principal_axes(mp.inertia);
+        w.add_clump(
+            layout.rocks[k].id as u64,
+            pebbles,
+            mp.mass,
+            mp.centroid,
+            moments,
+            orient,
+        );
+    }
+}
+
+/// Read a specimen file written by [`save`].
+pub fn load(path: &std::path::Path) -> Result<Specimen> {
+    let s = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+    let f: SpecimenFile = serde_json::from_str(&s).map_err(|e| Error::Data {
+        path: path.display().to_string(),
+        message: format!("not a specimen file: {e}"),
+    })?;
+    if f.format != FORMAT {
+        return Err(Error::Data {
+            path: path.display().to_string(),
+            message: format!("format `{}` is not `{FORMAT}`", f.format),
+        });
+    }
+    Ok(f.specimen)
+}
+
+/// Write a specimen file (JSON, every number exact).
+pub fn save(specimen: &Specimen, path: &std::path::Path) -> Result<()> {
+    let f = SpecimenFileRef {
+        format: FORMAT,
+        crate_version: env!("CARGO_PKG_VERSION"),
+        specimen,
+    };
+    let s = serde_json::to_string(&f).expect("a specimen of finite numbers serialises");
+    std::fs::write(path, s).map_err(|e| Error::io(path, e))
+}
+
+const FORMAT: &str = "backfill-creep-specimen-1";
+
+#[derive(Deserialize)]
+struct SpecimenFile {
+    format: String,
+    #[allow(dead_code)]
+    crate_version: String,
+    specimen: Specimen,
+}
+
+#[derive(Serialize)]
+struct SpecimenFileRef<'a> {
+    format: &'a str,
+    crate_version: &'a str,
+    specimen: &'a Specimen,
+}
