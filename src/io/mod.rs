@@ -1,5 +1,7 @@
-//! Input and output: scenario files, CSV and JSON outputs, checkpoints.
+//! Input and output: scenario files, CSV and JSON outputs, checkpoints, ParaView
+//! snapshots (`.vtu`/`.pvd`) and SVG plots.
 
 pub mod checkpoint;
 pub mod output;
 pub mod scenario;
+pub mod vtu;
