@@ -3,5 +3,6 @@
 
 pub mod checkpoint;
 pub mod output;
+pub mod plot;
 pub mod scenario;
 pub mod vtu;
