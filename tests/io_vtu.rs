@@ -44,17 +44,23 @@ fn decode(node: roxmltree::Node) -> Parsed {
     }
 }
 
+/// Little-endian values of `N` bytes each.
+fn le<T, const N: usize>(b: &[u8], from: fn([u8; N]) -> T) -> Vec<T> {
+    b.chunks_exact(N)
+        .map(|c| from(c.try_into().unwrap()))
+        .collect()
+}
+
 fn f64s(b: &[u8]) -> Vec<u64> {
     // Compared as bit patterns, so NaN and -0.0 must come back exactly too.
-    b.chunks_exact(8)
-        .map(|c| f64::from_le_bytes(c.try_into().unwrap()).to_bits())
+    le(b, f64::from_le_bytes)
+        .iter()
+        .map(|x| x.to_bits())
         .collect()
 }
 
 fn i64s(b: &[u8]) -> Vec<i64> {
-    b.chunks_exact(8)
-        .map(|c| i64::from_le_bytes(c.try_into().unwrap()))
-        .collect()
+    le(b, i64::from_le_bytes)
 }
 
 fn bits(v: &[f64]) -> Vec<u64> {
@@ -148,21 +154,17 @@ fn vtu_arrays_round_trip_bit_for_bit() {
         DVec3::ZERO,
     ];
     let path = tmp("arrays.vtu");
-    VtuWriter::new(&points)
-        .scalar_f64("a & <b>", &f)
-        .unwrap()
-        .scalar_u32("u", &u)
-        .unwrap()
-        .scalar_i32("i", &i)
-        .unwrap()
-        .scalar_i64("l", &l)
-        .unwrap()
-        .scalar_u64("id", &ids)
-        .unwrap()
-        .vector("v", &v)
-        .unwrap()
-        .write(&path)
-        .unwrap();
+    let write = || -> backfill_creep::Result<()> {
+        VtuWriter::new(&points)
+            .scalar_f64("a & <b>", &f)?
+            .scalar_u32("u", &u)?
+            .scalar_i32("i", &i)?
+            .scalar_i64("l", &l)?
+            .scalar_u64("id", &ids)?
+            .vector("v", &v)?
+            .write(&path)
+    };
+    write().unwrap();
     let vtu = read_vtu(&path);
     assert_eq!((vtu.points, vtu.cells), (3, 3));
     assert_eq!(vtu.connectivity, [0, 1, 2]);
@@ -193,24 +195,12 @@ fn vtu_arrays_round_trip_bit_for_bit() {
     );
     let pd = &vtu.point_data;
     assert_eq!(f64s(&pd[0].bytes), bits(&f));
-    let u_back: Vec<u32> = pd[1]
-        .bytes
-        .chunks_exact(4)
-        .map(|c| u32::from_le_bytes(c.try_into().unwrap()))
-        .collect();
+    let u_back = le(&pd[1].bytes, u32::from_le_bytes);
     assert_eq!(u_back, u);
-    let i_back: Vec<i32> = pd[2]
-        .bytes
-        .chunks_exact(4)
-        .map(|c| i32::from_le_bytes(c.try_into().unwrap()))
-        .collect();
+    let i_back = le(&pd[2].bytes, i32::from_le_bytes);
     assert_eq!(i_back, i);
     assert_eq!(i64s(&pd[3].bytes), l);
-    let id_back: Vec<u64> = pd[4]
-        .bytes
-        .chunks_exact(8)
-        .map(|c| u64::from_le_bytes(c.try_into().unwrap()))
-        .collect();
+    let id_back = le(&pd[4].bytes, u64::from_le_bytes);
     assert_eq!(id_back, ids);
     assert_eq!(f64s(&pd[5].bytes), vec_bits(&v));
 }
@@ -290,18 +280,10 @@ fn balls_vtu_holds_the_ball_state() {
             "displacement"
         ]
     );
-    let ids: Vec<u64> = by("id")
-        .bytes
-        .chunks_exact(8)
-        .map(|c| u64::from_le_bytes(c.try_into().unwrap()))
-        .collect();
+    let ids = le(&by("id").bytes, u64::from_le_bytes);
     assert_eq!(ids, b.id);
     assert_eq!(f64s(&by("radius").bytes), bits(&b.radius));
-    let mats: Vec<u32> = by("material")
-        .bytes
-        .chunks_exact(4)
-        .map(|c| u32::from_le_bytes(c.try_into().unwrap()))
-        .collect();
+    let mats = le(&by("material").bytes, u32::from_le_bytes);
     assert_eq!(mats, b.material);
     assert_eq!(i64s(&by("rock").bytes), rock);
     assert_eq!(f64s(&by("velocity").bytes), vec_bits(&b.vel));

@@ -164,34 +164,40 @@ impl VtuWriter {
         Ok(self)
     }
 
+    fn scalar<T: Copy, const N: usize>(
+        self,
+        name: &str,
+        vtk_type: &'static str,
+        values: &[T],
+        le: impl Fn(T) -> [u8; N],
+    ) -> Result<Self> {
+        let a = Array::new(name, vtk_type, 1, values, le);
+        self.add(a, values.len())
+    }
+
     /// A `Float64` scalar array.
     pub fn scalar_f64(self, name: &str, values: &[f64]) -> Result<Self> {
-        let a = Array::new(name, "Float64", 1, values, f64::to_le_bytes);
-        self.add(a, values.len())
+        self.scalar(name, "Float64", values, f64::to_le_bytes)
     }
 
     /// A `UInt32` scalar array.
     pub fn scalar_u32(self, name: &str, values: &[u32]) -> Result<Self> {
-        let a = Array::new(name, "UInt32", 1, values, u32::to_le_bytes);
-        self.add(a, values.len())
+        self.scalar(name, "UInt32", values, u32::to_le_bytes)
     }
 
     /// An `Int32` scalar array.
     pub fn scalar_i32(self, name: &str, values: &[i32]) -> Result<Self> {
-        let a = Array::new(name, "Int32", 1, values, i32::to_le_bytes);
-        self.add(a, values.len())
+        self.scalar(name, "Int32", values, i32::to_le_bytes)
     }
 
     /// A `UInt64` scalar array (ball ids).
     pub fn scalar_u64(self, name: &str, values: &[u64]) -> Result<Self> {
-        let a = Array::new(name, "UInt64", 1, values, u64::to_le_bytes);
-        self.add(a, values.len())
+        self.scalar(name, "UInt64", values, u64::to_le_bytes)
     }
 
     /// An `Int64` scalar array.
     pub fn scalar_i64(self, name: &str, values: &[i64]) -> Result<Self> {
-        let a = Array::new(name, "Int64", 1, values, i64::to_le_bytes);
-        self.add(a, values.len())
+        self.scalar(name, "Int64", values, i64::to_le_bytes)
     }
 
     /// A `Float64` 3-vector array.
