@@ -3,6 +3,7 @@
 //! Each file has a header with units; rows are written as the run goes and flushed on
 //! every exit path, so a run that stops with an error keeps what it had written.
 
+use crate::contact::store::ContactList;
 use crate::energy::EnergyReport;
 use crate::error::{Error, Result};
 use crate::world::World;
@@ -31,6 +32,37 @@ fn csv_err(path: &Path, e: csv::Error) -> Error {
 /// Number formatting: shortest representation that round-trips (Rust's `{}`).
 fn num(x: f64) -> String {
     format!("{x}")
+}
+
+/// One contacts.csv row per active contact of `c`, labelled `kind`, after the step and
+/// time columns `at`; `id_a` and `id_b` map the list's internal indices to user ids.
+fn write_contacts(
+    w: &mut Writer,
+    path: &Path,
+    at: [&str; 2],
+    kind: &str,
+    c: &ContactList,
+    id_a: impl Fn(u32) -> u64,
+    id_b: impl Fn(u32) -> u64,
+) -> Result<()> {
+    for k in (0..c.len()).filter(|&k| c.active[k]) {
+        let fs = c.fs[k];
+        w.write_record([
+            at[0].to_string(),
+            at[1].to_string(),
+            kind.to_string(),
+            id_a(c.a[k]).to_string(),
+            id_b(c.b[k]).to_string(),
+            num(c.overlap[k]),
+            num(c.fn_[k]),
+            num(fs.x),
+            num(fs.y),
+            num(fs.z),
+            (c.slipping[k] as u8).to_string(),
+        ])
+        .map_err(|e| csv_err(path, e))?;
+    }
+    Ok(())
 }
 
 /// The open output files of a run.
@@ -132,48 +164,11 @@ impl Outputs {
             }
         }
         if let Some((w, p)) = &mut self.contacts {
-            let c = &world.contacts;
-            for k in 0..c.len() {
-                if !c.active[k] {
-                    continue;
-                }
-                let fs = c.fs[k];
-                w.write_record([
-                    step.clone(),
-                    t.clone(),
-                    "ball-ball".into(),
-                    world.balls.id[c.a[k] as usize].to_string(),
-                    world.balls.id[c.b[k] as usize].to_string(),
-                    num(c.overlap[k]),
-                    num(c.fn_[k]),
-                    num(fs.x),
-                    num(fs.y),
-                    num(fs.z),
-                    (c.slipping[k] as u8).to_string(),
-                ])
-                .map_err(|e| csv_err(p, e))?;
-            }
-            let c = &world.wall_contacts;
-            for k in 0..c.len() {
-                if !c.active[k] {
-                    continue;
-                }
-                let fs = c.fs[k];
-                w.write_record([
-                    step.clone(),
-                    t.clone(),
-                    "ball-wall".into(),
-                    world.balls.id[c.a[k] as usize].to_string(),
-                    world.walls[c.b[k] as usize].id.to_string(),
-                    num(c.overlap[k]),
-                    num(c.fn_[k]),
-                    num(fs.x),
-                    num(fs.y),
-                    num(fs.z),
-                    (c.slipping[k] as u8).to_string(),
-                ])
-                .map_err(|e| csv_err(p, e))?;
-            }
+            let ball = |k: u32| world.balls.id[k as usize];
+            let wall = |k: u32| world.walls[k as usize].id;
+            let at = [step.as_str(), t.as_str()];
+            write_contacts(w, p, at, "ball-ball", &world.contacts, ball, ball)?;
+            write_contacts(w, p, at, "ball-wall", &world.wall_contacts, ball, wall)?;
         }
         {
             let (w, p) = &mut self.cracks;
