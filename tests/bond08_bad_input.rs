@@ -4,6 +4,8 @@
 use backfill_creep::io::scenario;
 use rstest::rstest;
 
+mod common;
+
 const GOOD: &str = r#"
 version = 1
 [solver]
@@ -115,14 +117,5 @@ fn invalid_bond_input_names_the_field(
     #[case] field: &str,
     #[case] says: &str,
 ) {
-    assert!(GOOD.contains(from), "fixture does not contain {from:?}");
-    let text = GOOD.replacen(from, to, 1);
-    let msg = scenario::parse(&text, "bad.toml")
-        .expect_err("must be rejected")
-        .to_string();
-    assert!(
-        msg.contains(&format!("field `{field}`")),
-        "does not name `{field}`: {msg}"
-    );
-    assert!(msg.contains(says), "does not say {says:?}: {msg}");
+    common::rejection(GOOD, from, to, field, says);
 }

@@ -4,6 +4,8 @@
 use backfill_creep::io::scenario;
 use rstest::rstest;
 
+mod common;
+
 const GOOD: &str = r#"
 version = 1
 [solver]
@@ -139,16 +141,8 @@ fn invalid_scenarios_name_the_field(
     #[case] field: &str,
     #[case] says: &str,
 ) {
-    assert!(GOOD.contains(from), "fixture does not contain {from:?}");
-    let text = GOOD.replacen(from, to, 1);
-    let err = scenario::parse(&text, "bad.toml").expect_err("must be rejected");
-    let msg = err.to_string();
+    let msg = common::rejection(GOOD, from, to, field, says);
     assert!(msg.starts_with("bad.toml: "), "{msg}");
-    assert!(
-        msg.contains(&format!("field `{field}`")),
-        "error does not name `{field}`: {msg}"
-    );
-    assert!(msg.contains(says), "error does not say {says:?}: {msg}");
 }
 
 #[test]

@@ -22,3 +22,20 @@ pub fn example_with(name: &str, from: &str, to: &str) -> Scenario {
     assert!(text.contains(from), "{from} not in {name}");
     scenario::parse(&text.replace(from, to), name).expect("variant is valid")
 }
+
+/// The bad-input harness (tests/dem08, tests/bond08): `good` with the first `from`
+/// replaced by `to` must be rejected; returns the error's message, which must name the
+/// field `field` and say `says`.
+pub fn rejection(good: &str, from: &str, to: &str, field: &str, says: &str) -> String {
+    assert!(good.contains(from), "fixture does not contain {from:?}");
+    let text = good.replacen(from, to, 1);
+    let msg = scenario::parse(&text, "bad.toml")
+        .expect_err("must be rejected")
+        .to_string();
+    assert!(
+        msg.contains(&format!("field `{field}`")),
+        "error does not name `{field}`: {msg}"
+    );
+    assert!(msg.contains(says), "error does not say {says:?}: {msg}");
+    msg
+}
