@@ -25,51 +25,20 @@
 use backfill_creep::World;
 use backfill_creep::corrosion::{PscEnd, PscSettings, StepControl, run_psc};
 use backfill_creep::rng::Rng;
+use backfill_creep::world::Load;
 use backfill_creep::world::ball::Fixity;
-use backfill_creep::world::bond::{BondMaterial, LinearAtBonding, PscParams};
-use backfill_creep::world::material::{Material, Stiffness};
-use backfill_creep::world::{Load, Settings, TimeStep};
+use backfill_creep::world::bond::LinearAtBonding;
 use glam::DVec3;
+use psckit::{BETA1, BETA2, R, SIGMA_A_RATIO};
 use std::f64::consts::PI;
 
-const R: f64 = 0.001;
+mod psckit;
+
 const SIGMA_C: f64 = 6.0e6;
-const BETA1: f64 = 1.0e-10;
-const BETA2: f64 = 8.0;
-const SIGMA_A: f64 = 0.2 * SIGMA_C;
+const SIGMA_A: f64 = SIGMA_A_RATIO * SIGMA_C;
 
 fn pair(p: f64) -> World {
-    let mut w = World::new(Settings {
-        timestep: TimeStep::Auto { safety: 0.8 },
-        damping: 0.7,
-        skin: 0.2 * R,
-        ..Settings::default()
-    });
-    w.materials.push(Material {
-        name: "cement".into(),
-        density: 2000.0,
-        friction: 0.4,
-        stiffness: Stiffness::EffectiveModulus {
-            emod_pa: 7.0e9,
-            kratio: 1.25,
-        },
-    });
-    w.bond_materials.push(BondMaterial {
-        name: "b".into(),
-        emod: 7.0e9,
-        kratio: 1.25,
-        radius_multiplier: 1.0,
-        tensile_strength: SIGMA_C,
-        tensile_strength_sd: 0.0,
-        cohesion: 1e30,
-        cohesion_sd: 0.0,
-        friction_angle_deg: 0.0,
-        psc: Some(PscParams {
-            beta1_m_s: BETA1,
-            beta2: BETA2,
-            sigma_a_pa: SIGMA_A,
-        }),
-    });
+    let mut w = psckit::world(psckit::bond_material(SIGMA_C, 1e30, (0.0, 0.0)));
     w.balls.push(
         1,
         DVec3::ZERO,
@@ -99,11 +68,7 @@ fn pair(p: f64) -> World {
         ramp: 2e-3,
     });
     // Ramp the load in quasi-statically (a sudden load would overshoot to 2P).
-    w.prepare().unwrap();
-    while w.time < 2e-3 {
-        w.cycle().unwrap();
-    }
-    w
+    psckit::ramp_in(w, 2e-3)
 }
 
 fn quadrature(p: f64) -> f64 {

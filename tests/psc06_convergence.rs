@@ -13,46 +13,16 @@
 use backfill_creep::World;
 use backfill_creep::corrosion::{PscEnd, PscSettings, StepControl, run_psc};
 use backfill_creep::rng::Rng;
+use backfill_creep::world::Load;
 use backfill_creep::world::ball::Fixity;
-use backfill_creep::world::bond::{BondInstall, BondMaterial, LinearAtBonding, PscParams};
-use backfill_creep::world::material::{Material, Stiffness};
-use backfill_creep::world::{Load, Settings, TimeStep};
+use backfill_creep::world::bond::{BondInstall, LinearAtBonding};
 use glam::DVec3;
+use psckit::R;
 
-const R: f64 = 0.001;
+mod psckit;
 
 fn column() -> World {
-    let mut w = World::new(Settings {
-        timestep: TimeStep::Auto { safety: 0.8 },
-        damping: 0.7,
-        skin: 0.2 * R,
-        ..Settings::default()
-    });
-    w.materials.push(Material {
-        name: "cement".into(),
-        density: 2000.0,
-        friction: 0.4,
-        stiffness: Stiffness::EffectiveModulus {
-            emod_pa: 7.0e9,
-            kratio: 1.25,
-        },
-    });
-    w.bond_materials.push(BondMaterial {
-        name: "b".into(),
-        emod: 7.0e9,
-        kratio: 1.25,
-        radius_multiplier: 1.0,
-        tensile_strength: 6.0e6,
-        tensile_strength_sd: 0.6e6,
-        cohesion: 5.45e6,
-        cohesion_sd: 0.5e6,
-        friction_angle_deg: 0.0,
-        psc: Some(PscParams {
-            beta1_m_s: 1e-10,
-            beta2: 8.0,
-            sigma_a_pa: 0.2 * 6.0e6,
-        }),
-    });
+    let mut w = psckit::world(psckit::bond_material(6.0e6, 5.45e6, (0.6e6, 0.5e6)));
     let mut rng = Rng::new(11);
     let mut id = 1;
     let mut top = Vec::new();
@@ -102,11 +72,7 @@ fn column() -> World {
         });
     }
     w.loads.sort_by_key(|l| l.ball);
-    w.prepare().unwrap();
-    while w.time < 3e-3 {
-        w.cycle().unwrap();
-    }
-    w
+    psckit::ramp_in(w, 3e-3)
 }
 
 fn failure_time(bound: f64, ratio: f64, density_scaling: bool) -> (f64, usize) {
