@@ -64,6 +64,7 @@ pub enum StepControl {
 
 /// PSC run settings.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
 pub struct PscSettings {
     /// Equilibrium ratio limit (see [`World::equilibrium_ratio`]).
     pub ratio_limit: f64,

@@ -1,7 +1,7 @@
 //! The backfill-creep command line: parse, call the library, report.
 #![forbid(unsafe_code)]
 
-use backfill_creep::io::{checkpoint, scenario};
+use backfill_creep::io::{checkpoint, creep_scenario, scenario};
 use backfill_creep::procedure::simulate::simulate;
 use backfill_creep::procedure::specimen;
 use backfill_creep::procedure::ucs::{UcsSettings, run_ucs, write_ucs};
@@ -78,6 +78,29 @@ enum Command {
         /// Output folder.
         #[arg(long)]
         out: PathBuf,
+    },
+    /// The creep experiment: specimen, UCS, instantaneous load, PSC creep to failure.
+    /// Writes history.csv, rocks.csv, cracks.csv, VTU snapshots (creep.pvd), SVG plots
+    /// and summary.json.
+    Creep {
+        /// Specimen type (overrides the scenario's).
+        #[arg(long = "type", value_enum)]
+        specimen_type: Option<SpecimenType>,
+        /// Scenario TOML (default: the built-in one, see --print-default-scenario).
+        #[arg(long)]
+        scenario: Option<PathBuf>,
+        /// Resolution preset (overrides the scenario's).
+        #[arg(long, value_enum)]
+        resolution: Option<Resolution>,
+        /// Seed of genesis (overrides the scenario's).
+        #[arg(long)]
+        seed: Option<u64>,
+        /// Output folder (default: out/creep-type-<T>-<resolution>).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Print the built-in default scenario and exit.
+        #[arg(long)]
+        print_default_scenario: bool,
     },
     /// Creep laws: evaluate and fit Nishihara eq (2) and the non-stationary eq (7).
     #[command(subcommand)]
@@ -188,6 +211,61 @@ fn run(cli: Cli) -> Result<()> {
                 r.cracks_shear,
                 r.steps,
                 t0.elapsed().as_secs_f64(),
+                out.display()
+            );
+            Ok(())
+        }
+        Command::Creep {
+            specimen_type,
+            scenario: file,
+            resolution,
+            seed,
+            out,
+            print_default_scenario,
+        } => {
+            if print_default_scenario {
+                print!("{}", creep_scenario::DEFAULT_SCENARIO);
+                return Ok(());
+            }
+            let (mut sc, origin) = match &file {
+                Some(f) => (creep_scenario::load(f)?, f.display().to_string()),
+                None => (
+                    creep_scenario::CreepScenario::default_scenario(),
+                    "<default scenario>".to_string(),
+                ),
+            };
+            if let Some(t) = specimen_type {
+                sc.specimen.specimen_type = t;
+            }
+            if let Some(r) = resolution {
+                sc.specimen.resolution = r;
+            }
+            if let Some(s) = seed {
+                sc.specimen.seed = s;
+            }
+            let out = out.unwrap_or_else(|| {
+                PathBuf::from(format!(
+                    "out/creep-type-{}-{}",
+                    sc.specimen.specimen_type.label(),
+                    format!("{:?}", sc.specimen.resolution).to_lowercase()
+                ))
+            });
+            let run = backfill_creep::procedure::creep::run_creep(&sc, &origin, &out)?;
+            let s = &run.summary;
+            eprintln!(
+                "creep: {}; time to failure {} s (PSC time), stage {}, axial strain {:.4e}, \
+                 lateral {:.4e}, cracks {} tension + {} shear; monitored rocks: mean lateral \
+                 {:.4} mm, axial {:.4} mm; {:.1} s wall time; outputs in {}",
+                s.status,
+                s.failure_time_s.map_or("-".into(), |t| format!("{t:.4e}")),
+                s.stage_reached,
+                s.axial_strain_at_end,
+                s.lateral_strain_at_end,
+                s.cracks.0,
+                s.cracks.1,
+                s.monitored_mean_lateral_m * 1e3,
+                s.monitored_mean_axial_m * 1e3,
+                s.wall_time_s,
                 out.display()
             );
             Ok(())

@@ -1,0 +1,990 @@
+//! The creep experiment (paper §2.3): a specimen, its UCS, an instantaneous load by the
+//! servo-controlled top platen, then constant or graded load with parallel-bond stress
+//! corrosion ([`crate::corrosion`]) until failure.
+//!
+//! 1. **Specimen** from the scenario (built, or loaded from a file), cached in the
+//!    output folder as `specimen.json` (reused when the description is unchanged).
+//! 2. **UCS** of the same specimen ([`crate::procedure::ucs`]), cached as `ucs.json`;
+//!    stage stresses given as a fraction of the UCS use its peak, and a stage stress
+//!    at or above the UCS is refused.
+//! 3. **Instantaneous load**: the bottom platen is fixed, a servo on the top platen
+//!    ([`crate::servo`]) holds `σ π R²`; cycles until the platen force is within
+//!    `load_tolerance` of it and the equilibrium ratio is below the PSC limit.
+//! 4. **Creep**: for each stage the servo target is set and [`run_psc_until`] runs
+//!    until the stage's end in PSC time (corrosion steps clipped at the boundary) or
+//!    failure; a stage in which no bond is above σ_a (static-fatigue limit) jumps to
+//!    its end. Failure is a lost equilibrium (PSC's rule) or an axial strain beyond
+//!    `failure_strain_factor` times the strain at the UCS peak.
+//! 5. **Monitoring** at every equilibrium: platen stress and strains
+//!    ([`crate::monitor`]), cracks by mode and material pair, the energy ledger, and
+//!    every rock's mean ball displacement.
+//! 6. **After the run**: monitored rocks (named, or the lower portion's rocks with the
+//!    largest outward lateral displacement at the last equilibrium), creep stages
+//!    detected from the strain rate, eq (2) and eq (7) fitted to the creep curve, and
+//!    the outputs: history.csv, rocks.csv, cracks.csv, VTU snapshots with a .pvd index,
+//!    SVG plots and summary.json.
+
+use crate::corrosion::{PscEnd, run_psc_until};
+use crate::creep_law::fit::{Curve, FitOptions, FitReport, fit};
+use crate::creep_law::graded::StressHistory;
+use crate::creep_law::nishihara::Model;
+use crate::energy::EnergyReport;
+use crate::error::{Error, Result};
+use crate::io::creep_scenario::{CreepScenario, Progress};
+use crate::io::output::Outputs;
+use crate::io::plot::{Series, line_plot};
+use crate::io::vtu::{PvdWriter, write_balls_vtu};
+use crate::monitor::{RockDisplacement, rock_displacements};
+use crate::procedure::ucs::{UcsResult, run_ucs, write_ucs};
+use crate::servo::Servo;
+use crate::specimen::genesis::{self, BOTTOM, Specimen, TOP};
+use crate::world::World;
+use crate::world::ball::NO_ROCK;
+use glam::DVec3;
+use serde::{Deserialize, Serialize};
+use std::f64::consts::PI;
+use std::io::Write;
+use std::path::Path;
+use std::time::Instant;
+
+/// One history row (one equilibrium).
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+pub struct HistoryRow {
+    /// PSC time, s.
+    pub psc_time_s: f64,
+    /// DEM step.
+    pub step: u64,
+    /// Stage: 0 for the instantaneous load, then 1, 2, ...
+    pub stage: usize,
+    /// Axial stress on the platens, Pa, compression positive.
+    pub axial_stress_pa: f64,
+    /// Axial strain, shortening positive (from the specimen's reference state).
+    pub axial_strain: f64,
+    /// Lateral strain, expansion positive.
+    pub lateral_strain: f64,
+    /// Volumetric strain `ε_a − 2 ε_lat`, compaction positive.
+    pub volumetric_strain: f64,
+    /// Tension cracks so far.
+    pub cracks_tension: usize,
+    /// Shear cracks so far.
+    pub cracks_shear: usize,
+    /// Cracks in cement-cement bonds.
+    pub cracks_matrix: usize,
+    /// Cracks in rock-cement bonds.
+    pub cracks_interface: usize,
+    /// Cracks in rock-rock bonds (bonded clusters).
+    pub cracks_rock: usize,
+    /// The energy ledger.
+    pub energy: EnergyReport,
+}
+
+/// A stage as run.
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+pub struct StageRun {
+    /// Axial stress, Pa.
+    pub stress_pa: f64,
+    /// PSC time at the start, s.
+    pub start_s: f64,
+    /// PSC time at the end, s.
+    pub end_s: f64,
+    /// How it ended.
+    pub end: String,
+}
+
+/// Creep-stage boundaries detected from the strain rate (PSC time, s).
+#[derive(Clone, Debug, Default, Serialize, Deserialize, PartialEq)]
+pub struct CreepStages {
+    /// End of decelerating (primary) creep.
+    pub primary_end_s: Option<f64>,
+    /// Start of accelerating (tertiary) creep.
+    pub tertiary_start_s: Option<f64>,
+    /// The smallest strain rate (steady creep), 1/s.
+    pub min_rate_per_s: Option<f64>,
+    /// Mean strain rate over the first fifth of the creep time, 1/s.
+    pub early_rate_per_s: Option<f64>,
+    /// Mean strain rate over the last fifth before failure, 1/s.
+    pub late_rate_per_s: Option<f64>,
+}
+
+/// summary.json.
+#[derive(Clone, Debug, Serialize)]
+pub struct CreepSummary {
+    /// Crate version.
+    pub version: String,
+    /// `failed`, `no failure` (stages ended) or the error that stopped the run.
+    pub status: String,
+    /// Specimen type.
+    pub specimen_type: String,
+    /// Seed.
+    pub seed: u64,
+    /// FNV-1a hash of the scenario's canonical TOML.
+    pub scenario_hash: String,
+    /// Time to failure in PSC time, s (none if it did not fail).
+    pub failure_time_s: Option<f64>,
+    /// Stage reached (1-based).
+    pub stage_reached: usize,
+    /// Stages as run.
+    pub stages: Vec<StageRun>,
+    /// Axial strain at the last equilibrium before failure (or at the end).
+    pub axial_strain_at_end: f64,
+    /// Lateral strain at the same point.
+    pub lateral_strain_at_end: f64,
+    /// Volumetric strain at the same point.
+    pub volumetric_strain_at_end: f64,
+    /// Axial strain at the end of loading.
+    pub axial_strain_after_load: f64,
+    /// Creep stages from the strain rate.
+    pub creep_stages: CreepStages,
+    /// UCS of the specimen, Pa.
+    pub ucs_pa: f64,
+    /// Monitored rocks and their displacement at the last equilibrium.
+    pub monitored_rocks: Vec<RockDisplacement>,
+    /// Mean outward lateral displacement of the monitored rocks, m.
+    pub monitored_mean_lateral_m: f64,
+    /// Mean axial displacement of the monitored rocks, m.
+    pub monitored_mean_axial_m: f64,
+    /// Tension and shear cracks at the end.
+    pub cracks: (usize, usize),
+    /// Balls.
+    pub balls: usize,
+    /// Bonds at the start of creep.
+    pub bonds: usize,
+    /// Corrosion steps.
+    pub corrosion_steps: u64,
+    /// DEM steps of loading and creep.
+    pub dem_steps: u64,
+    /// Wall time of the whole command, s.
+    pub wall_time_s: f64,
+    /// Fitted creep laws (eq 2 and eq 7), or why a fit was not possible.
+    pub fits: Vec<FitOutcome>,
+}
+
+/// A creep-law fit or the reason it failed.
+#[derive(Clone, Debug, Serialize)]
+pub struct FitOutcome {
+    /// Model name.
+    pub model: String,
+    /// The report, if the fit ran.
+    pub report: Option<FitReport>,
+    /// The error, if it did not.
+    pub error: Option<String>,
+}
+
+/// Everything a creep run produced (also written to its folder).
+#[derive(Clone, Debug)]
+pub struct CreepRun {
+    /// The specimen it started from.
+    pub specimen: Specimen,
+    /// The UCS result.
+    pub ucs: UcsResult,
+    /// History rows, one per equilibrium.
+    pub history: Vec<HistoryRow>,
+    /// Rock displacements at each history row (same order), by ascending rock id.
+    pub rocks: Vec<Vec<RockDisplacement>>,
+    /// Summary.
+    pub summary: CreepSummary,
+    /// The final state.
+    pub world: World,
+}
+
+/// 64-bit FNV-1a of `s`, hex.
+pub fn fnv1a(s: &str) -> String {
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    for b in s.bytes() {
+        h ^= b as u64;
+        h = h.wrapping_mul(0x0000_0100_0000_01b3);
+    }
+    format!("{h:016x}")
+}
+
+/// The specimen of a scenario: loaded, taken from the cache in `out`, or built.
+pub fn obtain_specimen(sc: &CreepScenario, origin: &str, out: &Path) -> Result<Specimen> {
+    if let Some(f) = &sc.specimen.file {
+        return genesis::load(f);
+    }
+    let spec = sc
+        .specimen_spec(origin)?
+        .expect("a scenario without a file has a spec");
+    let cache = out.join("specimen.json");
+    if cache.exists()
+        && let Ok(s) = genesis::load(&cache)
+        && s.spec == spec
+    {
+        return Ok(s);
+    }
+    let s = genesis::build(&spec)?;
+    crate::procedure::specimen::write_specimen(&s, out)?;
+    write_balls_vtu(
+        &out.join("specimen.vtu"),
+        &s.world,
+        Some(&rock_ids(&s.world)),
+    )?;
+    Ok(s)
+}
+
+/// The UCS of `specimen` under `sc.ucs`, from the cache in `out` or measured.
+pub fn obtain_ucs(sc: &CreepScenario, specimen: &Specimen, out: &Path) -> Result<UcsResult> {
+    #[derive(Serialize, Deserialize)]
+    struct Cached {
+        key: String,
+        result: UcsResult,
+    }
+    let key = fnv1a(&format!(
+        "{}{}",
+        serde_json::to_string(&specimen.spec).expect("spec serialises"),
+        serde_json::to_string(&sc.ucs).expect("settings serialise")
+    ));
+    let cache = out.join("ucs_cache.json");
+    if let Ok(text) = std::fs::read_to_string(&cache)
+        && let Ok(c) = serde_json::from_str::<Cached>(&text)
+        && c.key == key
+    {
+        return Ok(c.result);
+    }
+    let r = run_ucs(specimen, &sc.ucs)?;
+    write_ucs(&r, out)?;
+    let text = serde_json::to_string(&Cached {
+        key,
+        result: r.clone(),
+    })
+    .expect("serialises");
+    std::fs::write(&cache, text).map_err(|e| Error::io(&cache, e))?;
+    Ok(r)
+}
+
+/// Rock id per ball for VTU output (−1 for matrix balls).
+pub fn rock_ids(w: &World) -> Vec<i64> {
+    w.balls
+        .rock
+        .iter()
+        .map(|&r| if r == NO_ROCK { -1 } else { r as i64 })
+        .collect()
+}
+
+fn crack_pairs(w: &World) -> (usize, usize, usize) {
+    let (mut m, mut i, mut r) = (0, 0, 0);
+    for c in &w.cracks {
+        let rock = |id: u64| {
+            w.ball_index(id)
+                .map(|k| w.balls.rock[k] != NO_ROCK)
+                .unwrap_or(false)
+        };
+        match (rock(c.id_a), rock(c.id_b)) {
+            (false, false) => m += 1,
+            (true, true) => r += 1,
+            _ => i += 1,
+        }
+    }
+    (m, i, r)
+}
+
+struct Monitor<'a> {
+    specimen: &'a Specimen,
+    history: Vec<HistoryRow>,
+    rocks: Vec<Vec<RockDisplacement>>,
+    crack_cache: (usize, (usize, usize, usize)),
+}
+
+impl Monitor<'_> {
+    fn record(&mut self, w: &World, stage: usize) -> &HistoryRow {
+        let s = self.specimen;
+        let height = (w.walls[TOP].point - w.walls[BOTTOM].point).dot(DVec3::Z);
+        let axial = (s.height_ref_m - height) / s.height_ref_m;
+        let lateral = s.lateral.strain(w);
+        let (t, sh) = w.crack_counts();
+        if self.crack_cache.0 != w.cracks.len() {
+            self.crack_cache = (w.cracks.len(), crack_pairs(w));
+        }
+        let (m, i, r) = self.crack_cache.1;
+        let stress = 0.5 * (w.walls[BOTTOM].normal_force + w.walls[TOP].normal_force)
+            / (PI * s.spec.radius_m.powi(2));
+        self.history.push(HistoryRow {
+            psc_time_s: w.psc_time,
+            step: w.step,
+            stage,
+            axial_stress_pa: stress,
+            axial_strain: axial,
+            lateral_strain: lateral,
+            volumetric_strain: axial - 2.0 * lateral,
+            cracks_tension: t,
+            cracks_shear: sh,
+            cracks_matrix: m,
+            cracks_interface: i,
+            cracks_rock: r,
+            energy: w.energy(),
+        });
+        self.rocks
+            .push(rock_displacements(w, DVec3::ZERO, DVec3::Z));
+        self.history.last().expect("just pushed")
+    }
+}
+
+/// Progress reporting to the terminal.
+struct Reporter {
+    bar: Option<indicatif::ProgressBar>,
+    log: bool,
+    last_log: Instant,
+}
+
+impl Reporter {
+    fn new(mode: Progress) -> Self {
+        use std::io::IsTerminal;
+        let bar = (mode == Progress::Auto && std::io::stderr().is_terminal()).then(|| {
+            let b = indicatif::ProgressBar::new_spinner();
+            b.set_style(
+                indicatif::ProgressStyle::with_template(
+                    "{spinner} [{elapsed_precise}] {msg} (ETA {eta})",
+                )
+                .expect("template is valid"),
+            );
+            b
+        });
+        Reporter {
+            log: mode == Progress::Log || (mode == Progress::Auto && bar.is_none()),
+            bar,
+            last_log: Instant::now(),
+        }
+    }
+    fn line(&mut self, text: &str) {
+        if let Some(b) = &self.bar {
+            b.println(text);
+        } else if self.log {
+            eprintln!("{text}");
+        }
+    }
+    fn update(&mut self, row: &HistoryRow, fraction: Option<f64>) {
+        let msg = format!(
+            "stage {} | PSC time {:.3e} s | strain {:.3e} | cracks {}+{}",
+            row.stage, row.psc_time_s, row.axial_strain, row.cracks_tension, row.cracks_shear
+        );
+        if let Some(b) = &self.bar {
+            if let Some(f) = fraction {
+                if b.length().is_none() {
+                    b.set_length(1000);
+                }
+                b.set_position((f.clamp(0.0, 1.0) * 1000.0) as u64);
+            }
+            b.set_message(msg);
+            b.tick();
+        } else if self.log && self.last_log.elapsed().as_secs_f64() > 2.0 {
+            eprintln!("creep: {msg}");
+            self.last_log = Instant::now();
+        }
+    }
+    fn finish(&self) {
+        if let Some(b) = &self.bar {
+            b.finish_and_clear();
+        }
+    }
+}
+
+/// Run the creep experiment of `sc` into folder `out`.
+pub fn run_creep(sc: &CreepScenario, origin: &str, out: &Path) -> Result<CreepRun> {
+    let t0 = Instant::now();
+    sc.validate(origin)?;
+    std::fs::create_dir_all(out).map_err(|e| Error::io(out, e))?;
+    let mut rep = Reporter::new(sc.output.progress);
+    rep.line("creep: building the specimen (or reading it from the cache)");
+    let specimen = obtain_specimen(sc, origin, out)?;
+    rep.line(&crate::procedure::specimen::summary_text(&specimen));
+    rep.line("creep: measuring the UCS (or reading it from the cache)");
+    let ucs = obtain_ucs(sc, &specimen, out)?;
+    rep.line(&format!(
+        "creep: UCS {:.3} MPa, E {:.2} GPa",
+        ucs.peak_stress_pa / 1e6,
+        ucs.youngs_modulus_pa / 1e9
+    ));
+    // Stage stresses.
+    let mut stresses = Vec::new();
+    for (k, st) in sc.creep.stages.iter().enumerate() {
+        let s = match (st.stress_pa, st.stress_fraction_of_ucs) {
+            (Some(s), _) => s,
+            (None, Some(f)) => f * ucs.peak_stress_pa,
+            _ => unreachable!("validated"),
+        };
+        if s >= ucs.peak_stress_pa {
+            return Err(Error::scenario(
+                origin,
+                format!("creep.stages[{k}].stress_pa"),
+                format!(
+                    "{s:e} Pa is at or above the specimen's UCS ({:e} Pa); accepted: a creep \
+                     stress below the UCS",
+                    ucs.peak_stress_pa
+                ),
+            ));
+        }
+        stresses.push(s);
+    }
+
+    let mut w = specimen.world.clone();
+    w.settings.damping = sc.creep.damping;
+    for wall in &mut w.walls {
+        wall.velocity = DVec3::ZERO;
+    }
+    let area = PI * specimen.spec.radius_m.powi(2);
+    w.servos.clear();
+    w.servos.push(Servo::new(
+        TOP as u32,
+        stresses[0] * area,
+        sc.creep.servo_v_max_m_s,
+    ));
+    w.prepare()?;
+    let mut mon = Monitor {
+        specimen: &specimen,
+        history: Vec::new(),
+        rocks: Vec::new(),
+        crack_cache: (usize::MAX, (0, 0, 0)),
+    };
+    let vtu_dir = out.join("vtu");
+    std::fs::create_dir_all(&vtu_dir).map_err(|e| Error::io(&vtu_dir, e))?;
+    let mut pvd = PvdWriter::create(out.join("creep.pvd"))?;
+    let mut snap = |w: &World, name: &str, pvd: &mut PvdWriter| -> Result<()> {
+        let p = vtu_dir.join(format!("{name}.vtu"));
+        write_balls_vtu(&p, w, Some(&rock_ids(w)))?;
+        pvd.add(w.psc_time, &p)
+    };
+    let mut outputs = Outputs::create(out, false, false, false)?;
+
+    // Instantaneous load.
+    rep.line(&format!("creep: loading to {:.3} MPa", stresses[0] / 1e6));
+    mon.record(&w, 0);
+    let load_start = w.step;
+    let mut status = String::new();
+    loop {
+        w.run(100)?;
+        let f = w.wall_compression(TOP);
+        let target = stresses[0] * area;
+        let row = mon.record(&w, 0).clone();
+        rep.update(&row, None);
+        if (f - target).abs() <= sc.creep.load_tolerance * target
+            && w.equilibrium_ratio() <= sc.creep.psc.ratio_limit
+        {
+            break;
+        }
+        if w.step - load_start >= sc.creep.max_load_steps {
+            status = format!(
+                "failed during loading: no equilibrium at {:.3} MPa within {} cycles",
+                stresses[0] / 1e6,
+                sc.creep.max_load_steps
+            );
+            break;
+        }
+    }
+    outputs.write(&w, &w.energy())?;
+    snap(&w, "load", &mut pvd)?;
+    let after_load = mon.history.last().expect("recorded").axial_strain;
+    let bonds_at_start = w.bonds.intact.iter().filter(|b| **b).count();
+
+    // Creep stages.
+    let mut stage_runs = Vec::new();
+    let mut failure_time = None;
+    let mut stage_reached = 0;
+    let mut corrosion_steps = 0u64;
+    let total_time: Option<f64> = sc
+        .creep
+        .stages
+        .iter()
+        .map(|s| s.duration_s)
+        .sum::<Option<f64>>();
+    let snapshots_every = if sc.output.vtu_snapshots > 0 {
+        Some((sc.creep.psc.max_psc_steps / (sc.output.vtu_snapshots as u64 + 1)).max(1))
+    } else {
+        None
+    };
+    let _ = snapshots_every;
+    let mut next_snap = 1usize;
+    let mut snap_times: Vec<f64> = Vec::new();
+    if status.is_empty() {
+        let mut stage_end = 0.0f64;
+        for (k, st) in sc.creep.stages.iter().enumerate() {
+            stage_reached = k + 1;
+            let start = w.psc_time;
+            stage_end = match st.duration_s {
+                Some(d) => stage_end + d,
+                None => f64::INFINITY,
+            };
+            w.servos[0].target_force = stresses[k] * area;
+            let mut psc = sc.creep.psc.clone();
+            psc.time_limit = stage_end.min(sc.creep.psc.time_limit);
+            psc.max_psc_steps = sc
+                .creep
+                .psc
+                .max_psc_steps
+                .saturating_sub(corrosion_steps)
+                .max(1);
+            rep.line(&format!(
+                "creep: stage {} at {:.3} MPa from PSC time {:.4e} s",
+                k + 1,
+                stresses[k] / 1e6,
+                start
+            ));
+            let mut snap_err = None;
+            let outcome = {
+                let mon = &mut mon;
+                let rep = &mut rep;
+                let pvd = &mut pvd;
+                let snap = &mut snap;
+                let outputs = &mut outputs;
+                let snap_times = &mut snap_times;
+                let snap_err = &mut snap_err;
+                let next_snap = &mut next_snap;
+                let fail_strain = sc.creep.failure_strain_factor * ucs.strain_at_peak;
+                let n_snap = sc.output.vtu_snapshots;
+                run_psc_until(&mut w, &psc, move |w| {
+                    let row = mon.record(w, k + 1).clone();
+                    let frac = total_time.map(|t| w.psc_time / t);
+                    rep.update(&row, frac);
+                    if let Err(e) = outputs.write(w, &row.energy) {
+                        *snap_err = Some(e);
+                        return true;
+                    }
+                    let creep_strain = row.axial_strain - after_load;
+                    // Snapshots during creep at 1/(n+1), 2/(n+1), ... of the creep strain
+                    // to the guard (the time to failure is not known in advance).
+                    let to_guard = (fail_strain - after_load).max(0.0);
+                    if *next_snap <= n_snap
+                        && creep_strain >= to_guard * *next_snap as f64 / (n_snap + 1) as f64
+                    {
+                        if let Err(e) = snap(w, &format!("creep_{:02}", *next_snap), pvd) {
+                            *snap_err = Some(e);
+                            return true;
+                        }
+                        snap_times.push(w.psc_time);
+                        *next_snap += 1;
+                    }
+                    row.axial_strain >= fail_strain
+                })?
+            };
+            if let Some(e) = snap_err {
+                return Err(e);
+            }
+            corrosion_steps += outcome.corrosion_steps;
+            let end_name = match outcome.end {
+                PscEnd::Failure => "failure (equilibrium lost)",
+                PscEnd::Stopped => "failure (creep strain limit)",
+                PscEnd::StaticFatigueLimit => "static-fatigue limit",
+                PscEnd::TimeLimit => "stage end",
+                PscEnd::StepLimit => "corrosion-step limit",
+            };
+            let mut end_time = w.psc_time;
+            if outcome.end == PscEnd::StaticFatigueLimit && stage_end.is_finite() {
+                // No bond corrodes: nothing changes until the stage ends.
+                w.psc_time = stage_end;
+                end_time = stage_end;
+                mon.record(&w, k + 1);
+            }
+            stage_runs.push(StageRun {
+                stress_pa: stresses[k],
+                start_s: start,
+                end_s: end_time,
+                end: end_name.into(),
+            });
+            match outcome.end {
+                PscEnd::Failure | PscEnd::Stopped => {
+                    failure_time = Some(w.psc_time);
+                    status = "failed".into();
+                    break;
+                }
+                PscEnd::StepLimit => {
+                    status = "stopped: corrosion-step limit reached".into();
+                    break;
+                }
+                PscEnd::StaticFatigueLimit if !stage_end.is_finite() => {
+                    status = "no failure: static-fatigue limit (no bond above sigma_a)".into();
+                    break;
+                }
+                _ => {}
+            }
+        }
+        if status.is_empty() {
+            status = "no failure: all stages ended".into();
+        }
+    }
+    snap(&w, "final", &mut pvd)?;
+    outputs.write(&w, &w.energy())?;
+    outputs.flush()?;
+    rep.finish();
+
+    // The last equilibrium before failure: a failed run's last row is the lost one.
+    let last_eq = if failure_time.is_some() && mon.history.len() >= 2 {
+        mon.history.len() - 2
+    } else {
+        mon.history.len() - 1
+    };
+    let monitored = choose_monitored(sc, &specimen, &mon.rocks[last_eq]);
+    let creep_rows: Vec<&HistoryRow> = mon.history.iter().filter(|r| r.stage > 0).collect();
+    let stages_found = detect_stages(&creep_rows, after_load);
+    let fits = if sc.output.fit_creep_laws {
+        fit_laws(&creep_rows, &stage_runs, after_load)
+    } else {
+        Vec::new()
+    };
+    let row = &mon.history[last_eq];
+    let n_mon = monitored.len().max(1) as f64;
+    let summary = CreepSummary {
+        version: env!("CARGO_PKG_VERSION").into(),
+        status,
+        specimen_type: specimen.spec.specimen_type.label().into(),
+        seed: specimen.spec.seed,
+        scenario_hash: fnv1a(&toml::to_string(sc).expect("scenario serialises")),
+        failure_time_s: failure_time,
+        stage_reached,
+        stages: stage_runs,
+        axial_strain_at_end: row.axial_strain,
+        lateral_strain_at_end: row.lateral_strain,
+        volumetric_strain_at_end: row.volumetric_strain,
+        axial_strain_after_load: after_load,
+        creep_stages: stages_found,
+        ucs_pa: ucs.peak_stress_pa,
+        monitored_mean_lateral_m: monitored.iter().map(|r| r.lateral).sum::<f64>() / n_mon,
+        monitored_mean_axial_m: monitored.iter().map(|r| r.axial).sum::<f64>() / n_mon,
+        monitored_rocks: monitored,
+        cracks: w.crack_counts(),
+        balls: w.balls.len(),
+        bonds: bonds_at_start,
+        corrosion_steps,
+        dem_steps: w.step - load_start,
+        wall_time_s: t0.elapsed().as_secs_f64(),
+        fits,
+    };
+    let run = CreepRun {
+        specimen: specimen.clone(),
+        ucs,
+        history: mon.history,
+        rocks: mon.rocks,
+        summary,
+        world: w,
+    };
+    write_outputs(&run, sc, out)?;
+    Ok(run)
+}
+
+fn choose_monitored(
+    sc: &CreepScenario,
+    specimen: &Specimen,
+    at: &[RockDisplacement],
+) -> Vec<RockDisplacement> {
+    if !sc.monitor.rocks.is_empty() {
+        return at
+            .iter()
+            .filter(|r| sc.monitor.rocks.contains(&r.rock))
+            .copied()
+            .collect();
+    }
+    let zmax = sc.monitor.lower_portion * specimen.height_ref_m;
+    let w = &specimen.world;
+    let mut lower: Vec<RockDisplacement> = at
+        .iter()
+        .filter(|r| {
+            // Reference centroid height of the rock's balls.
+            let (mut z, mut n) = (0.0, 0usize);
+            for i in 0..w.balls.len() {
+                if w.balls.rock[i] == r.rock {
+                    z += w.balls.pos[i].z;
+                    n += 1;
+                }
+            }
+            n > 0 && z / (n as f64) < zmax
+        })
+        .copied()
+        .collect();
+    lower.sort_by(|a, b| b.lateral.total_cmp(&a.lateral).then(a.rock.cmp(&b.rock)));
+    lower.truncate(sc.monitor.monitored_rocks);
+    lower.sort_by_key(|r| r.rock);
+    lower
+}
+
+/// Creep stages from the strain rate of the creep rows (module doc of [`CreepStages`]):
+/// rates between consecutive equilibria, the smallest positive one is the steady rate;
+/// primary creep ends at the first rate within 2× of it, tertiary starts after the last.
+pub fn detect_stages(rows: &[&HistoryRow], after_load: f64) -> CreepStages {
+    let mut pts: Vec<(f64, f64)> = rows
+        .iter()
+        .map(|r| (r.psc_time_s, r.axial_strain - after_load))
+        .collect();
+    pts.dedup_by(|b, a| b.0 <= a.0);
+    if pts.len() < 5 {
+        return CreepStages::default();
+    }
+    let rates: Vec<(f64, f64)> = pts
+        .windows(2)
+        .map(|p| {
+            (
+                0.5 * (p[0].0 + p[1].0),
+                (p[1].1 - p[0].1) / (p[1].0 - p[0].0),
+            )
+        })
+        .collect();
+    let min = rates
+        .iter()
+        .map(|r| r.1)
+        .filter(|r| *r > 0.0)
+        .fold(f64::INFINITY, f64::min);
+    if !min.is_finite() {
+        return CreepStages::default();
+    }
+    let first = rates.iter().find(|r| r.1 <= 2.0 * min).map(|r| r.0);
+    let last = rates.iter().rev().find(|r| r.1 <= 2.0 * min).map(|r| r.0);
+    let t_end = pts.last().expect("non-empty").0;
+    let mean_rate = |a: f64, b: f64| {
+        let inside: Vec<&(f64, f64)> = pts.iter().filter(|p| p.0 >= a && p.0 <= b).collect();
+        if inside.len() < 2 {
+            return None;
+        }
+        let (p, q) = (inside[0], inside[inside.len() - 1]);
+        (q.0 > p.0).then(|| (q.1 - p.1) / (q.0 - p.0))
+    };
+    CreepStages {
+        primary_end_s: first,
+        tertiary_start_s: last,
+        min_rate_per_s: Some(min),
+        early_rate_per_s: mean_rate(0.0, 0.2 * t_end),
+        late_rate_per_s: mean_rate(0.8 * t_end, t_end),
+    }
+}
+
+fn fit_laws(rows: &[&HistoryRow], stages: &[StageRun], after_load: f64) -> Vec<FitOutcome> {
+    // Strain from the start of creep; times from 0; drop the lost equilibrium.
+    let mut times = Vec::new();
+    let mut strains = Vec::new();
+    for r in rows {
+        if times.last().is_some_and(|t| r.psc_time_s <= *t) {
+            continue;
+        }
+        times.push(r.psc_time_s);
+        strains.push(r.axial_strain - after_load);
+    }
+    let mut out = Vec::new();
+    let staged: Vec<(f64, f64)> = stages.iter().map(|s| (s.stress_pa, s.start_s)).collect();
+    for (name, model) in [("eq2", Model::Eq2), ("eq7", Model::Eq7)] {
+        let r = StressHistory::staged(&staged)
+            .and_then(|h| Curve::new(h, times.clone(), strains.clone()))
+            .and_then(|c| fit(model, &[c], &FitOptions::default()));
+        out.push(match r {
+            Ok(rep) => FitOutcome {
+                model: name.into(),
+                report: Some(rep),
+                error: None,
+            },
+            Err(e) => FitOutcome {
+                model: name.into(),
+                report: None,
+                error: Some(e.to_string()),
+            },
+        });
+    }
+    out
+}
+
+fn csv_err(p: &Path, e: impl std::fmt::Display) -> Error {
+    Error::Data {
+        path: p.display().to_string(),
+        message: e.to_string(),
+    }
+}
+
+fn num(x: f64) -> String {
+    format!("{x:e}")
+}
+
+/// Write history.csv, rocks.csv, the plots and summary.json of `run` into `out`.
+pub fn write_outputs(run: &CreepRun, sc: &CreepScenario, out: &Path) -> Result<()> {
+    let p = out.join("history.csv");
+    let mut w = csv::Writer::from_path(&p).map_err(|e| csv_err(&p, e))?;
+    let mut head: Vec<&str> = vec![
+        "psc_time_s",
+        "step",
+        "stage",
+        "axial_stress_Pa",
+        "axial_strain",
+        "lateral_strain",
+        "volumetric_strain",
+        "cracks_tension",
+        "cracks_shear",
+        "cracks_matrix",
+        "cracks_interface",
+        "cracks_rock",
+    ];
+    head.extend_from_slice(&EnergyReport::COLUMNS);
+    w.write_record(&head).map_err(|e| csv_err(&p, e))?;
+    for r in &run.history {
+        let mut rec = vec![
+            num(r.psc_time_s),
+            r.step.to_string(),
+            r.stage.to_string(),
+            num(r.axial_stress_pa),
+            num(r.axial_strain),
+            num(r.lateral_strain),
+            num(r.volumetric_strain),
+            r.cracks_tension.to_string(),
+            r.cracks_shear.to_string(),
+            r.cracks_matrix.to_string(),
+            r.cracks_interface.to_string(),
+            r.cracks_rock.to_string(),
+        ];
+        rec.extend(r.energy.values().iter().map(|&x| num(x)));
+        w.write_record(&rec).map_err(|e| csv_err(&p, e))?;
+    }
+    w.flush().map_err(|e| Error::io(&p, e))?;
+
+    let p = out.join("rocks.csv");
+    let mut w = csv::Writer::from_path(&p).map_err(|e| csv_err(&p, e))?;
+    w.write_record([
+        "psc_time_s",
+        "stage",
+        "rock",
+        "dx_m",
+        "dy_m",
+        "dz_m",
+        "axial_m",
+        "lateral_m",
+    ])
+    .map_err(|e| csv_err(&p, e))?;
+    for (r, rocks) in run.history.iter().zip(&run.rocks) {
+        for d in rocks {
+            w.write_record([
+                num(r.psc_time_s),
+                r.stage.to_string(),
+                d.rock.to_string(),
+                num(d.mean.x),
+                num(d.mean.y),
+                num(d.mean.z),
+                num(d.axial),
+                num(d.lateral),
+            ])
+            .map_err(|e| csv_err(&p, e))?;
+        }
+    }
+    w.flush().map_err(|e| Error::io(&p, e))?;
+
+    if sc.output.plots {
+        plots(run, out)?;
+    }
+    let p = out.join("summary.json");
+    let text = serde_json::to_string_pretty(&run.summary).expect("summary serialises");
+    let mut f = std::fs::File::create(&p).map_err(|e| Error::io(&p, e))?;
+    f.write_all(text.as_bytes()).map_err(|e| Error::io(&p, e))?;
+    Ok(())
+}
+
+fn plots(run: &CreepRun, out: &Path) -> Result<()> {
+    let creep: Vec<&HistoryRow> = run.history.iter().filter(|r| r.stage > 0).collect();
+    let after = run.summary.axial_strain_after_load;
+    let markers: Vec<(f64, String)> = run
+        .summary
+        .stages
+        .iter()
+        .enumerate()
+        .skip(1)
+        .map(|(k, s)| (s.start_s, format!("stage {}", k + 1)))
+        .collect();
+    let mut series = vec![
+        Series::new(
+            "axial strain",
+            creep
+                .iter()
+                .map(|r| (r.psc_time_s, r.axial_strain))
+                .collect(),
+        ),
+        Series::new(
+            "lateral strain",
+            creep
+                .iter()
+                .map(|r| (r.psc_time_s, r.lateral_strain))
+                .collect(),
+        ),
+        Series::new(
+            "volumetric strain",
+            creep
+                .iter()
+                .map(|r| (r.psc_time_s, r.volumetric_strain))
+                .collect(),
+        ),
+    ];
+    for f in &run.summary.fits {
+        if let Some(rep) = &f.report
+            && let Some(curve) = fitted_curve(rep, &run.summary.stages, &creep)
+        {
+            series.push(Series::new(
+                format!("{} fit", f.model),
+                curve.into_iter().map(|(t, e)| (t, e + after)).collect(),
+            ));
+        }
+    }
+    line_plot(
+        &out.join("creep.svg"),
+        "Creep curve",
+        "PSC time (s)",
+        "strain",
+        &series,
+        &markers,
+    )?;
+    // Fig. 5: monitored rocks.
+    let ids: Vec<u32> = run.summary.monitored_rocks.iter().map(|r| r.rock).collect();
+    let mut rs = Vec::new();
+    for id in &ids {
+        let pick = |f: fn(&RockDisplacement) -> f64| -> Vec<(f64, f64)> {
+            run.history
+                .iter()
+                .zip(&run.rocks)
+                .filter(|(h, _)| h.stage > 0)
+                .filter_map(|(h, rocks)| {
+                    rocks
+                        .iter()
+                        .find(|d| d.rock == *id)
+                        .map(|d| (h.psc_time_s, f(d) * 1e3))
+                })
+                .collect()
+        };
+        rs.push(Series::new(format!("rock {id} axial"), pick(|d| d.axial)));
+        rs.push(Series::new(
+            format!("rock {id} lateral"),
+            pick(|d| d.lateral),
+        ));
+    }
+    line_plot(
+        &out.join("rocks.svg"),
+        "Monitored waste rocks: mean displacement of their balls",
+        "PSC time (s)",
+        "displacement (mm)",
+        &rs,
+        &markers,
+    )?;
+    line_plot(
+        &out.join("cracks.svg"),
+        "Cracks",
+        "PSC time (s)",
+        "count",
+        &[
+            Series::new(
+                "tension",
+                creep
+                    .iter()
+                    .map(|r| (r.psc_time_s, r.cracks_tension as f64))
+                    .collect(),
+            ),
+            Series::new(
+                "shear",
+                creep
+                    .iter()
+                    .map(|r| (r.psc_time_s, r.cracks_shear as f64))
+                    .collect(),
+            ),
+        ],
+        &markers,
+    )
+}
+
+fn fitted_curve(
+    rep: &FitReport,
+    stages: &[StageRun],
+    rows: &[&HistoryRow],
+) -> Option<Vec<(f64, f64)>> {
+    let staged: Vec<(f64, f64)> = stages.iter().map(|s| (s.stress_pa, s.start_s)).collect();
+    let h = StressHistory::staged(&staged).ok()?;
+    let p = rep.to_params().ok()?;
+    let mut times: Vec<f64> = rows.iter().map(|r| r.psc_time_s).collect();
+    times.dedup_by(|b, a| *b <= *a);
+    let rs = crate::creep_law::graded::responses(&p, &h, &times).ok()?;
+    Some(rs.into_iter().map(|r| (r.t, r.strain)).collect())
+}
