@@ -1,0 +1,143 @@
+//! Cross-checks against LAMMPS (22 Jul 2025, PyPI wheel `lammps==2025.7.22.4.0`):
+//! each test runs a native scenario under examples/xcheck_*.toml through the library and
+//! compares it with the committed LAMMPS output under oracles/lammps/ (inputs there,
+//! regenerated or verified by oracles/regenerate.sh; no peer is needed here).
+//!
+//! Integrators: LAMMPS's velocity Verlet and the native leapfrog give the same
+//! positions step by step when the leapfrog starts from `v(−Δt/2) = v(0) − ½Δt a(0)`;
+//! every case starts force-free (`a(0) = 0`), so the scenario's velocities are the
+//! peer's. Positions, forces and moments are compared at the same step; native
+//! velocities and spins are moved half a step forward (`+½Δt F/m`) to the full step
+//! that LAMMPS reports. What is left is the contact or bond model, discussed per test.
+//!
+//! Run with `-- --nocapture` to see every measured error (VALIDATION.md, Cross-checks).
+
+mod xcheck;
+
+use xcheck::{Reference, check, run_recording, scenario};
+
+/// L1: head-on collision, `pair_style granular` hooke, zero damping. The normal law is
+/// the same (`F = kn δ`) and the tangential part is idle, so the two codes should agree
+/// to round-off: tolerance 1e-9 of the scale (overlap, speed, peak force).
+#[test]
+fn head_on_collision_matches_lammps_hooke() {
+    let r = Reference::load("lammps", "head_on");
+    let (_, rec) = run_recording(scenario("xcheck_head_on.toml"), &r.steps());
+    let m = 2500.0 * 4.0 / 3.0 * std::f64::consts::PI * 1e-6;
+    let delta = 1.0 * (0.5 * m / 5e4f64).sqrt();
+    for id in [1, 2] {
+        check("L1 head-on", &r, &rec, id, "x", delta, 1e-9);
+        check("L1 head-on", &r, &rec, id, "vx", 0.5, 1e-9);
+        check("L1 head-on", &r, &rec, id, "fx", 5e4 * delta, 1e-9);
+    }
+}
+
+/// L2: sliding with a tangential history spring and the Coulomb limit (`fix wall/gran`
+/// hooke + linear_history, spin not integrated, x velocity held by `fix setforce`,
+/// whose recorded x force is the wall's tangential force). Both codes accumulate
+/// `kt v Δt` per step and cap it at `μ F_n` by rescaling, so they agree to round-off:
+/// 1e-9 of `μ F_n` (shear force) and of the static overlap (height).
+#[test]
+fn sliding_history_and_coulomb_limit_match_lammps() {
+    let r = Reference::load("lammps", "sliding");
+    let (_, rec) = run_recording(scenario("xcheck_sliding.toml"), &r.steps());
+    let (mut ef, mut ez) = (0.0f64, 0.0f64);
+    let mut slipped = false;
+    for k in 0..r.rows.len() {
+        let s = rec[&(r.get(k, "step") as u64)][&1];
+        // LAMMPS's fx is the force on the ball; the native ball force likewise.
+        ef = ef.max((s.force.x - r.get(k, "fx")).abs());
+        ez = ez.max((s.pos.z - r.get(k, "z")).abs());
+        slipped |= (r.get(k, "fx").abs() - 4.0).abs() < 1e-9;
+    }
+    assert!(slipped, "the reference must reach the Coulomb limit");
+    println!(
+        "L2 sliding: shear force error {:.3e} of mu Fn, height error {:.3e} of Fn/kn",
+        ef / 4.0,
+        ez / 1e-5
+    );
+    assert!(ef / 4.0 < 1e-9 && ez / 1e-5 < 1e-9);
+}
+
+/// L3: oblique frictional impact of a spinning ball on a ball at rest. The normal law
+/// and the history spring are the same; what differs is where the tangential force acts
+/// and how the relative velocity at the contact is taken (native: the contact point in
+/// the middle of the overlap, lever arm `R − δ/2`; LAMMPS `pair granular`: see the
+/// measured error). The difference is first order in `δ/R`: the tolerance is
+/// `δ_max/R` (3.2e-3 here, δ_max = v sqrt(m*/kn)) of each velocity and spin scale.
+#[test]
+fn oblique_pair_impact_matches_lammps() {
+    let r = Reference::load("lammps", "oblique_pair");
+    let (_, rec) = run_recording(scenario("xcheck_oblique_pair.toml"), &r.steps());
+    let m = 2500.0 * 4.0 / 3.0 * std::f64::consts::PI * 1e-6;
+    let delta = 1.0 * (0.5 * m / 5e6f64).sqrt();
+    let tol = delta / 0.01;
+    for id in [1, 2] {
+        for q in ["vx", "vy"] {
+            check("L3 oblique pair", &r, &rec, id, q, 1.0, tol);
+        }
+        // Spin scale: the spin a tangential impulse mu*m*v gives, 2.5 mu v / R.
+        check(
+            "L3 oblique pair",
+            &r,
+            &rec,
+            id,
+            "omegaz",
+            2.5 * 0.3 * 1.0 / 0.01,
+            tol,
+        );
+        check("L3 oblique pair", &r, &rec, id, "fx", 5e6 * delta, tol);
+        check("L3 oblique pair", &r, &rec, id, "fy", 5e6 * delta, tol);
+    }
+}
+
+/// L4: ball-wall impact with friction (slip, then stick and roll) against
+/// `fix wall/gran`. LAMMPS's wall lever arm is `R`, the native one `R − δ/2`, so the
+/// spin-up differs at first order in `δ/R`; the tolerance is `δ_max/R` (7.4e-3) of the
+/// velocity and spin scales.
+#[test]
+fn wall_impact_with_friction_matches_lammps() {
+    let r = Reference::load("lammps", "wall_impact");
+    let (_, rec) = run_recording(scenario("xcheck_wall_impact.toml"), &r.steps());
+    let m = 2650.0 * 4.0 / 3.0 * std::f64::consts::PI * 0.005f64.powi(3);
+    let delta = 1.0 * (m / 1e6f64).sqrt();
+    let tol = delta / 0.005;
+    check("L4 wall impact", &r, &rec, 1, "vx", 1.0, tol);
+    check("L4 wall impact", &r, &rec, 1, "vz", 1.0, tol);
+    check("L4 wall impact", &r, &rec, 1, "omegay", 1.0 / 0.005, tol);
+    check("L4 wall impact", &r, &rec, 1, "fz", 1e6 * delta, tol);
+    check("L4 wall impact", &r, &rec, 1, "fx", 1e6 * delta, tol);
+}
+
+/// L5: elastic response of one parallel bond against `bond_style bpm/rotational`
+/// (`break no smooth no`), stiffness mapped as `Kr = k̄nĀ`, `Ks = k̄sĀ`, `Kt = k̄sJ̄`,
+/// `Kb = k̄nĪ`. Native increments are PFC's incremental update; bpm/rotational takes
+/// total rotations from the particle quaternions (Wang's swing-twist decomposition).
+/// They agree to first order in the deformation (strains ~1e-5, rotations ~2e-5 rad
+/// here). The normal spring agrees to 1e-5 of its scale (measured 1.5e-7); the twisting
+/// moment differs by up to 1.0e-3 of its peak (tolerance 3e-3). The coupled shear-bending mode (shear force, its lever arm half
+/// the bond length in both codes, and the bending spring) differs by up to 1.4e-3 of
+/// its peak without drifting over five periods; its tolerance is 5e-3. Cross terms
+/// (fz, tqy: rotation of the shear force by the twist, ~1e-5 of the loads) are checked
+/// against the scale of the main component.
+#[test]
+fn bonded_pair_elastic_response_matches_bpm_rotational() {
+    let r = Reference::load("lammps", "bonded_pair");
+    let (w, rec) = run_recording(scenario("xcheck_bonded_pair.toml"), &r.steps());
+    assert_eq!(w.bonds.intact_count(), 1, "the bond must stay intact");
+    let peak = |q: &str| xcheck::max_diff(&r, &rec, 2, q).1;
+    let (fx, fy, tqx, tqz) = (peak("fx"), peak("fy"), peak("tqx"), peak("tqz"));
+    let c = |q: &str, scale: f64, tol: f64| check("L5 bonded pair", &r, &rec, 2, q, scale, tol);
+    // normal spring (force along the bond) and twisting spring (moment about it)
+    c("fx", fx, 1e-5);
+    c("tqx", tqx, 3e-3);
+    // displacement along the bond, scale v/omega_n = 0.01/1.15e6 m
+    c("x", 0.01 / 1.15e6, 1e-5);
+    // shear and bending, coupled
+    c("fy", fy, 5e-3);
+    c("tqz", tqz, 5e-3);
+    c("y", 0.02 / 1.15e6, 5e-3);
+    // cross terms
+    c("fz", fy, 5e-3);
+    c("tqy", tqz, 5e-3);
+}
