@@ -1,7 +1,7 @@
 //! The backfill-creep command line: parse, call the library, report.
 #![forbid(unsafe_code)]
 
-use backfill_creep::io::{checkpoint, scenario};
+use backfill_creep::io::{checkpoint, lammps, scenario};
 use backfill_creep::procedure::simulate::simulate;
 use backfill_creep::{Result, creep_law};
 use clap::{Parser, Subcommand};
@@ -34,6 +34,60 @@ enum Command {
     /// Creep laws: evaluate and fit Nishihara eq (2) and the non-stationary eq (7).
     #[command(subcommand)]
     CreepLaw(creep_law::cli::CreepLawCommand),
+    /// Export a model for another code.
+    #[command(subcommand)]
+    Export(ExportCommand),
+}
+
+#[derive(Subcommand)]
+enum ExportCommand {
+    /// Write a LAMMPS data file and input script (data.lammps, in.lammps) into DIR:
+    /// balls, linear contacts, intact parallel bonds (bpm/rotational), planar walls
+    /// (moving ones as platens at constant velocity). See VALIDATION.md for what the
+    /// export keeps and drops.
+    Lammps {
+        #[command(flatten)]
+        source: ExportSource,
+        /// Output folder.
+        #[arg(long)]
+        out: PathBuf,
+        /// Steps of the LAMMPS run.
+        #[arg(long, default_value_t = 10_000)]
+        steps: u64,
+        /// Time step, s (default: the scenario's, or its automatic step).
+        #[arg(long)]
+        dt: Option<f64>,
+        /// Distinct radii per material kept exact before radius classes are used.
+        #[arg(long, default_value_t = 16)]
+        max_radius_classes: usize,
+        /// Steps between rows of walls.csv.
+        #[arg(long, default_value_t = 100)]
+        output_every: u64,
+        /// Dump every ball each this many steps (0: no dump).
+        #[arg(long, default_value_t = 0)]
+        dump_every: u64,
+    },
+}
+
+/// Where the exported model comes from (one of; more sources to come).
+#[derive(clap::Args)]
+#[group(required = true, multiple = false)]
+struct ExportSource {
+    /// A scenario TOML (its initial state).
+    #[arg(long)]
+    scenario: Option<PathBuf>,
+}
+
+impl ExportSource {
+    fn world(&self) -> Result<backfill_creep::World> {
+        match &self.scenario {
+            Some(p) => Ok(scenario::load(p)?.world),
+            None => Err(backfill_creep::Error::argument(
+                "source",
+                "give --scenario FILE",
+            )),
+        }
+    }
 }
 
 fn run(cli: Cli) -> Result<()> {
@@ -70,6 +124,42 @@ fn run(cli: Cli) -> Result<()> {
             Ok(())
         }
         Command::CreepLaw(cmd) => creep_law::cli::run(cmd),
+        Command::Export(ExportCommand::Lammps {
+            source,
+            out,
+            steps,
+            dt,
+            max_radius_classes,
+            output_every,
+            dump_every,
+        }) => {
+            let world = source.world()?;
+            let opts = lammps::ExportOptions {
+                steps,
+                dt,
+                max_radius_classes,
+                output_every,
+                dump_every,
+            };
+            let s = lammps::export(&world, &opts, &out)?;
+            eprintln!(
+                "export lammps: {} atoms ({} types), {} bonds ({} types), dt = {:e} s, \
+                 largest stiffness error from radius classes {:.2e}; wrote {}/data.lammps \
+                 and {}/in.lammps",
+                s.atoms,
+                s.atom_types,
+                s.bonds,
+                s.bond_types,
+                s.dt,
+                s.max_stiffness_error,
+                out.display(),
+                out.display()
+            );
+            for n in &s.notes {
+                eprintln!("  note: {n}");
+            }
+            Ok(())
+        }
     }
 }
 

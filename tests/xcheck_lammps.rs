@@ -141,3 +141,72 @@ fn bonded_pair_elastic_response_matches_bpm_rotational() {
     c("fz", fy, 5e-3);
     c("tqy", tqz, 5e-3);
 }
+
+/// L6: a bonded block of 216 balls on a fixed wall, compressed by a platen at constant
+/// speed (no damping, small random initial velocities), native against the same
+/// scenario written out by the library's LAMMPS exporter (`io::lammps`) and run there:
+/// wall force against wall displacement. Normal springs, bonds (axial) and the platen
+/// are the same model; the jitter excites bond shear and bending, where the bond
+/// formulations differ at ~1e-3 of the shear loads (L5); those loads are themselves
+/// ~1e-3 of the axial ones here, so the wall forces must agree to 1e-6 of the peak
+/// platen force at every displacement (measured 3.9e-9), the platen displacement to
+/// round-off.
+#[test]
+fn compressed_bonded_block_wall_force_matches_lammps() {
+    let r = Reference::load("lammps", "compression");
+    let sc = scenario("xcheck_compression.toml");
+    let mut w = sc.world;
+    w.prepare().unwrap();
+    let (mut err_top, mut err_bottom, mut err_d, mut peak) = (0.0f64, 0.0f64, 0.0f64, 0.0f64);
+    for k in 0..r.rows.len() {
+        let step = r.get(k, "step") as u64;
+        while w.step < step {
+            w.cycle().unwrap();
+        }
+        peak = peak.max(r.get(k, "wall2_fz").abs());
+        err_top = err_top.max((w.walls[1].force.z - r.get(k, "wall2_fz")).abs());
+        err_bottom = err_bottom.max((w.walls[0].force.z - r.get(k, "wall1_fz")).abs());
+        err_d = err_d.max((w.walls[1].disp.z - r.get(k, "wall2_dz")).abs());
+    }
+    assert_eq!(w.step, 20_000);
+    assert!(
+        peak > 500.0,
+        "the platen must load the block (peak {peak} N)"
+    );
+    println!(
+        "L6 compression: peak platen force {peak:.4e} N; top force error {:.3e}, bottom {:.3e} of the peak; platen displacement error {err_d:.3e} m",
+        err_top / peak,
+        err_bottom / peak
+    );
+    assert!(err_top / peak < 1e-6 && err_bottom / peak < 1e-6);
+    assert!(err_d < 1e-15);
+}
+
+/// The committed LAMMPS inputs of L6 are what the exporter writes today (a snapshot: it
+/// pins the reference's provenance, not the physics, which L6 checks).
+#[test]
+fn exporter_writes_the_committed_compression_inputs() {
+    let sc = scenario("xcheck_compression.toml");
+    let dir = std::env::temp_dir().join(format!("xcheck-export-{}", std::process::id()));
+    let opts = backfill_creep::io::lammps::ExportOptions {
+        steps: 20_000,
+        output_every: 200,
+        ..Default::default()
+    };
+    let s = backfill_creep::io::lammps::export(&sc.world, &opts, &dir).unwrap();
+    assert_eq!(
+        (s.atoms, s.atom_types, s.bonds, s.bond_types),
+        (216, 1, 540, 1)
+    );
+    let root =
+        std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("oracles/lammps/compression");
+    for f in ["in.lammps", "data.lammps"] {
+        let new = std::fs::read_to_string(dir.join(f)).unwrap();
+        let old = std::fs::read_to_string(root.join(f)).unwrap();
+        assert!(
+            new == old,
+            "{f}: the exporter output changed; rerun oracles/regenerate.sh"
+        );
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}
