@@ -66,6 +66,10 @@ enum ExportCommand {
         /// Dump every ball each this many steps (0: no dump).
         #[arg(long, default_value_t = 0)]
         dump_every: u64,
+        /// One wall fix per wall with the mean ball-wall stiffness instead of one per
+        /// wall and atom type (faster in LAMMPS, approximate with radius classes).
+        #[arg(long)]
+        one_fix_per_wall: bool,
     },
 }
 
@@ -132,6 +136,7 @@ fn run(cli: Cli) -> Result<()> {
             max_radius_classes,
             output_every,
             dump_every,
+            one_fix_per_wall,
         }) => {
             let world = source.world()?;
             let opts = lammps::ExportOptions {
@@ -140,6 +145,7 @@ fn run(cli: Cli) -> Result<()> {
                 max_radius_classes,
                 output_every,
                 dump_every,
+                wall_fix_per_type: !one_fix_per_wall,
             };
             let s = lammps::export(&world, &opts, &out)?;
             eprintln!(

@@ -210,3 +210,58 @@ fn exporter_writes_the_committed_compression_inputs() {
     }
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// `backfill-creep export lammps` writes both files, and the bond coefficients are the
+/// stiffness mapping computed here by hand from the scenario's inputs:
+/// `k̄n = Ē/(R_A+R_B)`, `k̄s = k̄n/κ̄`, `Kr = k̄nπR̄²`, `Ks = k̄sπR̄²`, `Kt = k̄sπR̄⁴/2`,
+/// `Kb = k̄nπR̄⁴/4` (relative 1e-12: a few roundings).
+#[test]
+fn cli_export_writes_the_bond_stiffness_mapping() {
+    let dir = std::env::temp_dir().join(format!("xcheck-cli-export-{}", std::process::id()));
+    let scen = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("examples/xcheck_bonded_pair.toml");
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_backfill-creep"))
+        .args(["export", "lammps", "--scenario"])
+        .arg(&scen)
+        .arg("--out")
+        .arg(&dir)
+        .args(["--steps", "100"])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(dir.join("data.lammps").exists());
+    let input = std::fs::read_to_string(dir.join("in.lammps")).unwrap();
+    assert!(input.contains("bond_style      bpm/rotational overlay/pair yes smooth no"));
+    let line = input
+        .lines()
+        .find(|l| l.starts_with("bond_coeff"))
+        .expect("a bond_coeff line");
+    let v: Vec<f64> = line
+        .split_whitespace()
+        .skip(2)
+        .map(|x| x.parse().unwrap())
+        .collect();
+    let pi = std::f64::consts::PI;
+    let (e, kratio, r) = (7.0e9, 1.5, 1e-3);
+    let kn = e / (2.0 * r);
+    let ks = kn / kratio;
+    let expect = [
+        kn * pi * r * r,
+        ks * pi * r * r,
+        ks * pi * r.powi(4) / 2.0,
+        kn * pi * r.powi(4) / 4.0,
+    ];
+    for (k, (got, want)) in v.iter().zip(expect).enumerate() {
+        let rel = (got - want).abs() / want;
+        println!(
+            "export: bond coefficient {} = {got:e}, by hand {want:e}, relative {rel:.1e}",
+            ["Kr", "Ks", "Kt", "Kb"][k]
+        );
+        assert!(rel < 1e-12);
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}

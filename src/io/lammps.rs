@@ -49,6 +49,11 @@ pub struct ExportOptions {
     pub output_every: u64,
     /// Also dump every ball each this many steps (0: no dump).
     pub dump_every: u64,
+    /// One wall fix per wall and atom type (exact ball-wall stiffness per radius
+    /// class); `false`: one fix per wall with the ball-count mean of the types'
+    /// parameters (LAMMPS then loops over the atoms once per wall, not once per wall
+    /// and type; the summary notes the largest wall-stiffness error).
+    pub wall_fix_per_type: bool,
 }
 
 impl Default for ExportOptions {
@@ -59,6 +64,7 @@ impl Default for ExportOptions {
             max_radius_classes: 16,
             output_every: 100,
             dump_every: 0,
+            wall_fix_per_type: true,
         }
     }
 }
@@ -533,18 +539,56 @@ pub fn export(world: &World, opts: &ExportOptions, dir: &Path) -> Result<ExportS
             fmt(w.normal.z)
         );
         let mut terms = [Vec::new(), Vec::new(), Vec::new()];
-        for (ty, at) in types.iter().enumerate() {
-            let p = ball_wall_params(
-                &world.materials[at.material as usize],
-                at.radius,
-                &world.materials[w.material as usize],
-            );
-            let fid = format!("w{id}t{}", ty + 1);
+        let params: Vec<_> = types
+            .iter()
+            .map(|at| {
+                ball_wall_params(
+                    &world.materials[at.material as usize],
+                    at.radius,
+                    &world.materials[w.material as usize],
+                )
+            })
+            .collect();
+        let mut fixes: Vec<(String, String, crate::world::material::LinearParams)> = Vec::new();
+        if opts.wall_fix_per_type || types.len() == 1 {
+            for (ty, p) in params.iter().enumerate() {
+                fixes.push((format!("w{id}t{}", ty + 1), format!("t{}", ty + 1), *p));
+            }
+        } else {
+            let mut count = vec![0usize; types.len()];
+            for &ty in &atom_type {
+                count[ty] += 1;
+            }
+            let total = n as f64;
+            let mean = |f: &dyn Fn(&crate::world::material::LinearParams) -> f64| {
+                params
+                    .iter()
+                    .zip(&count)
+                    .map(|(p, &c)| f(p) * c as f64)
+                    .sum::<f64>()
+                    / total
+            };
+            let p = crate::world::material::LinearParams {
+                kn: mean(&|p| p.kn),
+                ks: mean(&|p| p.ks),
+                mu: mean(&|p| p.mu),
+            };
+            let err = params
+                .iter()
+                .map(|q| (q.kn - p.kn).abs() / q.kn)
+                .fold(0.0f64, f64::max);
+            s.notes.push(format!(
+                "wall {}: one wall fix with the mean ball-wall stiffness (largest relative \
+                 stiffness error {err:.2e})",
+                w.id
+            ));
+            fixes.push((format!("w{id}"), "all".into(), p));
+        }
+        for (fid, group, p) in &fixes {
             let _ = writeln!(
                 t,
-                "fix             {fid} t{} wall/gran/region granular hooke {} 0.0 tangential \
+                "fix             {fid} {group} wall/gran/region granular hooke {} 0.0 tangential \
                  linear_history {} 0.0 {} region w{id} contacts",
-                ty + 1,
                 fmt(p.kn),
                 fmt(p.ks),
                 fmt(p.mu)
@@ -552,8 +596,7 @@ pub fn export(world: &World, opts: &ExportOptions, dir: &Path) -> Result<ExportS
             for (c, term) in terms.iter_mut().enumerate() {
                 let _ = writeln!(
                     t,
-                    "compute         {fid}f{c} t{} reduce sum f_{fid}[{}]",
-                    ty + 1,
+                    "compute         {fid}f{c} {group} reduce sum f_{fid}[{}]",
                     c + 2
                 );
                 term.push(format!("c_{fid}f{c}"));
