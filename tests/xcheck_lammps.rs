@@ -115,7 +115,9 @@ fn wall_impact_with_friction_matches_lammps() {
 /// total rotations from the particle quaternions (Wang's swing-twist decomposition).
 /// They agree to first order in the deformation (strains ~1e-5, rotations ~2e-5 rad
 /// here). The normal spring agrees to 1e-5 of its scale (measured 1.5e-7); the twisting
-/// moment differs by up to 1.0e-3 of its peak (tolerance 3e-3). The coupled shear-bending mode (shear force, its lever arm half
+/// moment differs by up to 1.0e-3 of its peak, an offset near its zero crossings of
+/// 7.5e-4 of the bending moment (tolerance 3e-3). Halving Δt leaves every difference
+/// unchanged: they are model conventions, not integration error (VALIDATION.md). The coupled shear-bending mode (shear force, its lever arm half
 /// the bond length in both codes, and the bending spring) differs by up to 1.4e-3 of
 /// its peak without drifting over five periods; its tolerance is 5e-3. Cross terms
 /// (fz, tqy: rotation of the shear force by the twist, ~1e-5 of the loads) are checked

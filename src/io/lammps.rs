@@ -434,7 +434,7 @@ pub fn export(world: &World, opts: &ExportOptions, dir: &Path) -> Result<ExportS
         "units           si\n\
          atom_style      bpm/sphere\n\
          atom_modify     map array\n\
-         boundary        f f f\n\
+         boundary        m m m\n\
          newton          on off\n\
          comm_modify     vel yes\n\
          read_data       data.lammps"
