@@ -3,6 +3,7 @@
 
 pub mod checkpoint;
 pub mod creep_scenario;
+pub mod lammps;
 pub mod output;
 pub mod plot;
 pub mod scenario;
