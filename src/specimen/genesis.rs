@@ -146,11 +146,15 @@ fn near(w: &World, gap: f64, reach: f64) -> Vec<u32> {
 /// Equilibrate to `loose` times the spec's equilibrium ratio; returns the cycles used.
 fn settle(w: &mut World, spec: &SpecimenSpec, loose: f64) -> Result<u64> {
     let s0 = w.step;
-    w.equilibrate(
-        spec.genesis.equilibrium_ratio * loose,
-        50,
-        spec.genesis.max_equilibrium_steps,
-    )?;
+    // Loose (intermediate) settles of the unbonded packing get a quarter of the cycles:
+    // near jamming a frictionless packing creeps towards equilibrium very slowly, and
+    // the bonded specimen is equilibrated tightly at the end anyway.
+    let cap = if loose > 1.0 {
+        spec.genesis.max_equilibrium_steps / 4
+    } else {
+        spec.genesis.max_equilibrium_steps
+    };
+    w.equilibrate(spec.genesis.equilibrium_ratio * loose, 50, cap)?;
     Ok(w.step - s0)
 }
 
@@ -245,7 +249,7 @@ pub fn build(spec: &SpecimenSpec) -> Result<Specimen> {
         }
         calm(&mut w);
     }
-    settle(&mut w, spec, 5.0)?;
+    settle(&mut w, spec, 10.0)?;
     // 3b-4. Grain scaling to the isotropic stress, then floaters grown; twice, as a
     // grown floater loads its neighbours.
     let mut stats = GenesisStats::default();
@@ -271,9 +275,8 @@ pub fn build(spec: &SpecimenSpec) -> Result<Specimen> {
                 }
             }
         }
-        settle(&mut w, spec, 5.0)?;
+        settle(&mut w, spec, 10.0)?;
     }
-    settle(&mut w, spec, 1.0)?;
     let t = near(&w, install_gap, 2.0 * rmax);
     let keep: Vec<bool> = (0..w.balls.len())
         .map(|i| (t[i] as usize) >= need)
@@ -281,7 +284,7 @@ pub fn build(spec: &SpecimenSpec) -> Result<Specimen> {
     stats.floaters_deleted = keep.iter().filter(|k| !**k).count();
     if stats.floaters_deleted > 0 {
         retain_balls(&mut w, &keep);
-        settle(&mut w, spec, 1.0)?;
+        settle(&mut w, spec, 10.0)?;
     }
     stats.isotropic_stress_pa = vessel_stress(&w, rc, h);
     stats.porosity_before_release = 1.0
@@ -379,25 +382,28 @@ pub fn build(spec: &SpecimenSpec) -> Result<Specimen> {
 /// Grain scaling (FishTank, pfc-psc.md §5, 4b) until the vessel's mean stress is
 /// within 50 % of the target (a packing this close to jamming is
 /// fragile: a tighter tolerance costs many cycles and changes the porosity by < 1e-4): `α = 3 V (σ₀ − σ) / Σ_balls Σ_contacts ℓ k_n Φ`, all radii
-/// × (1 + α) (|α| ≤ 5 % a round), re-settled after each round.
+/// × (1 + α) (−0.5 % ≤ α ≤ 0.2 % a round: a larger growth of a jammed packing
+/// overlaps stiff balls so much that some are pushed through the vessel), re-settled after each round.
 fn scale_to_stress(w: &mut World, spec: &SpecimenSpec, v_vessel: f64) -> Result<()> {
     let s0 = spec.isotropic_stress_pa;
-    for _ in 0..10 {
+    for _ in 0..30 {
         let sigma = vessel_stress(w, spec.radius_m, spec.height_m);
         if (sigma - s0).abs() <= 0.5 * s0 {
             break;
         }
         let denom = stiffness_moment(w);
-        let alpha = if denom > 0.0 {
-            (3.0 * v_vessel * (s0 - sigma) / denom).clamp(-0.05, 0.05)
+        let alpha = if sigma < 0.5 * s0 || denom <= 0.0 {
+            // Not jammed yet (the linear estimate needs a load-bearing network): grow
+            // by a small fixed step.
+            0.002
         } else {
-            0.01
+            (3.0 * v_vessel * (s0 - sigma) / denom).clamp(-0.005, 0.002)
         };
         for i in 0..w.balls.len() {
             let r = w.balls.radius[i] * (1.0 + alpha);
             set_radius(w, i, r);
         }
-        settle(w, spec, 5.0)?;
+        settle(w, spec, 10.0)?;
     }
     Ok(())
 }
@@ -456,8 +462,8 @@ pub fn reset_reference(w: &mut World) {
     }
 }
 
-/// For each ball of `which`, the gaps to the surfaces of balls and walls within
-/// `reach`, ascending.
+/// For each ball of `which`, the gaps to the surfaces of balls and planar walls (the
+/// platens) within `reach`, ascending.
 fn surface_gaps(w: &World, which: &[usize], reach: f64) -> Vec<Vec<f64>> {
     let mut nb = crate::neighbor::Neighbor::default();
     nb.build(&w.balls, &w.walls, reach, &[]);
@@ -475,6 +481,10 @@ fn surface_gaps(w: &World, which: &[usize], reach: f64) -> Vec<Vec<f64>> {
         }
     }
     for &(i, wi) in &nb.keys_bw {
+        // The vessel's cylinder is removed at release: it holds no ball in the end.
+        if w.walls[wi as usize].radius().is_some() {
+            continue;
+        }
         if let Some(k) = pos_of(i as usize) {
             let (_, hgt) = w.walls[wi as usize].geometry(b.pos[i as usize]);
             out[k].push(hgt - b.radius[i as usize]);

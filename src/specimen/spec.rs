@@ -210,10 +210,13 @@ impl SpecimenSpec {
     /// The preset for a type and resolution (seed 1).
     pub fn preset(specimen_type: SpecimenType, resolution: Resolution) -> Self {
         // Ball size, and rock gaps and sizes scaled so a gap holds a ball across.
-        let (rmin, gap_min, gap_max, rock) = match resolution {
-            Resolution::Test => (3.4e-3, 9.0e-3, 18.0e-3, 40.0e-3),
-            Resolution::Default => (2.2e-3, 6.0e-3, 12.0e-3, 30.0e-3),
-            Resolution::Fine => (1.25e-3, 5.0e-3, 10.0e-3, 25.0e-3),
+        // The porosity is set near the jamming point of a frictionless packing of this
+        // size in the vessel (wall effects raise it in small specimens), so the low
+        // isotropic stress is reached with little grain scaling.
+        let (rmin, gap_min, gap_max, rock, porosity) = match resolution {
+            Resolution::Test => (3.4e-3, 9.0e-3, 18.0e-3, 40.0e-3, 0.415),
+            Resolution::Default => (2.2e-3, 6.0e-3, 12.0e-3, 30.0e-3, 0.40),
+            Resolution::Fine => (1.25e-3, 5.0e-3, 10.0e-3, 25.0e-3, 0.38),
         };
         let (lo, hi) = specimen_type.angle_range_deg();
         SpecimenSpec {
@@ -224,7 +227,7 @@ impl SpecimenSpec {
             height_m: 0.150,
             ball_radius_min_m: rmin,
             ball_radius_ratio: 1.66,
-            porosity: 0.41,
+            porosity,
             isotropic_stress_pa: 1e5,
             joint_angle_deg: 0.5 * (lo + hi),
             angle_from: AngleFrom::Axis,
