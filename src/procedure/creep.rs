@@ -389,6 +389,34 @@ pub fn run_creep(sc: &CreepScenario, origin: &str, out: &Path) -> Result<CreepRu
     rep.line(&crate::procedure::specimen::summary_text(&specimen));
     rep.line("creep: measuring the UCS (or reading it from the cache)");
     let ucs = obtain_ucs(sc, &specimen, out)?;
+    run_creep_on(sc, origin, out, specimen, ucs, rep, t0)
+}
+
+/// Run the creep stages of `sc` on a given specimen and its UCS (for callers that
+/// share one specimen between runs, such as tests). The specimen and UCS sections of
+/// `sc` are not used.
+pub fn run_creep_with(
+    sc: &CreepScenario,
+    origin: &str,
+    out: &Path,
+    specimen: Specimen,
+    ucs: UcsResult,
+) -> Result<CreepRun> {
+    sc.validate(origin)?;
+    std::fs::create_dir_all(out).map_err(|e| Error::io(out, e))?;
+    let rep = Reporter::new(sc.output.progress);
+    run_creep_on(sc, origin, out, specimen, ucs, rep, Instant::now())
+}
+
+fn run_creep_on(
+    sc: &CreepScenario,
+    origin: &str,
+    out: &Path,
+    specimen: Specimen,
+    ucs: UcsResult,
+    mut rep: Reporter,
+    t0: Instant,
+) -> Result<CreepRun> {
     rep.line(&format!(
         "creep: UCS {:.3} MPa, E {:.2} GPa",
         ucs.peak_stress_pa / 1e6,

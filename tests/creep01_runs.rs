@@ -1,0 +1,236 @@
+//! The creep experiment end to end (`src/procedure/creep.rs`, issue 5), at the `test`
+//! resolution. Specimens and their UCS are built once for this binary and shared.
+//!
+//! **Snapshot tests pin regressions, not truth.** `type_i_run_is_pinned` and
+//! `type_ii_run_is_pinned` record a full creep run (genesis, UCS, load, PSC to
+//! failure): the failure time, the crack counts and the history subsampled to 40 rows,
+//! every number rounded to 4 significant digits (enough to see a changed model, few
+//! enough that the snapshot reads as results). A DEM run is chaotic: any change of
+//! arithmetic, even one that is harmless, moves the crack sequence and so these
+//! numbers. After an intended change run `cargo insta test --review` (or
+//! `cargo insta review`), check that the new run still fails in the same way (the
+//! physics tests below must pass), and accept it, saying why in the commit.
+//!
+//! Physics checks (not snapshots):
+//! * the creep curve shows decelerating, steady and accelerating creep: the mean strain
+//!   rate of the first and of the last fifth of the creep time both exceed twice the
+//!   smallest rate between equilibria, and primary creep ends before tertiary starts;
+//! * a higher creep stress gives a shorter time to failure (0.75, 0.8, 0.85 of the UCS);
+//! * bad input gives errors that name the field.
+
+use backfill_creep::io::creep_scenario::{CreepScenario, Progress, StageSpec};
+use backfill_creep::procedure::creep::{CreepRun, run_creep_with};
+use backfill_creep::procedure::ucs::{UcsResult, UcsSettings, run_ucs};
+use backfill_creep::specimen::genesis::{self, Specimen};
+use backfill_creep::specimen::spec::{Resolution, SpecimenSpec, SpecimenType};
+use serde_json::json;
+use std::path::PathBuf;
+use std::sync::OnceLock;
+
+fn prepared(t: SpecimenType) -> &'static (Specimen, UcsResult) {
+    static I: OnceLock<(Specimen, UcsResult)> = OnceLock::new();
+    static II: OnceLock<(Specimen, UcsResult)> = OnceLock::new();
+    let cell = match t {
+        SpecimenType::I => &I,
+        SpecimenType::II => &II,
+    };
+    cell.get_or_init(|| {
+        let s = genesis::build(&SpecimenSpec::preset(t, Resolution::Test)).unwrap();
+        let u = run_ucs(&s, &UcsSettings::default()).unwrap();
+        (s, u)
+    })
+}
+
+fn scenario(t: SpecimenType, fraction: f64) -> CreepScenario {
+    let mut sc = CreepScenario::default_scenario();
+    sc.specimen.specimen_type = t;
+    sc.specimen.resolution = Resolution::Test;
+    sc.creep.stages = vec![StageSpec {
+        stress_pa: None,
+        stress_fraction_of_ucs: Some(fraction),
+        duration_s: None,
+    }];
+    sc.output.progress = Progress::None;
+    sc.output.vtu_snapshots = 2;
+    sc
+}
+
+fn out_dir(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("backfill-creep-tests-{}", std::process::id())).join(name);
+    let _ = std::fs::remove_dir_all(&d);
+    d
+}
+
+fn run(t: SpecimenType, fraction: f64, name: &str) -> CreepRun {
+    let (s, u) = prepared(t);
+    run_creep_with(&scenario(t, fraction), name, &out_dir(name), s.clone(), u.clone()).unwrap()
+}
+
+fn run_i() -> &'static CreepRun {
+    static R: OnceLock<CreepRun> = OnceLock::new();
+    R.get_or_init(|| run(SpecimenType::I, 0.8, "type_i_0.8"))
+}
+
+fn run_ii() -> &'static CreepRun {
+    static R: OnceLock<CreepRun> = OnceLock::new();
+    R.get_or_init(|| run(SpecimenType::II, 0.8, "type_ii_0.8"))
+}
+
+/// `x` rounded to 4 significant digits.
+fn sig(x: f64) -> f64 {
+    if x == 0.0 || !x.is_finite() {
+        return x;
+    }
+    let e = x.abs().log10().floor() as i32 - 3;
+    let p = 10f64.powi(e);
+    (x / p).round() * p
+}
+
+fn pinned(r: &CreepRun) -> serde_json::Value {
+    let h = &r.history;
+    let n = h.len();
+    let rows: Vec<serde_json::Value> = (0..40)
+        .map(|k| k * (n - 1) / 39)
+        .map(|i| {
+            let x = &h[i];
+            json!([
+                sig(x.psc_time_s),
+                x.stage,
+                sig(x.axial_stress_pa),
+                sig(x.axial_strain),
+                sig(x.lateral_strain),
+                x.cracks_tension,
+                x.cracks_shear
+            ])
+        })
+        .collect();
+    let s = &r.summary;
+    json!({
+        "status": s.status,
+        "failure_time_s": s.failure_time_s.map(sig),
+        "ucs_pa": sig(s.ucs_pa),
+        "balls": s.balls,
+        "bonds": s.bonds,
+        "cracks": [s.cracks.0, s.cracks.1],
+        "axial_strain_at_end": sig(s.axial_strain_at_end),
+        "lateral_strain_at_end": sig(s.lateral_strain_at_end),
+        "history_rows": n,
+        "history_columns": ["psc_time_s", "stage", "axial_stress_Pa", "axial_strain", "lateral_strain", "cracks_tension", "cracks_shear"],
+        "history": rows,
+    })
+}
+
+#[test]
+fn type_i_run_is_pinned() {
+    insta::assert_json_snapshot!("type_i_creep_run", pinned(run_i()));
+}
+
+#[test]
+fn type_ii_run_is_pinned() {
+    insta::assert_json_snapshot!("type_ii_creep_run", pinned(run_ii()));
+}
+
+#[test]
+fn creep_curve_decelerates_steadies_and_accelerates() {
+    for r in [run_i(), run_ii()] {
+        let s = &r.summary;
+        let c = &s.creep_stages;
+        eprintln!(
+            "type {}: failure at {:?} s, rates early {:?}, min {:?}, late {:?}; primary ends {:?}, tertiary starts {:?}",
+            s.specimen_type, s.failure_time_s, c.early_rate_per_s, c.min_rate_per_s, c.late_rate_per_s,
+            c.primary_end_s, c.tertiary_start_s
+        );
+        assert!(s.failure_time_s.is_some(), "no failure: {}", s.status);
+        let min = c.min_rate_per_s.unwrap();
+        assert!(c.early_rate_per_s.unwrap() > 2.0 * min, "no decelerating stage");
+        assert!(c.late_rate_per_s.unwrap() > 2.0 * min, "no accelerating stage");
+        assert!(c.primary_end_s.unwrap() < c.tertiary_start_s.unwrap());
+    }
+}
+
+#[test]
+fn higher_creep_stress_fails_sooner() {
+    let lo = run(SpecimenType::I, 0.75, "type_i_0.75");
+    let mid = run_i();
+    let hi = run(SpecimenType::I, 0.85, "type_i_0.85");
+    let t = |r: &CreepRun| r.summary.failure_time_s.expect("failed");
+    eprintln!(
+        "time to failure: {:.4e} s at 0.75 UCS, {:.4e} s at 0.8, {:.4e} s at 0.85",
+        t(&lo),
+        t(mid),
+        t(&hi)
+    );
+    assert!(t(&hi) < t(mid) && t(mid) < t(&lo));
+}
+
+#[test]
+fn outputs_are_written() {
+    let _ = run_i();
+    let d = std::env::temp_dir()
+        .join(format!("backfill-creep-tests-{}", std::process::id()))
+        .join("type_i_0.8");
+    let history = std::fs::read_to_string(d.join("history.csv")).unwrap();
+    let head = history.lines().next().unwrap();
+    for col in [
+        "psc_time_s",
+        "step",
+        "stage",
+        "axial_stress_Pa",
+        "axial_strain",
+        "lateral_strain",
+        "volumetric_strain",
+        "cracks_tension",
+        "cracks_shear",
+    ] {
+        assert!(head.split(',').any(|c| c == col), "history.csv lacks {col}");
+    }
+    assert_eq!(history.lines().count(), run_i().history.len() + 1);
+    for f in ["rocks.csv", "cracks.csv", "creep.pvd", "creep.svg", "rocks.svg", "cracks.svg", "summary.json"] {
+        assert!(d.join(f).exists(), "{f} missing");
+    }
+    let pvd = std::fs::read_to_string(d.join("creep.pvd")).unwrap();
+    assert!(pvd.contains("load.vtu") && pvd.contains("final.vtu"));
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(d.join("summary.json")).unwrap()).unwrap();
+    assert!(summary["failure_time_s"].is_number());
+    assert_eq!(summary["seed"], 1);
+    assert!(summary["fits"].as_array().unwrap().len() == 2);
+}
+
+#[test]
+fn bad_input_names_the_field() {
+    let (s, u) = prepared(SpecimenType::I);
+    // A creep stress above the UCS.
+    let mut sc = scenario(SpecimenType::I, 0.8);
+    sc.creep.stages[0] = StageSpec {
+        stress_pa: Some(2.0 * u.peak_stress_pa),
+        stress_fraction_of_ucs: None,
+        duration_s: None,
+    };
+    let e = run_creep_with(&sc, "bad.toml", &out_dir("bad"), s.clone(), u.clone())
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("creep.stages[0].stress_pa") && e.contains("UCS"), "{e}");
+    // Negative duration and unknown type, through the TOML.
+    let text = backfill_creep::io::creep_scenario::DEFAULT_SCENARIO.replace(
+        "stages = [{ stress_fraction_of_ucs = 0.8 }]",
+        "stages = [{ stress_fraction_of_ucs = 0.6, duration_s = -5.0 }, { stress_fraction_of_ucs = 0.8 }]",
+    );
+    let e = backfill_creep::io::creep_scenario::parse(&text, "bad.toml").unwrap_err().to_string();
+    assert!(e.contains("creep.stages[0].duration_s") && e.contains("> 0"), "{e}");
+    let text = backfill_creep::io::creep_scenario::DEFAULT_SCENARIO.replace("type = \"I\"", "type = \"III\"");
+    let e = backfill_creep::io::creep_scenario::parse(&text, "bad.toml").unwrap_err().to_string();
+    assert!(e.contains("specimen.type"), "{e}");
+    let text = backfill_creep::io::creep_scenario::DEFAULT_SCENARIO
+        .replace("stress_fraction_of_ucs = 0.8 }]", "stress_fraction_of_ucs = 1.2 }]");
+    let e = backfill_creep::io::creep_scenario::parse(&text, "bad.toml").unwrap_err().to_string();
+    assert!(e.contains("stress_fraction_of_ucs") && e.contains("below the UCS"), "{e}");
+    // The command line refuses an unknown type.
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_backfill-creep"))
+        .args(["creep", "--type", "III"])
+        .output()
+        .unwrap();
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("--type") && err.contains("III"), "{err}");
+}

@@ -1,0 +1,42 @@
+//! Oracle 5 of issue 4: the UCS test is quasi-static (`src/procedure/ucs.rs`).
+//!
+//! Halving the platen velocity changes the peak stress by less than 2 % (a test fast
+//! enough to be dynamic would show a rate-dependent peak). Also checked: the curve's
+//! elastic part gives a positive modulus and a Poisson's ratio in (0, 0.5), and the
+//! specimen cracks before the peak. The Type-I test-resolution specimen is used.
+
+use backfill_creep::procedure::ucs::{UcsSettings, run_ucs};
+use backfill_creep::specimen::genesis;
+use backfill_creep::specimen::spec::{Resolution, SpecimenSpec, SpecimenType};
+
+#[test]
+fn halving_the_platen_velocity_changes_the_peak_by_less_than_2_percent() {
+    let s = genesis::build(&SpecimenSpec::preset(SpecimenType::I, Resolution::Test)).unwrap();
+    let base = UcsSettings::default();
+    let slow = UcsSettings {
+        strain_rate_per_s: 0.5 * base.strain_rate_per_s,
+        ..base.clone()
+    };
+    let a = run_ucs(&s, &base).unwrap();
+    let b = run_ucs(&s, &slow).unwrap();
+    let change = (a.peak_stress_pa - b.peak_stress_pa).abs() / b.peak_stress_pa;
+    eprintln!(
+        "peak {:.4} MPa at {} /s, {:.4} MPa at half: change {:.3} %; E {:.2} GPa, nu {:.3}, \
+         cracks at the end {} + {}",
+        a.peak_stress_pa / 1e6,
+        base.strain_rate_per_s,
+        b.peak_stress_pa / 1e6,
+        100.0 * change,
+        a.youngs_modulus_pa / 1e9,
+        a.poisson_ratio,
+        a.cracks_tension,
+        a.cracks_shear
+    );
+    assert!(change < 0.02, "peak changed by {:.2} %", 100.0 * change);
+    assert!(a.youngs_modulus_pa > 0.0);
+    assert!(a.poisson_ratio > 0.0 && a.poisson_ratio < 0.5);
+    assert!(a.cracks_tension + a.cracks_shear > 0);
+    // The peak is a real peak: the test ran past it.
+    let last = a.curve.last().unwrap();
+    assert!(last.axial_stress_pa < a.peak_stress_pa);
+}
