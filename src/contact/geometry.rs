@@ -59,7 +59,11 @@ pub struct PlaneRotation {
 
 impl PlaneRotation {
     /// Shortest arc from `n_old` to `n`, then `twist` about `n`.
-    #[inline]
+    ///
+    /// Always inlined (as is [`PlaneRotation::apply`]): a bonded contact evaluates
+    /// several rotations whose divisions and square roots are independent, and only
+    /// inlined they overlap in the pipeline. Inlining changes no arithmetic.
+    #[inline(always)]
     pub fn new(n_old: DVec3, n: DVec3, twist: f64) -> Self {
         let axis = n_old.cross(n);
         let s = axis.length();
@@ -89,7 +93,7 @@ impl PlaneRotation {
     }
 
     /// Rotate `v`, project it onto the new plane and restore its length.
-    #[inline]
+    #[inline(always)]
     pub fn apply(&self, v: DVec3) -> DVec3 {
         let len2 = v.length_squared();
         if len2 == 0.0 {
