@@ -14,7 +14,7 @@
 //!
 //! The time-step loop allocates nothing once the contact buffers have grown.
 
-use crate::contact::geometry::PlaneRotation;
+use crate::contact::geometry::{PlaneRotation, same_bits};
 use crate::contact::linear::strain_energy;
 use crate::contact::parallel_bond::{self, Increment};
 use crate::contact::store::NO_BOND;
@@ -448,8 +448,25 @@ impl World {
             let mut f = DVec3::ZERO;
             let mut m_pure = DVec3::ZERO;
             let lin_overlap = overlap - linear_ref;
+            // The rotation of the stored linear shear force, `(n_old, rotation)`, kept
+            // for the bond: once a bonded pair has been in contact for a step, its
+            // linear contact and its bond were stored against the same normal, and one
+            // rotation serves both (bitwise the same as building it twice). A rotation
+            // is built only for a non-zero stored vector (`apply` leaves a zero one
+            // as it is) and not at all for `k_s = 0` (the law ignores it).
+            let mut lin_rot: Option<(DVec3, PlaneRotation)> = None;
             if lin_overlap > 0.0 {
-                let (fl, d) = c.update_linear(k, overlap, lin_overlap, n, dus, twist);
+                let fs_rot = if !c.active[k] || c.params[k].ks == 0.0 {
+                    DVec3::ZERO
+                } else if c.fs[k].length_squared() == 0.0 {
+                    c.fs[k]
+                } else {
+                    let n_old = c.normal[k];
+                    let rot = PlaneRotation::new(n_old, n, twist);
+                    lin_rot = Some((n_old, rot));
+                    rot.apply(c.fs[k])
+                };
+                let (fl, d) = c.update_linear_rotated(k, overlap, lin_overlap, n, dus, fs_rot);
                 slip += d;
                 f = fl;
             } else if c.active[k] {
@@ -460,9 +477,14 @@ impl World {
                 let r = bonds.radius[m];
                 let n_old = bonds.normal[m];
                 let bf = &mut bonds.force[m];
-                let rot = PlaneRotation::new(n_old, n, twist);
-                bf.fs = rot.apply(bf.fs);
-                bf.mb = rot.apply(bf.mb);
+                if bf.fs.length_squared() != 0.0 || bf.mb.length_squared() != 0.0 {
+                    let rot = match lin_rot {
+                        Some((n_lin, rot)) if same_bits(n_lin, n_old) => rot,
+                        _ => PlaneRotation::new(n_old, n, twist),
+                    };
+                    bf.fs = rot.apply(bf.fs);
+                    bf.mb = rot.apply(bf.mb);
+                }
                 let dth = (wj - wi) * dt_incr;
                 let dtt = dth.dot(n);
                 let inc = Increment {

@@ -28,6 +28,15 @@ pub fn rotate_into_plane(v: DVec3, n_old: DVec3, n: DVec3, twist: f64) -> DVec3 
     PlaneRotation::new(n_old, n, twist).apply(v)
 }
 
+/// Are two normals the same bit for bit? Then a [`PlaneRotation`] built from one serves
+/// the other exactly (`==` would also equate `-0.0` and `0.0`, which may round apart).
+#[inline]
+pub fn same_bits(a: DVec3, b: DVec3) -> bool {
+    a.x.to_bits() == b.x.to_bits()
+        && a.y.to_bits() == b.y.to_bits()
+        && a.z.to_bits() == b.z.to_bits()
+}
+
 /// `sin θ`, `cos θ`: Taylor polynomials for `|θ| < 1e-2` (truncation below 1e-22
 /// relative, far under round-off; the twist of one step is always that small), `libm`
 /// otherwise. Both paths are portable, so results stay bitwise reproducible.

@@ -85,11 +85,28 @@ impl ContactList {
         dus: DVec3,
         twist: f64,
     ) -> (DVec3, f64) {
-        let fs_rot = if self.active[k] {
+        let fs_rot = if self.active[k] && self.params[k].ks != 0.0 {
             rotate_into_plane(self.fs[k], self.normal[k], n, twist)
         } else {
             DVec3::ZERO
         };
+        self.update_linear_rotated(k, overlap, lin_overlap, n, dus, fs_rot)
+    }
+
+    /// [`ContactList::update_linear`] with the stored shear force already turned into
+    /// the current plane by the caller (`fs_rot`: zero if the pair was inactive; unused
+    /// when `k_s = 0`), so that a bonded pair can share one rotation between the
+    /// linear contact and its bond.
+    #[inline]
+    pub fn update_linear_rotated(
+        &mut self,
+        k: usize,
+        overlap: f64,
+        lin_overlap: f64,
+        n: DVec3,
+        dus: DVec3,
+        fs_rot: DVec3,
+    ) -> (DVec3, f64) {
         let out = linear_force(&self.params[k], lin_overlap, dus, fs_rot);
         self.active[k] = true;
         self.normal[k] = n;
