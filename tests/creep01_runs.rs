@@ -56,14 +56,23 @@ fn scenario(t: SpecimenType, fraction: f64) -> CreepScenario {
 }
 
 fn out_dir(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("backfill-creep-tests-{}", std::process::id())).join(name);
+    let d = std::env::temp_dir()
+        .join(format!("backfill-creep-tests-{}", std::process::id()))
+        .join(name);
     let _ = std::fs::remove_dir_all(&d);
     d
 }
 
 fn run(t: SpecimenType, fraction: f64, name: &str) -> CreepRun {
     let (s, u) = prepared(t);
-    run_creep_with(&scenario(t, fraction), name, &out_dir(name), s.clone(), u.clone()).unwrap()
+    run_creep_with(
+        &scenario(t, fraction),
+        name,
+        &out_dir(name),
+        s.clone(),
+        u.clone(),
+    )
+    .unwrap()
 }
 
 fn run_i() -> &'static CreepRun {
@@ -137,13 +146,24 @@ fn creep_curve_decelerates_steadies_and_accelerates() {
         let c = &s.creep_stages;
         eprintln!(
             "type {}: failure at {:?} s, rates early {:?}, min {:?}, late {:?}; primary ends {:?}, tertiary starts {:?}",
-            s.specimen_type, s.failure_time_s, c.early_rate_per_s, c.min_rate_per_s, c.late_rate_per_s,
-            c.primary_end_s, c.tertiary_start_s
+            s.specimen_type,
+            s.failure_time_s,
+            c.early_rate_per_s,
+            c.min_rate_per_s,
+            c.late_rate_per_s,
+            c.primary_end_s,
+            c.tertiary_start_s
         );
         assert!(s.failure_time_s.is_some(), "no failure: {}", s.status);
         let min = c.min_rate_per_s.unwrap();
-        assert!(c.early_rate_per_s.unwrap() > 2.0 * min, "no decelerating stage");
-        assert!(c.late_rate_per_s.unwrap() > 2.0 * min, "no accelerating stage");
+        assert!(
+            c.early_rate_per_s.unwrap() > 2.0 * min,
+            "no decelerating stage"
+        );
+        assert!(
+            c.late_rate_per_s.unwrap() > 2.0 * min,
+            "no accelerating stage"
+        );
         assert!(c.primary_end_s.unwrap() < c.tertiary_start_s.unwrap());
     }
 }
@@ -185,7 +205,15 @@ fn outputs_are_written() {
         assert!(head.split(',').any(|c| c == col), "history.csv lacks {col}");
     }
     assert_eq!(history.lines().count(), run_i().history.len() + 1);
-    for f in ["rocks.csv", "cracks.csv", "creep.pvd", "creep.svg", "rocks.svg", "cracks.svg", "summary.json"] {
+    for f in [
+        "rocks.csv",
+        "cracks.csv",
+        "creep.pvd",
+        "creep.svg",
+        "rocks.svg",
+        "cracks.svg",
+        "summary.json",
+    ] {
         assert!(d.join(f).exists(), "{f} missing");
     }
     let pvd = std::fs::read_to_string(d.join("creep.pvd")).unwrap();
@@ -210,21 +238,39 @@ fn bad_input_names_the_field() {
     let e = run_creep_with(&sc, "bad.toml", &out_dir("bad"), s.clone(), u.clone())
         .unwrap_err()
         .to_string();
-    assert!(e.contains("creep.stages[0].stress_pa") && e.contains("UCS"), "{e}");
+    assert!(
+        e.contains("creep.stages[0].stress_pa") && e.contains("UCS"),
+        "{e}"
+    );
     // Negative duration and unknown type, through the TOML.
     let text = backfill_creep::io::creep_scenario::DEFAULT_SCENARIO.replace(
         "stages = [{ stress_fraction_of_ucs = 0.8 }]",
         "stages = [{ stress_fraction_of_ucs = 0.6, duration_s = -5.0 }, { stress_fraction_of_ucs = 0.8 }]",
     );
-    let e = backfill_creep::io::creep_scenario::parse(&text, "bad.toml").unwrap_err().to_string();
-    assert!(e.contains("creep.stages[0].duration_s") && e.contains("> 0"), "{e}");
-    let text = backfill_creep::io::creep_scenario::DEFAULT_SCENARIO.replace("type = \"I\"", "type = \"III\"");
-    let e = backfill_creep::io::creep_scenario::parse(&text, "bad.toml").unwrap_err().to_string();
-    assert!(e.contains("specimen.type"), "{e}");
+    let e = backfill_creep::io::creep_scenario::parse(&text, "bad.toml")
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("creep.stages[0].duration_s") && e.contains("> 0"),
+        "{e}"
+    );
     let text = backfill_creep::io::creep_scenario::DEFAULT_SCENARIO
-        .replace("stress_fraction_of_ucs = 0.8 }]", "stress_fraction_of_ucs = 1.2 }]");
-    let e = backfill_creep::io::creep_scenario::parse(&text, "bad.toml").unwrap_err().to_string();
-    assert!(e.contains("stress_fraction_of_ucs") && e.contains("below the UCS"), "{e}");
+        .replace("type = \"I\"", "type = \"III\"");
+    let e = backfill_creep::io::creep_scenario::parse(&text, "bad.toml")
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("specimen.type"), "{e}");
+    let text = backfill_creep::io::creep_scenario::DEFAULT_SCENARIO.replace(
+        "stress_fraction_of_ucs = 0.8 }]",
+        "stress_fraction_of_ucs = 1.2 }]",
+    );
+    let e = backfill_creep::io::creep_scenario::parse(&text, "bad.toml")
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("stress_fraction_of_ucs") && e.contains("below the UCS"),
+        "{e}"
+    );
     // The command line refuses an unknown type.
     let out = std::process::Command::new(env!("CARGO_BIN_EXE_backfill-creep"))
         .args(["creep", "--type", "III"])

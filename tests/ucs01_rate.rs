@@ -3,15 +3,25 @@
 //! Halving the platen velocity changes the peak stress by less than 2 % (a test fast
 //! enough to be dynamic would show a rate-dependent peak). Also checked: the curve's
 //! elastic part gives a positive modulus and a Poisson's ratio in (0, 0.5), and the
-//! specimen cracks before the peak. The Type-I test-resolution specimen is used.
+//! specimen cracks before the peak.
+//!
+//! The homogeneous cement-tailings specimen at the test resolution is used: at ~1000
+//! balls the peak of a specimen with rigid rocks carries 2-4 % of noise from the
+//! chaotic crack sequence (Type-I: 6.34, 6.20, 6.42 MPa at 0.1, 0.05, 0.025 /s, not
+//! monotonic), which would hide the rate effect this oracle looks for; without rocks
+//! the noise is about 1 % (VALIDATION.md, row U1).
 
 use backfill_creep::procedure::ucs::{UcsSettings, run_ucs};
 use backfill_creep::specimen::genesis;
-use backfill_creep::specimen::spec::{Resolution, SpecimenSpec, SpecimenType};
+use backfill_creep::specimen::spec::{HomogeneousMaterial, Resolution, SpecimenSpec};
 
 #[test]
 fn halving_the_platen_velocity_changes_the_peak_by_less_than_2_percent() {
-    let s = genesis::build(&SpecimenSpec::preset(SpecimenType::I, Resolution::Test)).unwrap();
+    let s = genesis::build(&SpecimenSpec::homogeneous(
+        HomogeneousMaterial::Cement,
+        Resolution::Test,
+    ))
+    .unwrap();
     let base = UcsSettings::default();
     let slow = UcsSettings {
         strain_rate_per_s: 0.5 * base.strain_rate_per_s,

@@ -91,7 +91,8 @@ pub struct StageRun {
     pub end: String,
 }
 
-/// Creep-stage boundaries detected from the strain rate (PSC time, s).
+/// Creep-stage boundaries detected from the strain rate (PSC time, s; see
+/// [`detect_stages`]).
 #[derive(Clone, Debug, Default, Serialize, Deserialize, PartialEq)]
 pub struct CreepStages {
     /// End of decelerating (primary) creep.
@@ -324,6 +325,7 @@ struct Reporter {
     bar: Option<indicatif::ProgressBar>,
     log: bool,
     last_log: Instant,
+    start: Instant,
 }
 
 impl Reporter {
@@ -343,9 +345,11 @@ impl Reporter {
             log: mode == Progress::Log || (mode == Progress::Auto && bar.is_none()),
             bar,
             last_log: Instant::now(),
+            start: Instant::now(),
         }
     }
     fn line(&mut self, text: &str) {
+        let text = format!("[{:6.1} s] {text}", self.start.elapsed().as_secs_f64());
         if let Some(b) = &self.bar {
             b.println(text);
         } else if self.log {
@@ -640,7 +644,11 @@ fn run_creep_on(
         mon.history.len() - 1
     };
     let monitored = choose_monitored(sc, &specimen, &mon.rocks[last_eq]);
-    let creep_rows: Vec<&HistoryRow> = mon.history.iter().filter(|r| r.stage > 0).collect();
+    // Up to the last equilibrium: the lost one is not a point of the creep curve.
+    let creep_rows: Vec<&HistoryRow> = mon.history[..=last_eq]
+        .iter()
+        .filter(|r| r.stage > 0)
+        .collect();
     let stages_found = detect_stages(&creep_rows, after_load);
     let fits = if sc.output.fit_creep_laws {
         fit_laws(&creep_rows, &stage_runs, after_load)
@@ -722,9 +730,12 @@ fn choose_monitored(
     lower
 }
 
-/// Creep stages from the strain rate of the creep rows (module doc of [`CreepStages`]):
-/// rates between consecutive equilibria, the smallest positive one is the steady rate;
-/// primary creep ends at the first rate within 2× of it, tertiary starts after the last.
+/// Creep stages from the strain rate of the creep rows: the creep time (end of
+/// loading to the last equilibrium) is cut into 20 equal bins, the strain interpolated
+/// linearly at their edges, and each bin's mean rate taken. The smallest bin rate is
+/// the steady rate; primary (decelerating) creep ends with the first bin within 2× of
+/// it, tertiary (accelerating) creep starts after the last such bin. `early` and
+/// `late` are the mean rates of the first and last fifth.
 pub fn detect_stages(rows: &[&HistoryRow], after_load: f64) -> CreepStages {
     let mut pts: Vec<(f64, f64)> = rows
         .iter()
@@ -734,40 +745,30 @@ pub fn detect_stages(rows: &[&HistoryRow], after_load: f64) -> CreepStages {
     if pts.len() < 5 {
         return CreepStages::default();
     }
-    let rates: Vec<(f64, f64)> = pts
-        .windows(2)
-        .map(|p| {
-            (
-                0.5 * (p[0].0 + p[1].0),
-                (p[1].1 - p[0].1) / (p[1].0 - p[0].0),
-            )
-        })
-        .collect();
-    let min = rates
-        .iter()
-        .map(|r| r.1)
-        .filter(|r| *r > 0.0)
-        .fold(f64::INFINITY, f64::min);
-    if !min.is_finite() {
+    let (t0, t1) = (pts[0].0, pts[pts.len() - 1].0);
+    if t1 <= t0 {
         return CreepStages::default();
     }
-    let first = rates.iter().find(|r| r.1 <= 2.0 * min).map(|r| r.0);
-    let last = rates.iter().rev().find(|r| r.1 <= 2.0 * min).map(|r| r.0);
-    let t_end = pts.last().expect("non-empty").0;
-    let mean_rate = |a: f64, b: f64| {
-        let inside: Vec<&(f64, f64)> = pts.iter().filter(|p| p.0 >= a && p.0 <= b).collect();
-        if inside.len() < 2 {
-            return None;
-        }
-        let (p, q) = (inside[0], inside[inside.len() - 1]);
-        (q.0 > p.0).then(|| (q.1 - p.1) / (q.0 - p.0))
+    let at = |t: f64| -> f64 {
+        let k = pts.partition_point(|p| p.0 <= t).clamp(1, pts.len() - 1);
+        let (a, b) = (pts[k - 1], pts[k]);
+        a.1 + (b.1 - a.1) * (t - a.0) / (b.0 - a.0)
     };
+    const BINS: usize = 20;
+    let edge = |k: usize| t0 + (t1 - t0) * k as f64 / BINS as f64;
+    let rates: Vec<f64> = (0..BINS)
+        .map(|k| (at(edge(k + 1)) - at(edge(k))) / (edge(k + 1) - edge(k)))
+        .collect();
+    let min = rates.iter().copied().fold(f64::INFINITY, f64::min);
+    let first = rates.iter().position(|r| *r <= 2.0 * min.max(0.0));
+    let last = rates.iter().rposition(|r| *r <= 2.0 * min.max(0.0));
+    let mean = |a: usize, b: usize| (at(edge(b)) - at(edge(a))) / (edge(b) - edge(a));
     CreepStages {
-        primary_end_s: first,
-        tertiary_start_s: last,
+        primary_end_s: first.map(edge),
+        tertiary_start_s: last.map(|k| edge(k + 1)),
         min_rate_per_s: Some(min),
-        early_rate_per_s: mean_rate(0.0, 0.2 * t_end),
-        late_rate_per_s: mean_rate(0.8 * t_end, t_end),
+        early_rate_per_s: Some(mean(0, BINS / 5)),
+        late_rate_per_s: Some(mean(BINS - BINS / 5, BINS)),
     }
 }
 

@@ -216,7 +216,7 @@ impl SpecimenSpec {
         let (rmin, gap_min, gap_max, rock, porosity) = match resolution {
             Resolution::Test => (3.4e-3, 9.0e-3, 18.0e-3, 40.0e-3, 0.415),
             Resolution::Default => (2.2e-3, 6.0e-3, 12.0e-3, 30.0e-3, 0.40),
-            Resolution::Fine => (1.25e-3, 5.0e-3, 10.0e-3, 25.0e-3, 0.38),
+            Resolution::Fine => (1.25e-3, 5.0e-3, 10.0e-3, 25.0e-3, 0.385),
         };
         let (lo, hi) = specimen_type.angle_range_deg();
         SpecimenSpec {
