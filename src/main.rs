@@ -35,6 +35,10 @@ enum Command {
         /// Write a checkpoint of the final state here.
         #[arg(long)]
         checkpoint: Option<PathBuf>,
+        /// Start from a specimen file written by `specimen`; the scenario then gives
+        /// only the run length and the outputs.
+        #[arg(long, conflicts_with = "resume")]
+        specimen: Option<PathBuf>,
     },
     /// Build a Type-I or Type-II specimen: writes specimen.json (for later commands),
     /// report.json and specimen.vtu.
@@ -172,13 +176,20 @@ fn run(cli: Cli) -> Result<()> {
             out,
             resume,
             checkpoint: ckpt,
+            specimen: from_specimen,
         } => {
-            let sc = scenario::load(&scenario)?;
-            let mut world = match resume {
-                Some(p) => checkpoint::load(&p)?,
-                None => sc.world,
+            let (mut world, run) = match (resume, from_specimen) {
+                (Some(p), _) => (checkpoint::load(&p)?, scenario::load_run(&scenario)?),
+                (None, Some(p)) => (
+                    backfill_creep::specimen::genesis::load(&p)?.world,
+                    scenario::load_run(&scenario)?,
+                ),
+                (None, None) => {
+                    let sc = scenario::load(&scenario)?;
+                    (sc.world, sc.run)
+                }
             };
-            let result = simulate(&mut world, &sc.run, &out);
+            let result = simulate(&mut world, &run, &out);
             if let Some(p) = ckpt {
                 // Keep the last good state only: a failed run's state is not resumable.
                 if result.is_ok() {

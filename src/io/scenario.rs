@@ -405,6 +405,10 @@ pub fn load(path: &Path) -> Result<Scenario> {
 
 /// Parse and validate scenario text; `file` names it in errors.
 pub fn parse(text: &str, file: &str) -> Result<Scenario> {
+    build(&parse_file(text, file)?, file)
+}
+
+fn parse_file(text: &str, file: &str) -> Result<ScenarioFile> {
     let de = toml::Deserializer::parse(text)
         .map_err(|e| Error::scenario(file, "<document>", one_line(&e.to_string())))?;
     let spec: ScenarioFile = serde_path_to_error::deserialize(de).map_err(|e| {
@@ -416,7 +420,7 @@ pub fn parse(text: &str, file: &str) -> Result<Scenario> {
         };
         Error::scenario(file, field, one_line(&e.into_inner().to_string()))
     })?;
-    build(&spec, file)
+    Ok(spec)
 }
 
 fn one_line(s: &str) -> String {
@@ -456,6 +460,19 @@ impl Check<'_> {
 
 /// Validate a parsed scenario and build its world.
 pub fn build(spec: &ScenarioFile, file: &str) -> Result<Scenario> {
+    build_checked(spec, file, true)
+}
+
+/// Read a scenario that only gives the run length and outputs of a run whose world
+/// comes from elsewhere (`simulate --resume` or `--specimen`): it may have no balls.
+pub fn load_run(path: &Path) -> Result<RunSpec> {
+    let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+    let file = path.display().to_string();
+    let spec = parse_file(&text, &file)?;
+    Ok(build_checked(&spec, &file, false)?.run)
+}
+
+fn build_checked(spec: &ScenarioFile, file: &str, need_balls: bool) -> Result<Scenario> {
     let c = Check { file };
     if spec.version != 1 {
         return Err(c.err(
@@ -627,7 +644,7 @@ pub fn build(spec: &ScenarioFile, file: &str) -> Result<Scenario> {
             }
         }
     }
-    if world.balls.is_empty() {
+    if need_balls && world.balls.is_empty() {
         return Err(c.err(
             "balls",
             "the scenario has no balls; add [[balls]] or [[lattice]]",

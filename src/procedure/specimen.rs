@@ -14,9 +14,15 @@ pub fn make_specimen(spec: &SpecimenSpec, out: &Path) -> Result<Specimen> {
     Ok(s)
 }
 
-/// Write specimen.json and report.json into `out`.
+/// Write specimen.json, report.json and specimen.vtu (id, radius, material, rock id,
+/// velocity, displacement) into `out`.
 pub fn write_specimen(s: &Specimen, out: &Path) -> Result<()> {
     genesis::save(s, &out.join("specimen.json"))?;
+    crate::io::vtu::write_balls_vtu(
+        &out.join("specimen.vtu"),
+        &s.world,
+        Some(&crate::procedure::creep::rock_ids(&s.world)),
+    )?;
     let p = out.join("report.json");
     let text = serde_json::to_string_pretty(&s.report).expect("report serialises");
     std::fs::write(&p, text).map_err(|e| Error::io(&p, e))?;

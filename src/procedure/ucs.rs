@@ -8,7 +8,8 @@
 //! Young's modulus (least-squares slope of stress over axial strain between 10 % and
 //! 50 % of the peak, before it), Poisson's ratio (slope of lateral over axial strain in
 //! the same window) and the cracks. The test stops when the stress has fallen below
-//! `stop_fraction` of the peak after it, or at `max_strain`.
+//! `stop_fraction` of the peak after it (once the peak is above twice any residual
+//! starting stress), or at `max_strain`.
 
 use crate::error::{Error, Result};
 use crate::specimen::genesis::{BOTTOM, Specimen, TOP};
@@ -34,7 +35,7 @@ pub struct UcsSettings {
 impl Default for UcsSettings {
     fn default() -> Self {
         UcsSettings {
-            strain_rate_per_s: 0.1,
+            strain_rate_per_s: 0.2,
             damping: 0.7,
             stop_fraction: 0.7,
             max_strain: 0.03,
@@ -155,7 +156,7 @@ pub fn run_ucs(specimen: &Specimen, settings: &UcsSettings) -> Result<UcsResult>
         curve.push(p);
         p
     };
-    record(&s, &mut curve);
+    let initial = record(&s, &mut curve).axial_stress_pa.max(0.0);
     loop {
         s.world.run(settings.record_every)?;
         let p = record(&s, &mut curve);
@@ -163,7 +164,10 @@ pub fn run_ucs(specimen: &Specimen, settings: &UcsSettings) -> Result<UcsResult>
             peak = p.axial_stress_pa;
             at_peak = p.axial_strain;
         }
-        if (peak > 0.0 && p.axial_stress_pa < settings.stop_fraction * peak)
+        // The peak counts once the stress has risen well above any residual start
+        // stress (a transient dip at the start is not a post-peak drop).
+        let loaded = peak > 2.0 * initial && p.axial_strain > 1e-5;
+        if (loaded && p.axial_stress_pa < settings.stop_fraction * peak)
             || p.axial_strain >= settings.max_strain
         {
             break;

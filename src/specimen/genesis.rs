@@ -26,8 +26,10 @@
 //! 6. **Bonds** at gap `≤ install_gap_ratio · R_min`: phyllite bonds inside a cluster
 //!    rock, cement-tailings bonds everywhere else (matrix, rock-matrix interface);
 //!    pebbles of one clump are not bonded.
-//! 7. **Release**: the vessel's cylinder is removed, the platens stay in place, the
-//!    specimen is equilibrated and displacements are zeroed.
+//! 7. **Release**: the vessel's cylinder is removed, the platens stay in place (they
+//!    keep an axial stress of the order of the isotropic one, a few per cent of the
+//!    UCS); the specimen is equilibrated, and displacements, time, step count and
+//!    energy ledger restart from this reference state.
 //!
 //! Everything is seeded from `spec.seed` through [`crate::rng::Rng`] and iterates in
 //! index order, so one seed gives a bitwise-identical specimen on any machine.
@@ -132,14 +134,28 @@ fn calm(w: &mut World) {
     }
 }
 
-/// Neighbours (balls and walls) of every ball within surface gap `gap` (the bonding
-/// neighbours: a ball with fewer than `floater_contacts` of them is a floater of the
-/// bonded material).
+/// Neighbours of every ball that will hold it in the specimen: balls within surface gap
+/// `gap` (they get bonded) and platens it touches (a ball near a platen but not on it
+/// would not be held by it). A ball with fewer than `floater_contacts` of them is a
+/// floater of the bonded material.
 fn near(w: &World, gap: f64, reach: f64) -> Vec<u32> {
     let all: Vec<usize> = (0..w.balls.len()).collect();
     surface_gaps(w, &all, reach)
         .into_iter()
-        .map(|g| g.iter().filter(|&&x| x <= gap).count() as u32)
+        .map(|g| {
+            g.iter()
+                .filter(|&&(x, wall)| if wall { x <= 0.0 } else { x <= gap })
+                .count() as u32
+        })
+        .collect()
+}
+
+/// Ball neighbours of every ball within surface gap `gap` (its future bonds).
+fn near_balls(w: &World, gap: f64, reach: f64) -> Vec<u32> {
+    let all: Vec<usize> = (0..w.balls.len()).collect();
+    surface_gaps(w, &all, reach)
+        .into_iter()
+        .map(|g| g.iter().filter(|&&(x, wall)| !wall && x <= gap).count() as u32)
         .collect()
 }
 
@@ -267,7 +283,7 @@ pub fn build(spec: &SpecimenSpec) -> Result<Specimen> {
         let gaps = surface_gaps(&w, &floaters, 2.0 * rmax);
         for (i, gs) in floaters.iter().zip(gaps) {
             if gs.len() >= need {
-                let grow = (gs[need - 1] - 0.5 * install_gap).max(0.0);
+                let grow = (gs[need - 1].0 - 0.5 * install_gap).max(0.0);
                 let r = w.balls.radius[*i] + grow;
                 if r <= rmax * 1.25 {
                     set_radius(&mut w, *i, r);
@@ -275,15 +291,6 @@ pub fn build(spec: &SpecimenSpec) -> Result<Specimen> {
                 }
             }
         }
-        settle(&mut w, spec, 10.0)?;
-    }
-    let t = near(&w, install_gap, 2.0 * rmax);
-    let keep: Vec<bool> = (0..w.balls.len())
-        .map(|i| (t[i] as usize) >= need)
-        .collect();
-    stats.floaters_deleted = keep.iter().filter(|k| !**k).count();
-    if stats.floaters_deleted > 0 {
-        retain_balls(&mut w, &keep);
         settle(&mut w, spec, 10.0)?;
     }
     stats.isotropic_stress_pa = vessel_stress(&w, rc, h);
@@ -326,6 +333,23 @@ pub fn build(spec: &SpecimenSpec) -> Result<Specimen> {
             set_radius(&mut w, i, rad);
         }
     }
+    // Floaters left after growth are deleted now, with the positions the bonds will
+    // see (no cycling between this check and the bonding). Here only bonding
+    // neighbours count: a ball just touching a platen may lose that contact as the
+    // specimen settles.
+    // Deleting a floater can leave a neighbour with too few: repeat until none.
+    loop {
+        let t = near_balls(&w, install_gap, 2.0 * rmax);
+        let keep: Vec<bool> = (0..w.balls.len())
+            .map(|i| (t[i] as usize) >= need)
+            .collect();
+        let deleted = keep.iter().filter(|k| !**k).count();
+        if deleted == 0 {
+            break;
+        }
+        stats.floaters_deleted += deleted;
+        retain_balls(&mut w, &keep);
+    }
     // New materials: contact parameters are taken afresh at the next build.
     w.contacts = Default::default();
     w.wall_contacts = Default::default();
@@ -366,6 +390,7 @@ pub fn build(spec: &SpecimenSpec) -> Result<Specimen> {
     stats.final_equilibrium_ratio = w.equilibrium_ratio();
     stats.cycles = w.step;
     reset_reference(&mut w);
+    w.prepare()?;
     let lateral = LateralGauge::outer_balls(&w, DVec3::ZERO, DVec3::Z, rc, 2.0 * rmax);
     let height_ref_m = (w.walls[TOP].point - w.walls[BOTTOM].point).dot(DVec3::Z);
     let report = report::report(&w, spec, &layout, stats);
@@ -451,8 +476,14 @@ fn stiffest_modulus(a: &Material, b: &Material) -> f64 {
     e(a).max(e(b))
 }
 
-/// Zero every displacement and the ledger's reference (the specimen's reference state).
+/// Make the current state the specimen's reference: displacements, DEM time and step
+/// count zeroed, and the energy ledger restarted from the current energy (genesis
+/// changes radii and materials, which no ledger can follow).
 pub fn reset_reference(w: &mut World) {
+    w.time = 0.0;
+    w.step = 0;
+    w.ledger = Default::default();
+    w.initialized = false;
     w.balls.reset_displacements();
     for c in &mut w.clumps {
         c.disp = DVec3::ZERO;
@@ -463,21 +494,21 @@ pub fn reset_reference(w: &mut World) {
 }
 
 /// For each ball of `which`, the gaps to the surfaces of balls and planar walls (the
-/// platens) within `reach`, ascending.
-fn surface_gaps(w: &World, which: &[usize], reach: f64) -> Vec<Vec<f64>> {
+/// platens) within `reach`, ascending, each flagged `true` for a wall.
+fn surface_gaps(w: &World, which: &[usize], reach: f64) -> Vec<Vec<(f64, bool)>> {
     let mut nb = crate::neighbor::Neighbor::default();
     nb.build(&w.balls, &w.walls, reach, &[]);
-    let mut out: Vec<Vec<f64>> = vec![Vec::new(); which.len()];
+    let mut out: Vec<Vec<(f64, bool)>> = vec![Vec::new(); which.len()];
     let pos_of = |i: usize| which.binary_search(&i).ok();
     let b = &w.balls;
     for &(i, j) in &nb.keys_bb {
         let (i, j) = (i as usize, j as usize);
         let gap = (b.pos[j] - b.pos[i]).length() - b.radius[i] - b.radius[j];
         if let Some(k) = pos_of(i) {
-            out[k].push(gap);
+            out[k].push((gap, false));
         }
         if let Some(k) = pos_of(j) {
-            out[k].push(gap);
+            out[k].push((gap, false));
         }
     }
     for &(i, wi) in &nb.keys_bw {
@@ -487,11 +518,11 @@ fn surface_gaps(w: &World, which: &[usize], reach: f64) -> Vec<Vec<f64>> {
         }
         if let Some(k) = pos_of(i as usize) {
             let (_, hgt) = w.walls[wi as usize].geometry(b.pos[i as usize]);
-            out[k].push(hgt - b.radius[i as usize]);
+            out[k].push((hgt - b.radius[i as usize], true));
         }
     }
     for g in &mut out {
-        g.sort_by(f64::total_cmp);
+        g.sort_by(|a, b| a.0.total_cmp(&b.0));
     }
     out
 }
@@ -512,6 +543,8 @@ fn retain_balls(w: &mut World, keep: &[bool]) {
                 old.material[i],
                 old.fixity[i],
             );
+            let last = w.balls.len() - 1;
+            w.balls.rock[last] = old.rock[i];
         }
     }
     w.contacts = Default::default();

@@ -214,7 +214,7 @@ impl SpecimenSpec {
         // size in the vessel (wall effects raise it in small specimens), so the low
         // isotropic stress is reached with little grain scaling.
         let (rmin, gap_min, gap_max, rock, porosity) = match resolution {
-            Resolution::Test => (3.4e-3, 9.0e-3, 18.0e-3, 40.0e-3, 0.415),
+            Resolution::Test => (3.4e-3, 9.0e-3, 18.0e-3, 40.0e-3, 0.42),
             Resolution::Default => (2.2e-3, 6.0e-3, 12.0e-3, 30.0e-3, 0.40),
             Resolution::Fine => (1.25e-3, 5.0e-3, 10.0e-3, 25.0e-3, 0.385),
         };

@@ -1,0 +1,76 @@
+//! The `specimen` command writes a specimen file, its report and a VTU view, and
+//! `simulate --specimen` starts from that file (issue 4: "specimens are saved to a file
+//! that `simulate` and later commands load"). Oracle: the simulated world is the
+//! specimen's (same ball count and ids, the report's numbers), and bad arguments are
+//! refused with the argument named.
+
+use std::process::Command;
+
+fn bin() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_backfill-creep"))
+}
+
+#[test]
+fn specimen_file_round_trips_into_simulate() {
+    let dir = std::env::temp_dir().join(format!(
+        "backfill-creep-cli-specimen-{}",
+        std::process::id()
+    ));
+    let _ = std::fs::remove_dir_all(&dir);
+    let out = bin()
+        .args([
+            "specimen",
+            "--type",
+            "II",
+            "--resolution",
+            "test",
+            "--seed",
+            "3",
+            "--out",
+        ])
+        .arg(&dir)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    for f in ["specimen.json", "report.json", "specimen.vtu"] {
+        assert!(dir.join(f).exists(), "{f} missing");
+    }
+    let report: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("report.json")).unwrap()).unwrap();
+    assert_eq!(report["specimen_type"], "II");
+    assert_eq!(report["seed"], 3);
+    let balls = report["balls"].as_u64().unwrap();
+    let sim = dir.join("sim");
+    let scenario = concat!(env!("CARGO_MANIFEST_DIR"), "/examples/specimen_settle.toml");
+    let out = bin()
+        .args(["simulate", scenario, "--specimen"])
+        .arg(dir.join("specimen.json"))
+        .arg("--out")
+        .arg(&sim)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(sim.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(summary["balls"].as_u64().unwrap(), balls);
+
+    // Bad arguments name themselves.
+    let out = bin()
+        .args(["specimen", "--type", "I", "--resolution", "huge", "--out"])
+        .arg(&dir)
+        .output()
+        .unwrap();
+    assert!(!out.status.success());
+    assert!(String::from_utf8_lossy(&out.stderr).contains("--resolution"));
+    let out = bin().args(["ucs", "--out"]).arg(&dir).output().unwrap();
+    assert!(!out.status.success());
+    assert!(String::from_utf8_lossy(&out.stderr).contains("--specimen"));
+}

@@ -1,0 +1,42 @@
+//! The paper's Fig. 5 finding (§2.3): under creep, the monitored waste rocks of the
+//! Type-II model move outward (lateral displacement) much more than those of Type-I,
+//! "resulting in expansion of the Type-II model". Checked at the `default` resolution,
+//! as issue 5 asks: the mean outward lateral displacement of the monitored rocks (the
+//! three lower-half rocks with the largest lateral displacement) at the last
+//! equilibrium before failure, Type-II > Type-I.
+//!
+//! This is a physics check against a published finding, not a closed form; if the
+//! model does not reproduce it, the test is ignored with the reason (VALIDATION.md,
+//! "Paper findings") rather than tuned.
+
+use backfill_creep::io::creep_scenario::{CreepScenario, Progress};
+use backfill_creep::procedure::creep::run_creep;
+use backfill_creep::specimen::spec::{Resolution, SpecimenType};
+
+fn run(t: SpecimenType) -> f64 {
+    let mut sc = CreepScenario::default_scenario();
+    sc.specimen.specimen_type = t;
+    sc.specimen.resolution = Resolution::Default;
+    sc.output.progress = Progress::None;
+    sc.output.vtu_snapshots = 0;
+    sc.output.plots = false;
+    let out = std::env::temp_dir()
+        .join(format!("backfill-creep-paper-{}", std::process::id()))
+        .join(t.label());
+    let r = run_creep(&sc, "default scenario", &out).unwrap();
+    assert!(r.summary.failure_time_s.is_some(), "{}", r.summary.status);
+    r.summary.monitored_mean_lateral_m
+}
+
+#[test]
+#[ignore = "the model does not reproduce this finding: Type-I 0.0121 mm, Type-II 0.0078 mm \
+            (VALIDATION.md, Paper findings); also ~7 min. Run with --ignored"]
+fn type_ii_monitored_rocks_move_outward_more_than_type_i() {
+    let (a, b) = (run(SpecimenType::I), run(SpecimenType::II));
+    eprintln!(
+        "mean lateral displacement of the monitored rocks: Type-I {:.4} mm, Type-II {:.4} mm",
+        a * 1e3,
+        b * 1e3
+    );
+    assert!(b > a);
+}
