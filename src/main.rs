@@ -141,25 +141,58 @@ enum ExportCommand {
         /// wall and atom type (faster in LAMMPS, approximate with radius classes).
         #[arg(long)]
         one_fix_per_wall: bool,
+        /// Specimens: axial strain rate of the UCS loading, 1/s (each platen at ε̇ H/2).
+        #[arg(long, default_value_t = 0.1)]
+        strain_rate: f64,
+        /// Specimens: run until this axial strain (overrides --steps).
+        #[arg(long)]
+        max_strain: Option<f64>,
     },
 }
 
-/// Where the exported model comes from (one of; more sources to come).
+/// Where the exported model comes from: a scenario, a specimen file, or a specimen
+/// built from a preset.
 #[derive(clap::Args)]
-#[group(required = true, multiple = false)]
 struct ExportSource {
     /// A scenario TOML (its initial state).
-    #[arg(long)]
+    #[arg(long, conflicts_with_all = ["specimen", "specimen_type"])]
     scenario: Option<PathBuf>,
+    /// A specimen file written by `specimen` (exported with a UCS loading).
+    #[arg(long, conflicts_with = "specimen_type")]
+    specimen: Option<PathBuf>,
+    /// Build a Type-I or Type-II specimen (exported with a UCS loading).
+    #[arg(long = "type", value_enum)]
+    specimen_type: Option<SpecimenType>,
+    /// Resolution preset (with --type).
+    #[arg(long, value_enum, default_value = "default")]
+    resolution: Resolution,
+    /// Seed of genesis (with --type).
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+}
+
+enum Exported {
+    World(Box<backfill_creep::World>),
+    Specimen(Box<backfill_creep::specimen::genesis::Specimen>),
 }
 
 impl ExportSource {
-    fn world(&self) -> Result<backfill_creep::World> {
-        match &self.scenario {
-            Some(p) => Ok(scenario::load(p)?.world),
-            None => Err(backfill_creep::Error::argument(
+    fn load(&self) -> Result<Exported> {
+        match (&self.scenario, &self.specimen, self.specimen_type) {
+            (Some(p), _, _) => Ok(Exported::World(Box::new(scenario::load(p)?.world))),
+            (None, Some(f), _) => Ok(Exported::Specimen(Box::new(
+                backfill_creep::specimen::genesis::load(f)?,
+            ))),
+            (None, None, Some(t)) => {
+                let mut spec = SpecimenSpec::preset(t, self.resolution);
+                spec.seed = self.seed;
+                Ok(Exported::Specimen(Box::new(
+                    backfill_creep::specimen::genesis::build(&spec)?,
+                )))
+            }
+            (None, None, None) => Err(backfill_creep::Error::argument(
                 "source",
-                "give --scenario FILE",
+                "give one of --scenario FILE, --specimen FILE or --type I|II",
             )),
         }
     }
@@ -338,17 +371,35 @@ fn run(cli: Cli) -> Result<()> {
             output_every,
             dump_every,
             one_fix_per_wall,
+            strain_rate,
+            max_strain,
         }) => {
-            let world = source.world()?;
-            let opts = lammps::ExportOptions {
+            let mut opts = lammps::ExportOptions {
                 steps,
                 dt,
                 max_radius_classes,
                 output_every,
                 dump_every,
                 wall_fix_per_type: !one_fix_per_wall,
+                header: Vec::new(),
             };
-            let s = lammps::export(&world, &opts, &out)?;
+            let s = match source.load()? {
+                Exported::World(world) => {
+                    if max_strain.is_some() {
+                        return Err(backfill_creep::Error::argument(
+                            "--max-strain",
+                            "only with a specimen (--specimen or --type)",
+                        ));
+                    }
+                    lammps::export(&world, &opts, &out)?
+                }
+                Exported::Specimen(sp) => {
+                    if let Some(e) = max_strain {
+                        opts.steps = lammps::specimen_steps(&sp, strain_rate, e, dt)?;
+                    }
+                    lammps::export_specimen(&sp, strain_rate, &opts, &out)?
+                }
+            };
             eprintln!(
                 "export lammps: {} atoms ({} types), {} bonds ({} types), dt = {:e} s, \
                  largest stiffness error from radius classes {:.2e}; wrote {}/data.lammps \

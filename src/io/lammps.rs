@@ -21,12 +21,23 @@
 //!   atom type (ball-wall stiffness depends on the ball), moving walls (platens) as
 //!   regions moving at the wall's constant velocity; each wall's force on the balls is
 //!   reduced from the fix's `contacts` array and written to `walls.csv`;
+//! * rigid clumps: one `fix rigid` body per clump (`bodystyle molecule`, molecule id =
+//!   clump index + 1, free balls molecule 0 and integrated by `nve/bpm/sphere`), pair
+//!   interactions inside a clump excluded (`neigh_modify exclude molecule/intra`).
+//!   LAMMPS computes a body's mass properties from its pebbles as separate spheres,
+//!   which counts overlaps twice; the export scales each clump's pebble densities so
+//!   that their total is the native clump mass (the union's), so the mass agrees and the
+//!   centroid and inertia differ by the overlap lenses (reported in the summary);
 //! * gravity (`fix gravity`), the time step, the run length.
 //!
 //! Dropped, with a note in the summary: local damping (no LAMMPS counterpart), applied
 //! loads, partial fixity (fully fixed balls are kept out of the integrator), wall
-//! servos, PSC (no LAMMPS counterpart), broken bonds, and the linear part's reference
-//! gap of bonds installed with `linear = "reset"` (LAMMPS has no reference gap).
+//! servos, PSC (no LAMMPS counterpart), broken bonds, the linear part's reference
+//! gap of bonds installed with `linear = "reset"` (LAMMPS has no reference gap), and
+//! cylinder walls (a specimen's vessel is removed before its UCS anyway).
+//!
+//! [`export_specimen`] writes a specimen with its static UCS loading: both platens
+//! closing at `ε̇ H/2`, as [`crate::procedure::ucs::run_ucs`].
 
 use crate::contact::parallel_bond;
 use crate::error::{Error, Result};
@@ -54,6 +65,8 @@ pub struct ExportOptions {
     /// parameters (LAMMPS then loops over the atoms once per wall, not once per wall
     /// and type; the summary notes the largest wall-stiffness error).
     pub wall_fix_per_type: bool,
+    /// Extra comment lines for the top of `in.lammps` (without the `# `).
+    pub header: Vec<String>,
 }
 
 impl Default for ExportOptions {
@@ -65,6 +78,7 @@ impl Default for ExportOptions {
             output_every: 100,
             dump_every: 0,
             wall_fix_per_type: true,
+            header: Vec::new(),
         }
     }
 }
@@ -84,6 +98,12 @@ pub struct ExportSummary {
     pub max_stiffness_error: f64,
     /// Time step written, s.
     pub dt: f64,
+    /// Rigid clumps written as `fix rigid` bodies.
+    pub clumps: usize,
+    /// Largest relative difference between LAMMPS's clump moment of inertia (the
+    /// pebbles as separate spheres, densities scaled to the native mass) and the native
+    /// principal moments (trace over trace).
+    pub max_clump_inertia_error: f64,
     /// What was dropped or approximated, one line each.
     pub notes: Vec<String>,
 }
@@ -300,6 +320,61 @@ pub fn export(world: &World, opts: &ExportOptions, dir: &Path) -> Result<ExportS
             .push("fully fixed balls with a velocity are exported at rest".into());
     }
 
+    // Clumps: molecule id per pebble, pebble density scale so that a body's mass is
+    // the native clump mass, and LAMMPS's own inertia (spheres, parallel axes) compared
+    // with the native moments.
+    let mut molecule = vec![0usize; n];
+    let mut density_scale = vec![1.0f64; n];
+    for (c, cl) in world.clumps.iter().enumerate() {
+        let sum: f64 = cl.pebbles.iter().map(|&p| b.mass[p as usize]).sum();
+        let k = if sum > 0.0 { cl.mass / sum } else { 1.0 };
+        let mut com = glam::DVec3::ZERO;
+        for &p in &cl.pebbles {
+            let p = p as usize;
+            molecule[p] = c + 1;
+            density_scale[p] = k;
+            com += b.pos[p] * (b.mass[p] * k);
+        }
+        com /= cl.mass;
+        let mut trace = 0.0;
+        for &p in &cl.pebbles {
+            let p = p as usize;
+            let m = b.mass[p] * k;
+            trace +=
+                3.0 * 0.4 * m * b.radius[p].powi(2) + 2.0 * m * (b.pos[p] - com).length_squared();
+        }
+        let native = cl.moments.x + cl.moments.y + cl.moments.z;
+        if native > 0.0 {
+            s.max_clump_inertia_error = s
+                .max_clump_inertia_error
+                .max((trace - native).abs() / native);
+        }
+    }
+    s.clumps = world.clumps.len();
+    if s.clumps > 0 {
+        s.notes.push(format!(
+            "{} clumps as fix rigid bodies (molecule ids); LAMMPS sums the pebbles as separate \
+             spheres, so overlaps count twice: pebble densities are scaled to the native \
+             clump mass, and the moments of inertia differ from the native ones by up to \
+             {:.2e} (trace)",
+            s.clumps, s.max_clump_inertia_error
+        ));
+        s.notes.push(
+            "fix rigid does not turn a pebble's bpm/sphere quaternion: the bending and \
+             twisting springs of bonds on clump pebbles do not see the clump's rotation"
+                .into(),
+        );
+    }
+    let cylinders = world
+        .walls
+        .iter()
+        .filter(|w| !matches!(w.shape, crate::world::wall::WallShape::Plane))
+        .count();
+    if cylinders > 0 {
+        s.notes
+            .push(format!("{cylinders} cylinder walls are not exported"));
+    }
+
     // Time step.
     let dt = match opts.dt {
         Some(dt) => dt,
@@ -366,13 +441,16 @@ pub fn export(world: &World, opts: &ExportOptions, dir: &Path) -> Result<ExportS
     for (c, name) in ["x", "y", "z"].iter().enumerate() {
         let _ = writeln!(d, "{} {} {name}lo {name}hi", fmt(lo[c]), fmt(hi[c]));
     }
+    // bpm/sphere columns: id molecule type diameter density x y z
     let _ = writeln!(d, "\nAtoms # bpm/sphere\n");
     for i in 0..n {
-        let density = b.mass[i] / (4.0 / 3.0 * std::f64::consts::PI * b.radius[i].powi(3));
+        let density =
+            b.mass[i] * density_scale[i] / (4.0 / 3.0 * std::f64::consts::PI * b.radius[i].powi(3));
         let _ = writeln!(
             d,
-            "{} {} 1 {} {} {} {} {}",
+            "{} {} {} {} {} {} {} {}",
             i + 1,
+            molecule[i],
             atom_type[i] + 1,
             fmt(2.0 * b.radius[i]),
             fmt(density),
@@ -389,7 +467,13 @@ pub fn export(world: &World, opts: &ExportOptions, dir: &Path) -> Result<ExportS
     };
     for i in 0..n {
         let (mut v, mut w) = (b.vel[i], b.spin[i]);
-        if b.fixity[i].0 == 0b11_1111 {
+        if molecule[i] > 0 {
+            // a pebble moves with its clump (fix rigid re-derives the body's velocity
+            // and angular momentum from these at set-up); the half-step shift is left out
+            let cl = &world.clumps[molecule[i] - 1];
+            v = cl.vel + cl.spin.cross(b.pos[i] - cl.pos);
+            w = cl.spin;
+        } else if b.fixity[i].0 == 0b11_1111 {
             v = glam::DVec3::ZERO;
             w = glam::DVec3::ZERO;
         } else if half > 0.0 {
@@ -426,6 +510,9 @@ pub fn export(world: &World, opts: &ExportOptions, dir: &Path) -> Result<ExportS
          # (GRANULAR, BPM). Run: lmp -in in.lammps   or   mpirun -np N lmp -in in.lammps\n\
          # Kept and dropped: see VALIDATION.md (LAMMPS export) and the notes below.\n#"
     );
+    for line in &opts.header {
+        let _ = writeln!(t, "# {line}");
+    }
     for note in &s.notes {
         let _ = writeln!(t, "# note: {note}");
     }
@@ -449,6 +536,15 @@ pub fn export(world: &World, opts: &ExportOptions, dir: &Path) -> Result<ExportS
         "neighbor        {} bin\nneigh_modify    delay 0 every 1 check yes",
         fmt(skin)
     );
+    // Ghost atoms must reach across the longest bond (LAMMPS's estimate is 1.5 times
+    // its length); the default cutoff is the pair cutoff 2 R_max plus the skin.
+    let longest = bond_rows
+        .iter()
+        .map(|(_, i, j)| (b.pos[*i] - b.pos[*j]).length())
+        .fold(0.0f64, f64::max);
+    if 1.5 * longest > 2.0 * rmax {
+        let _ = writeln!(t, "comm_modify     cutoff {}", fmt(1.5 * longest + skin));
+    }
     let _ = writeln!(t, "pair_style      granular");
     for ta in 0..types.len() {
         for tb in ta..types.len() {
@@ -487,18 +583,56 @@ pub fn export(world: &World, opts: &ExportOptions, dir: &Path) -> Result<ExportS
             );
         }
     }
-    for (k, _) in types.iter().enumerate() {
-        let _ = writeln!(t, "group           t{} type {}", k + 1, k + 1);
+    // LAMMPS allows 32 groups (with `all`): per-type wall fixes need one per atom type
+    // besides `all`, `frozen`, `clumps` and `mobile`.
+    let fixed_groups = 1
+        + usize::from(!frozen.is_empty())
+        + 2 * usize::from(!world.clumps.is_empty())
+        + usize::from(!frozen.is_empty() && world.clumps.is_empty());
+    let fits = types.len() + fixed_groups <= 32;
+    let per_type = (opts.wall_fix_per_type || types.len() == 1) && fits;
+    if opts.wall_fix_per_type && !fits {
+        s.notes.push(format!(
+            "{} atom types exceed LAMMPS's 32 groups for per-type wall fixes: one wall fix \
+             per wall with the mean stiffness (use --max-radius-classes {} for exact ones)",
+            types.len(),
+            (32 - fixed_groups) / nmat.max(1)
+        ));
     }
-    if frozen.is_empty() {
-        let _ = writeln!(t, "fix             integ all nve/bpm/sphere");
-    } else {
+    if per_type {
+        for (k, _) in types.iter().enumerate() {
+            let _ = writeln!(t, "group           t{} type {}", k + 1, k + 1);
+        }
+    }
+    let free_group = match (frozen.is_empty(), world.clumps.is_empty()) {
+        (true, true) => "all",
+        _ => "mobile",
+    };
+    if !frozen.is_empty() {
         let ids: Vec<String> = frozen.iter().map(|i| (i + 1).to_string()).collect();
+        let _ = writeln!(t, "group           frozen id {}", ids.join(" "));
+    }
+    if !world.clumps.is_empty() {
+        let _ = writeln!(t, "group           clumps molecule > 0");
+    }
+    match (frozen.is_empty(), world.clumps.is_empty()) {
+        (true, true) => {}
+        (false, true) => {
+            let _ = writeln!(t, "group           mobile subtract all frozen");
+        }
+        (true, false) => {
+            let _ = writeln!(t, "group           mobile subtract all clumps");
+        }
+        (false, false) => {
+            let _ = writeln!(t, "group           mobile subtract all frozen clumps");
+        }
+    }
+    let _ = writeln!(t, "fix             integ {free_group} nve/bpm/sphere");
+    if !world.clumps.is_empty() {
         let _ = writeln!(
             t,
-            "group           frozen id {}\ngroup           mobile subtract all frozen\n\
-             fix             integ mobile nve/bpm/sphere",
-            ids.join(" ")
+            "neigh_modify    exclude molecule/intra clumps\n\
+             fix             rigid clumps rigid molecule"
         );
     }
     if world.settings.gravity != glam::DVec3::ZERO {
@@ -514,6 +648,9 @@ pub fn export(world: &World, opts: &ExportOptions, dir: &Path) -> Result<ExportS
     }
     let mut wall_force_terms = Vec::new();
     for (k, w) in world.walls.iter().enumerate() {
+        if !matches!(w.shape, crate::world::wall::WallShape::Plane) {
+            continue;
+        }
         let id = k + 1;
         let moving = w.velocity != glam::DVec3::ZERO;
         let mv = if moving {
@@ -550,7 +687,7 @@ pub fn export(world: &World, opts: &ExportOptions, dir: &Path) -> Result<ExportS
             })
             .collect();
         let mut fixes: Vec<(String, String, crate::world::material::LinearParams)> = Vec::new();
-        if opts.wall_fix_per_type || types.len() == 1 {
+        if per_type {
             for (ty, p) in params.iter().enumerate() {
                 fixes.push((format!("w{id}t{}", ty + 1), format!("t{}", ty + 1), *p));
             }
@@ -616,7 +753,9 @@ pub fn export(world: &World, opts: &ExportOptions, dir: &Path) -> Result<ExportS
     let mut cols = vec!["step".to_string(), "time".to_string()];
     let mut vals = vec!["$(step)".to_string(), "$(time:%.16e)".to_string()];
     for (k, w) in world.walls.iter().enumerate() {
-        if w.velocity != glam::DVec3::ZERO {
+        if w.velocity != glam::DVec3::ZERO
+            && matches!(w.shape, crate::world::wall::WallShape::Plane)
+        {
             for axis in ["x", "y", "z"] {
                 cols.push(format!("wall{}_d{axis}", k + 1));
                 vals.push(format!("$(v_w{}d{axis}:%.16e)", k + 1));
@@ -653,4 +792,98 @@ pub fn export(world: &World, opts: &ExportOptions, dir: &Path) -> Result<ExportS
     let in_path = dir.join("in.lammps");
     std::fs::write(&in_path, t).map_err(|e| Error::io(&in_path, e))?;
     Ok(s)
+}
+
+/// Export `specimen` with a static UCS loading: both platens closing at `ε̇ H/2`
+/// (the convention of [`crate::procedure::ucs::run_ucs`]), the lateral surface free.
+/// `in.lammps` opens with what the export keeps of the specimen model; `walls.csv`
+/// gives the platen displacements and forces (wall 1 bottom, wall 2 top).
+pub fn export_specimen(
+    specimen: &crate::specimen::genesis::Specimen,
+    strain_rate_per_s: f64,
+    opts: &ExportOptions,
+    dir: &Path,
+) -> Result<ExportSummary> {
+    use crate::specimen::genesis::{BOTTOM, TOP};
+    if !(strain_rate_per_s > 0.0 && strain_rate_per_s.is_finite()) {
+        return Err(Error::argument(
+            "--strain-rate",
+            format!("{strain_rate_per_s} is out of range; accepted: > 0"),
+        ));
+    }
+    let mut world = specimen.world.clone();
+    let v = 0.5 * strain_rate_per_s * specimen.height_ref_m;
+    world.walls[BOTTOM].velocity = glam::DVec3::Z * v;
+    world.walls[TOP].velocity = -glam::DVec3::Z * v;
+    world.servos.clear();
+    let mut opts = opts.clone();
+    let keep = matches!(
+        specimen.spec.linear_at_bonding,
+        crate::world::bond::LinearAtBonding::Keep
+    );
+    let mut header = vec![
+        format!(
+            "Specimen: Type-{} ({:?} resolution, seed {}), radius {} m, reference height {} m.",
+            specimen.spec.specimen_type.label(),
+            specimen.spec.resolution,
+            specimen.spec.seed,
+            specimen.spec.radius_m,
+            specimen.height_ref_m
+        ),
+        format!(
+            "Static UCS: both platens close at {v:e} m/s (strain rate {strain_rate_per_s:e} /s, \
+             each platen at rate*H/2); axial stress = (bottom + top platen force)/2 / (pi R^2)."
+        ),
+        "Kept: balls, linear contacts (hooke + linear_history, no damping), intact parallel \
+         bonds (bpm/rotational, smooth no, break limits by bpm's sum rule, not Formula (1)), \
+         rock clumps as fix rigid bodies, the two platens (wall/gran/region)."
+            .into(),
+        "Not kept: PSC (stress corrosion has no LAMMPS counterpart: this is the bonded-particle \
+         model at its current bond radii under static loading); local damping (LAMMPS has \
+         none: the run is undamped, the native UCS uses 0.7)."
+            .into(),
+        if keep {
+            "Linear part at bonding: the specimen was bonded with linear_at_bonding = keep, \
+             which is what LAMMPS does (no reference gap): contacts of bonded pairs act on \
+             the full overlap."
+                .into()
+        } else {
+            "Linear part at bonding: the specimen was bonded with linear_at_bonding = reset; \
+             LAMMPS has no reference gap, so bonded contacts act on the full overlap here \
+             (native: overlap less the overlap at bonding). Only keep matches."
+                .into()
+        },
+        "Clump mass properties: LAMMPS computes them from the pebbles as separate spheres \
+         (overlaps count twice); pebble densities are scaled to the native clump mass."
+            .into(),
+    ];
+    header.append(&mut opts.header);
+    opts.header = header;
+    export(&world, &opts, dir)
+}
+
+/// Steps for a specimen export to reach `max_strain` at `strain_rate_per_s` with the
+/// time step `dt` (`None`: the specimen world's, or its automatic step).
+pub fn specimen_steps(
+    specimen: &crate::specimen::genesis::Specimen,
+    strain_rate_per_s: f64,
+    max_strain: f64,
+    dt: Option<f64>,
+) -> Result<u64> {
+    if !(max_strain > 0.0 && max_strain < 0.5) {
+        return Err(Error::argument(
+            "--max-strain",
+            format!("{max_strain} is out of range; accepted: (0, 0.5)"),
+        ));
+    }
+    let dt = match dt {
+        Some(dt) => dt,
+        None if specimen.world.dt > 0.0 => specimen.world.dt,
+        None => {
+            let mut w = specimen.world.clone();
+            w.prepare()?;
+            w.dt
+        }
+    };
+    Ok((max_strain / strain_rate_per_s / dt).ceil() as u64)
 }
