@@ -11,7 +11,8 @@
 # with the mpich wheel) in a venv at oracles/.peers/venv, and Debian's liggghts 3.8 with
 # apt when /usr/bin/liggghts is missing (skipped with a message if apt is not allowed).
 # The compression case (L6) is exported from examples/xcheck_compression.toml by the
-# native exporter (cargo run --release -- export lammps) before LAMMPS runs it.
+# native exporter (cargo run --release -- export lammps) before LAMMPS runs it; so is
+# the specimen modulus case (L7: the test-resolution Type-I specimen, built by genesis).
 # `cargo test` never needs any of this: it reads the committed CSVs.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -98,6 +99,13 @@ elif ! diff -q "$d/in.lammps" oracles/lammps/compression/in.lammps >/dev/null ||
 fi
 (cd "$d" && "${LMP[@]}" -in in.lammps -log none -screen none)
 finish "$d/walls.csv" oracles/lammps/compression.csv
+
+echo "-- lammps/specimen_modulus (test-resolution Type-I specimen exported by backfill-creep)"
+d=$SCRATCH/lammps/specimen_modulus
+./target/release/backfill-creep export lammps --type I --resolution test --seed 1 \
+    --max-strain 1e-4 --output-every 20 --max-radius-classes 14 --out "$d" 2>/dev/null
+(cd "$d" && "${LMP[@]}" -in in.lammps -log none -screen none)
+finish "$d/walls.csv" oracles/lammps/specimen_modulus.csv
 
 # --- LIGGGHTS -------------------------------------------------------------------------
 if [[ $HAVE_LIGGGHTS == 1 ]]; then
