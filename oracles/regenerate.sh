@@ -100,6 +100,17 @@ fi
 (cd "$d" && "${LMP[@]}" -in in.lammps -log none -screen none)
 finish "$d/walls.csv" oracles/lammps/compression.csv
 
+for kind in flat tilted; do
+    echo "-- lammps/clump_drop_$kind (exported by backfill-creep)"
+    d=$SCRATCH/lammps/clump_drop_$kind
+    steps=$(sed -n 's/^steps = //p' "examples/xcheck_clump_drop_$kind.toml")
+    ./target/release/backfill-creep export lammps --scenario "examples/xcheck_clump_drop_$kind.toml" \
+        --out "$d" --steps "$steps" --output-every 100 --dump-every 100 2>/dev/null
+    (cd "$d" && "${LMP[@]}" -in in.lammps -log none -screen none)
+    python3 oracles/dump2csv.py "$d/balls.dump" "$d/clump_drop_$kind.csv"
+    finish "$d/clump_drop_$kind.csv" "oracles/lammps/clump_drop_$kind.csv"
+done
+
 echo "-- lammps/specimen_modulus (test-resolution Type-I specimen exported by backfill-creep)"
 d=$SCRATCH/lammps/specimen_modulus
 ./target/release/backfill-creep export lammps --type I --resolution test --seed 1 \

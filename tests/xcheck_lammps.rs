@@ -267,3 +267,43 @@ fn cli_export_writes_the_bond_stiffness_mapping() {
     }
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// L8: a rigid two-pebble clump released at rest under gravity onto a frictionless
+/// wall, flat and tilted 0.3 rad, against LAMMPS `fix rigid` (the same state exported
+/// by `io::lammps`: `oracles/lammps/clump_drop_*.csv`). Frictionless, so the wall
+/// force passes through the pebble centre and LAMMPS's wall lever arm `R` (L4) does not
+/// matter. Left: (a) the start: the native leapfrog starts from `v(−Δt/2) = 0`,
+/// LAMMPS from `v(0) = 0`, a velocity offset `½ g Δt` and a position offset growing as
+/// `½ g Δt t` (4e-9 m at landing); (b) the rotation update: fix rigid's Richardson
+/// quaternion iteration against the native midpoint rule, both second order. Positions
+/// of both pebbles are compared against the drop height `h` = 0.1 mm; (a) bounds the
+/// difference by about `g Δt t_end / h` = 1.2e-4 (the offset velocity over the run,
+/// the bounce reverses it), tolerance 2.5e-4. Measured: 8.9e-5 (flat and tilted).
+fn clump_drop(kind: &str) {
+    let name = format!("clump_drop_{kind}");
+    let r = Reference::load("lammps", &name);
+    let (_, rec) = run_recording(scenario(&format!("xcheck_{name}.toml")), &r.steps());
+    for id in [1, 2] {
+        for q in ["x", "z"] {
+            check(
+                &format!("L8 clump drop {kind}"),
+                &r,
+                &rec,
+                id,
+                q,
+                1e-4,
+                2.5e-4,
+            );
+        }
+    }
+}
+
+#[test]
+fn flat_clump_drop_matches_lammps_fix_rigid() {
+    clump_drop("flat");
+}
+
+#[test]
+fn tilted_clump_drop_matches_lammps_fix_rigid() {
+    clump_drop("tilted");
+}

@@ -785,7 +785,10 @@ pub fn export(world: &World, opts: &ExportOptions, dir: &Path) -> Result<ExportS
     }
     let _ = writeln!(
         t,
-        "thermo_style    custom step time atoms ke\nthermo          {}\nrun             {}",
+        "thermo_style    custom step time atoms{}\nthermo          {}\nrun             {}",
+        // with fix rigid bodies the default temperature compute counts too few degrees
+        // of freedom (all of a clump's are removed from its atoms) and stops the run
+        if world.clumps.is_empty() { " ke" } else { "" },
         opts.output_every.max(1),
         opts.steps
     );

@@ -29,6 +29,11 @@
 //! material = "glass"
 //! point_m = [0.0, 0.0, 0.0]
 //! normal = [0.0, 0.0, 1.0]
+//!
+//! # [[clumps]]            # rigid clump of listed balls (mass properties of their
+//! # id = 1                # union; starts at rest), e.g. examples/xcheck_clump_drop_*.toml
+//! # balls = [1, 2]
+//! # density_kg_m3 = 2650.0  # optional: default the first pebble's material density
 //! ```
 //!
 //! See `examples/` for one commented scenario per oracle. Every error names the
@@ -81,9 +86,28 @@ pub struct ScenarioFile {
     /// Wall servos.
     #[serde(default)]
     pub servos: Vec<ServoSpec>,
+    /// Rigid clumps made of listed balls.
+    #[serde(default)]
+    pub clumps: Vec<ClumpSpec>,
     /// Which files `simulate` writes.
     #[serde(default)]
     pub output: OutputSpec,
+}
+
+/// `[[clumps]]`: balls that move as one rigid body. Mass, centroid and principal
+/// moments are those of the union of the pebbles (overlaps counted once,
+/// [`crate::world::mass::mass_properties`]) at `density_kg_m3` (default: the first
+/// pebble's material density); the clump starts at rest.
+#[derive(Clone, Debug, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct ClumpSpec {
+    /// Clump id.
+    pub id: u64,
+    /// Ball ids of the pebbles.
+    pub balls: Vec<u64>,
+    /// Density of the clump, kg/m³.
+    #[serde(default)]
+    pub density_kg_m3: Option<f64>,
 }
 
 /// `[solver]`.
@@ -632,6 +656,41 @@ pub fn build(spec: &ScenarioFile, file: &str) -> Result<Scenario> {
             "balls",
             "the scenario has no balls; add [[balls]] or [[lattice]]",
         ));
+    }
+    let mut clump_ids = BTreeSet::new();
+    for (k, cs) in spec.clumps.iter().enumerate() {
+        let f = |x: &str| format!("clumps[{k}].{x}");
+        if !clump_ids.insert(cs.id) {
+            return Err(c.err(f("id"), format!("duplicate clump id {}", cs.id)));
+        }
+        if cs.balls.is_empty() {
+            return Err(c.err(f("balls"), "a clump needs at least one ball"));
+        }
+        let mut idx = Vec::with_capacity(cs.balls.len());
+        for &id in &cs.balls {
+            let i = world
+                .ball_index(id)
+                .ok_or_else(|| c.err(f("balls"), format!("no ball with id {id}")))?;
+            if world.balls.is_pebble(i) || idx.contains(&(i as u32)) {
+                return Err(c.err(
+                    f("balls"),
+                    format!("ball {id} is already a pebble of a clump"),
+                ));
+            }
+            idx.push(i as u32);
+        }
+        let density = match cs.density_kg_m3 {
+            Some(d) => c.positive(f("density_kg_m3"), d)?,
+            None => materials[world.balls.material[idx[0] as usize] as usize].density,
+        };
+        let centres: Vec<DVec3> = idx.iter().map(|&i| world.balls.pos[i as usize]).collect();
+        let radii: Vec<f64> = idx
+            .iter()
+            .map(|&i| world.balls.radius[i as usize])
+            .collect();
+        let mp = crate::world::mass::mass_properties(&centres, &radii, density, 1e-6);
+        let (moments, orient) = crate::world::mass::principal_axes(mp.inertia);
+        world.add_clump(cs.id, idx, mp.mass, mp.centroid, moments, orient);
     }
     let mut wall_ids = BTreeSet::new();
     for (k, w) in spec.walls.iter().enumerate() {
