@@ -135,6 +135,30 @@ fn the_base_scenario_is_valid() {
     "no ball"
 )]
 #[case::negative_skin("steps = 10", "steps = 10\nskin_m = -1.0", "solver.skin_m", "> 0")]
+#[case::clump_of_missing_ball(
+    "[[walls]]",
+    "[[clumps]]\nid = 1\nballs = [1, 9]\n[[walls]]",
+    "clumps[0].balls",
+    "no ball with id 9"
+)]
+#[case::ball_in_two_clumps(
+    "[[walls]]",
+    "[[clumps]]\nid = 1\nballs = [1]\n[[clumps]]\nid = 2\nballs = [1, 2]\n[[walls]]",
+    "clumps[1].balls",
+    "already a pebble"
+)]
+#[case::empty_clump(
+    "[[walls]]",
+    "[[clumps]]\nid = 1\nballs = []\n[[walls]]",
+    "clumps[0].balls",
+    "at least one ball"
+)]
+#[case::clump_density(
+    "[[walls]]",
+    "[[clumps]]\nid = 1\nballs = [1, 2]\ndensity_kg_m3 = -5.0\n[[walls]]",
+    "clumps[0].density_kg_m3",
+    "> 0"
+)]
 fn invalid_scenarios_name_the_field(
     #[case] from: &str,
     #[case] to: &str,
