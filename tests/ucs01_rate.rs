@@ -5,7 +5,7 @@
 //! elastic part gives a positive modulus and a Poisson's ratio in (0, 0.5), and the
 //! specimen cracks before the peak.
 //!
-//! The default rate (0.2 /s) and half of it are compared on the homogeneous
+//! The default rate (0.1 /s) and half of it are compared on the homogeneous
 //! cement-tailings specimen at the test resolution: at ~1000 balls the peak of a
 //! specimen with rigid rocks carries 2-4 % of noise from the chaotic crack sequence
 //! (Type-I: 6.34, 6.20, 6.42 MPa at 0.1, 0.05, 0.025 /s, not monotonic), which would

@@ -35,7 +35,7 @@ pub struct UcsSettings {
 impl Default for UcsSettings {
     fn default() -> Self {
         UcsSettings {
-            strain_rate_per_s: 0.2,
+            strain_rate_per_s: 0.1,
             damping: 0.7,
             stop_fraction: 0.7,
             max_strain: 0.03,
