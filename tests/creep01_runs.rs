@@ -184,6 +184,55 @@ fn higher_creep_stress_fails_sooner() {
 }
 
 #[test]
+fn graded_creep_runs_its_stages_in_order() {
+    // Two stages: 0.6 of the UCS for a tenth of the constant-load failure time, then
+    // 0.85 until failure. The first stage ends exactly at its duration (corrosion steps
+    // are clipped there); the servo holds each stage's stress.
+    let (s, u) = prepared(SpecimenType::I);
+    let d = 0.1 * run_i().summary.failure_time_s.unwrap();
+    let mut sc = scenario(SpecimenType::I, 0.8);
+    sc.creep.stages = vec![
+        StageSpec {
+            stress_pa: None,
+            stress_fraction_of_ucs: Some(0.6),
+            duration_s: Some(d),
+        },
+        StageSpec {
+            stress_pa: None,
+            stress_fraction_of_ucs: Some(0.85),
+            duration_s: None,
+        },
+    ];
+    let r = run_creep_with(&sc, "graded", &out_dir("graded"), s.clone(), u.clone()).unwrap();
+    let st = &r.summary.stages;
+    eprintln!("graded: {st:?}");
+    assert_eq!(st.len(), 2, "{}", r.summary.status);
+    assert_eq!(st[0].end_s, d, "stage 1 must end at its duration");
+    assert_eq!(st[1].start_s, d);
+    assert!(r.summary.failure_time_s.unwrap() > d);
+    for (k, target) in [(1usize, 0.6), (2, 0.85)] {
+        let rows: Vec<_> = r.history.iter().filter(|h| h.stage == k).collect();
+        assert!(!rows.is_empty());
+        // At equilibria the platen stress is the stage's within the load tolerance
+        // (1 %) plus the servo's lag; the lost last equilibrium is excluded.
+        let m = &rows[rows.len() / 2];
+        let rel =
+            (m.axial_stress_pa - target * u.peak_stress_pa).abs() / (target * u.peak_stress_pa);
+        assert!(
+            rel < 0.02,
+            "stage {k}: stress {} vs {}",
+            m.axial_stress_pa,
+            target * u.peak_stress_pa
+        );
+        assert!(rows.iter().all(|h| if k == 1 {
+            h.psc_time_s <= d
+        } else {
+            h.psc_time_s >= d
+        }));
+    }
+}
+
+#[test]
 fn outputs_are_written() {
     let _ = run_i();
     let d = std::env::temp_dir()
