@@ -8,6 +8,7 @@
 
 use crate::corrosion::PscSettings;
 use crate::error::{Error, Result};
+use crate::io::scenario::deserialize_toml;
 use crate::procedure::ucs::UcsSettings;
 use crate::specimen::spec::{Resolution, RockModel, SpecimenSpec, SpecimenType};
 use serde::{Deserialize, Serialize};
@@ -228,15 +229,7 @@ impl CreepScenario {
             let mut base = toml::Table::try_from(&spec).expect("a spec serialises to TOML");
             merge(&mut base, over);
             let text = toml::to_string(&base).expect("a table serialises");
-            let de = toml::Deserializer::parse(&text)
-                .map_err(|e| Error::scenario(origin, "specimen.overrides", e.to_string()))?;
-            spec = serde_path_to_error::deserialize(de).map_err(|e| {
-                Error::scenario(
-                    origin,
-                    format!("specimen.overrides.{}", e.path()),
-                    e.into_inner().to_string(),
-                )
-            })?;
+            spec = deserialize_toml(&text, origin, "specimen.overrides.")?;
         }
         spec.validate(origin)?;
         Ok(Some(spec))
@@ -364,17 +357,7 @@ fn merge(base: &mut toml::Table, over: &toml::Table) {
 
 /// Parse a scenario; `file` names it in errors.
 pub fn parse(text: &str, file: &str) -> Result<CreepScenario> {
-    let de = toml::Deserializer::parse(text)
-        .map_err(|e| Error::scenario(file, "<document>", one_line(&e.to_string())))?;
-    let sc: CreepScenario = serde_path_to_error::deserialize(de).map_err(|e| {
-        let path = e.path().to_string();
-        let field = if path.is_empty() || path == "." {
-            "<document>".to_string()
-        } else {
-            path
-        };
-        Error::scenario(file, field, one_line(&e.into_inner().to_string()))
-    })?;
+    let sc: CreepScenario = deserialize_toml(text, file, "")?;
     sc.validate(file)?;
     Ok(sc)
 }
@@ -383,8 +366,4 @@ pub fn parse(text: &str, file: &str) -> Result<CreepScenario> {
 pub fn load(path: &Path) -> Result<CreepScenario> {
     let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
     parse(&text, &path.display().to_string())
-}
-
-fn one_line(s: &str) -> String {
-    s.split_whitespace().collect::<Vec<_>>().join(" ")
 }

@@ -19,7 +19,7 @@ fn open(dir: &Path, name: &str, header: &[&str]) -> Result<(Writer, PathBuf)> {
     Ok((w, path))
 }
 
-fn csv_err(path: &Path, e: csv::Error) -> Error {
+pub(crate) fn csv_err(path: &Path, e: csv::Error) -> Error {
     match e.into_kind() {
         csv::ErrorKind::Io(io) => Error::io(path, io),
         other => Error::Data {
@@ -30,7 +30,7 @@ fn csv_err(path: &Path, e: csv::Error) -> Error {
 }
 
 /// Number formatting: shortest representation that round-trips (Rust's `{}`).
-fn num(x: f64) -> String {
+pub(crate) fn num(x: f64) -> String {
     format!("{x}")
 }
 

@@ -433,18 +433,37 @@ pub fn parse(text: &str, file: &str) -> Result<Scenario> {
 }
 
 fn parse_file(text: &str, file: &str) -> Result<ScenarioFile> {
-    let de = toml::Deserializer::parse(text)
-        .map_err(|e| Error::scenario(file, "<document>", one_line(&e.to_string())))?;
-    let spec: ScenarioFile = serde_path_to_error::deserialize(de).map_err(|e| {
+    deserialize_toml(text, file, "")
+}
+
+/// Deserialise TOML text into `T`; an error names `file` and the field's path (after
+/// `prefix`), on one line.
+pub(crate) fn deserialize_toml<T: serde::de::DeserializeOwned>(
+    text: &str,
+    file: &str,
+    prefix: &str,
+) -> Result<T> {
+    let de = toml::Deserializer::parse(text).map_err(|e| {
+        let at = if prefix.is_empty() {
+            "<document>"
+        } else {
+            prefix.trim_end_matches('.')
+        };
+        Error::scenario(file, at, one_line(&e.to_string()))
+    })?;
+    serde_path_to_error::deserialize(de).map_err(|e| {
         let path = e.path().to_string();
         let field = if path.is_empty() || path == "." {
-            "<document>".to_string()
+            if prefix.is_empty() {
+                "<document>".to_string()
+            } else {
+                prefix.trim_end_matches('.').to_string()
+            }
         } else {
-            path
+            format!("{prefix}{path}")
         };
         Error::scenario(file, field, one_line(&e.into_inner().to_string()))
-    })?;
-    Ok(spec)
+    })
 }
 
 fn one_line(s: &str) -> String {

@@ -31,13 +31,13 @@ use crate::creep_law::nishihara::Model;
 use crate::energy::EnergyReport;
 use crate::error::{Error, Result};
 use crate::io::creep_scenario::{CreepScenario, Progress};
-use crate::io::output::Outputs;
+use crate::io::output::{Outputs, csv_err, num};
 use crate::io::plot::{Series, line_plot};
 use crate::io::vtu::{PvdWriter, write_balls_vtu};
 use crate::monitor::{RockDisplacement, rock_displacements};
 use crate::procedure::ucs::{UcsResult, run_ucs, write_ucs};
 use crate::servo::Servo;
-use crate::specimen::genesis::{self, BOTTOM, Specimen, TOP};
+use crate::specimen::genesis::{self, Specimen, TOP};
 use crate::world::World;
 use crate::world::ball::NO_ROCK;
 use glam::DVec3;
@@ -262,43 +262,64 @@ pub fn rock_ids(w: &World) -> Vec<i64> {
         .collect()
 }
 
-fn crack_pairs(w: &World) -> (usize, usize, usize) {
-    let (mut m, mut i, mut r) = (0, 0, 0);
-    for c in &w.cracks {
-        let rock = |id: u64| {
-            w.ball_index(id)
-                .map(|k| w.balls.rock[k] != NO_ROCK)
-                .unwrap_or(false)
-        };
-        match (rock(c.id_a), rock(c.id_b)) {
-            (false, false) => m += 1,
-            (true, true) => r += 1,
-            _ => i += 1,
-        }
-    }
-    (m, i, r)
-}
-
 struct Monitor<'a> {
     specimen: &'a Specimen,
     history: Vec<HistoryRow>,
     rocks: Vec<Vec<RockDisplacement>>,
-    crack_cache: (usize, (usize, usize, usize)),
+    /// Ball index of every ball id, sorted by id (cracks name balls by id).
+    index_of_id: Vec<(u64, u32)>,
+    /// Cracks classified so far, and their counts (matrix, interface, rock).
+    cracks_seen: usize,
+    crack_pairs: (usize, usize, usize),
 }
 
-impl Monitor<'_> {
+impl<'a> Monitor<'a> {
+    fn new(specimen: &'a Specimen, w: &World) -> Self {
+        let mut index_of_id: Vec<(u64, u32)> = w
+            .balls
+            .id
+            .iter()
+            .enumerate()
+            .map(|(i, &id)| (id, i as u32))
+            .collect();
+        index_of_id.sort_unstable();
+        Monitor {
+            specimen,
+            history: Vec::new(),
+            rocks: Vec::new(),
+            index_of_id,
+            cracks_seen: 0,
+            crack_pairs: (0, 0, 0),
+        }
+    }
+
+    /// Classify the cracks since the last call by the rock membership of their balls.
+    fn classify_new_cracks(&mut self, w: &World) {
+        let rock = |id: u64| {
+            self.index_of_id
+                .binary_search_by_key(&id, |e| e.0)
+                .is_ok_and(|k| w.balls.rock[self.index_of_id[k].1 as usize] != NO_ROCK)
+        };
+        let (mut m, mut i, mut r) = self.crack_pairs;
+        for c in &w.cracks[self.cracks_seen..] {
+            match (rock(c.id_a), rock(c.id_b)) {
+                (false, false) => m += 1,
+                (true, true) => r += 1,
+                _ => i += 1,
+            }
+        }
+        self.crack_pairs = (m, i, r);
+        self.cracks_seen = w.cracks.len();
+    }
+
     fn record(&mut self, w: &World, stage: usize) -> &HistoryRow {
+        self.classify_new_cracks(w);
         let s = self.specimen;
-        let height = (w.walls[TOP].point - w.walls[BOTTOM].point).dot(DVec3::Z);
-        let axial = (s.height_ref_m - height) / s.height_ref_m;
+        let axial = s.axial_strain_of(w);
         let lateral = s.lateral.strain(w);
         let (t, sh) = w.crack_counts();
-        if self.crack_cache.0 != w.cracks.len() {
-            self.crack_cache = (w.cracks.len(), crack_pairs(w));
-        }
-        let (m, i, r) = self.crack_cache.1;
-        let stress = 0.5 * (w.walls[BOTTOM].normal_force + w.walls[TOP].normal_force)
-            / (PI * s.spec.radius_m.powi(2));
+        let (m, i, r) = self.crack_pairs;
+        let stress = s.axial_stress_of(w);
         self.history.push(HistoryRow {
             psc_time_s: w.psc_time,
             step: w.step,
@@ -461,12 +482,7 @@ fn run_creep_on(
         sc.creep.servo_v_max_m_s,
     ));
     w.prepare()?;
-    let mut mon = Monitor {
-        specimen: &specimen,
-        history: Vec::new(),
-        rocks: Vec::new(),
-        crack_cache: (usize::MAX, (0, 0, 0)),
-    };
+    let mut mon = Monitor::new(&specimen, &w);
     let vtu_dir = out.join("vtu");
     std::fs::create_dir_all(&vtu_dir).map_err(|e| Error::io(&vtu_dir, e))?;
     let mut pvd = PvdWriter::create(out.join("creep.pvd"))?;
@@ -525,7 +541,6 @@ fn run_creep_on(
     };
     let _ = snapshots_every;
     let mut next_snap = 1usize;
-    let mut snap_times: Vec<f64> = Vec::new();
     if status.is_empty() {
         let mut stage_end = 0.0f64;
         for (k, st) in sc.creep.stages.iter().enumerate() {
@@ -557,7 +572,6 @@ fn run_creep_on(
                 let pvd = &mut pvd;
                 let snap = &mut snap;
                 let outputs = &mut outputs;
-                let snap_times = &mut snap_times;
                 let snap_err = &mut snap_err;
                 let next_snap = &mut next_snap;
                 let fail_strain = sc.creep.failure_strain_factor * ucs.strain_at_peak;
@@ -581,7 +595,6 @@ fn run_creep_on(
                             *snap_err = Some(e);
                             return true;
                         }
-                        snap_times.push(w.psc_time);
                         *next_snap += 1;
                     }
                     row.axial_strain >= fail_strain
@@ -803,17 +816,6 @@ fn fit_laws(rows: &[&HistoryRow], stages: &[StageRun], after_load: f64) -> Vec<F
         });
     }
     out
-}
-
-fn csv_err(p: &Path, e: impl std::fmt::Display) -> Error {
-    Error::Data {
-        path: p.display().to_string(),
-        message: e.to_string(),
-    }
-}
-
-fn num(x: f64) -> String {
-    format!("{x:e}")
 }
 
 /// Write history.csv, rocks.csv, the plots and summary.json of `run` into `out`.

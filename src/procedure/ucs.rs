@@ -12,6 +12,7 @@
 //! starting stress), or at `max_strain`.
 
 use crate::error::{Error, Result};
+use crate::io::output::{csv_err, num};
 use crate::specimen::genesis::{BOTTOM, Specimen, TOP};
 use glam::DVec3;
 use serde::{Deserialize, Serialize};
@@ -212,14 +213,8 @@ pub fn run_ucs(specimen: &Specimen, settings: &UcsSettings) -> Result<UcsResult>
 pub fn write_ucs(r: &UcsResult, out: &std::path::Path) -> Result<()> {
     std::fs::create_dir_all(out).map_err(|e| Error::io(out, e))?;
     let p = out.join("ucs.csv");
-    let mut w = csv::Writer::from_path(&p).map_err(|e| Error::Data {
-        path: p.display().to_string(),
-        message: e.to_string(),
-    })?;
-    let io = |e: csv::Error| Error::Data {
-        path: p.display().to_string(),
-        message: e.to_string(),
-    };
+    let mut w = csv::Writer::from_path(&p).map_err(|e| csv_err(&p, e))?;
+    let io = |e: csv::Error| csv_err(&p, e);
     w.write_record([
         "step",
         "axial_strain",
@@ -232,9 +227,9 @@ pub fn write_ucs(r: &UcsResult, out: &std::path::Path) -> Result<()> {
     for c in &r.curve {
         w.write_record([
             c.step.to_string(),
-            format!("{:e}", c.axial_strain),
-            format!("{:e}", c.lateral_strain),
-            format!("{:e}", c.axial_stress_pa),
+            num(c.axial_strain),
+            num(c.lateral_strain),
+            num(c.axial_stress_pa),
             c.cracks_tension.to_string(),
             c.cracks_shear.to_string(),
         ])

@@ -83,19 +83,30 @@ pub const BOTTOM: usize = 0;
 pub const TOP: usize = 1;
 
 impl Specimen {
+    /// Height between the platens of `w` (this specimen's world or a copy of it), m.
+    pub fn height_of(&self, w: &World) -> f64 {
+        (w.walls[TOP].point - w.walls[BOTTOM].point).dot(DVec3::Z)
+    }
+    /// Axial strain of `w` from the platens, positive in shortening.
+    pub fn axial_strain_of(&self, w: &World) -> f64 {
+        (self.height_ref_m - self.height_of(w)) / self.height_ref_m
+    }
+    /// Mean axial stress on the platens of `w`, Pa, compression positive.
+    pub fn axial_stress_of(&self, w: &World) -> f64 {
+        0.5 * (w.walls[BOTTOM].normal_force + w.walls[TOP].normal_force)
+            / (PI * self.spec.radius_m.powi(2))
+    }
     /// Current height between the platens, m.
     pub fn height(&self) -> f64 {
-        let w = &self.world.walls;
-        (w[TOP].point - w[BOTTOM].point).dot(DVec3::Z)
+        self.height_of(&self.world)
     }
     /// Axial strain from the platens, positive in shortening.
     pub fn axial_strain(&self) -> f64 {
-        (self.height_ref_m - self.height()) / self.height_ref_m
+        self.axial_strain_of(&self.world)
     }
     /// Mean axial stress on the platens, Pa, compression positive.
     pub fn axial_stress(&self) -> f64 {
-        let w = &self.world.walls;
-        0.5 * (w[BOTTOM].normal_force + w[TOP].normal_force) / (PI * self.spec.radius_m.powi(2))
+        self.axial_stress_of(&self.world)
     }
 }
 
