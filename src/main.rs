@@ -99,12 +99,55 @@ enum Command {
         /// Seed of genesis (overrides the scenario's).
         #[arg(long)]
         seed: Option<u64>,
-        /// Output folder (default: out/creep-type-<T>-<resolution>).
+        /// Output folder (default: out/creep-[graded-]type-<T>-<resolution>).
         #[arg(long)]
         out: Option<PathBuf>,
-        /// Print the built-in default scenario and exit.
+        /// Print the built-in default scenario (with --graded: the graded preset) and exit.
         #[arg(long)]
         print_default_scenario: bool,
+        /// Graded creep: the built-in preset with stages at 0.5, 0.6, 0.7 UCS for 8 h of
+        /// PSC time each, then 0.8 until failure (examples/creep_graded.toml); eq (7) is
+        /// fitted jointly over the stages, identifying sigma_f.
+        #[arg(long, conflicts_with = "scenario")]
+        graded: bool,
+    },
+    /// PSC time-scale calibration: the β₂ at which the specimen fails at a stress in a
+    /// target PSC time (pilot pair, a 5-value grid x seeds, a fit of ln t_f on β₂, and a
+    /// verification at the found β₂). Writes trials.csv, calibration.json, calibration.svg.
+    CalibratePsc {
+        /// Specimen type (overrides the scenario's).
+        #[arg(long = "type", value_enum)]
+        specimen_type: Option<SpecimenType>,
+        /// Creep stress as a fraction of each specimen's UCS, in (0, 1).
+        #[arg(long, default_value_t = 0.8)]
+        stress_fraction: f64,
+        /// Target time to failure in PSC time: seconds, or with a unit (s, min, h, d, yr).
+        #[arg(long, default_value = "1d", value_parser = backfill_creep::procedure::calibrate::parse_duration)]
+        target_time: f64,
+        /// Base scenario TOML (default: the built-in one); its stages are replaced.
+        #[arg(long)]
+        scenario: Option<PathBuf>,
+        /// Resolution preset (overrides the scenario's).
+        #[arg(long, value_enum)]
+        resolution: Option<Resolution>,
+        /// Number of seeds (1..N).
+        #[arg(long, default_value_t = 3)]
+        seeds: u64,
+        /// The β₂ grid, comma separated (default: from a pilot pair).
+        #[arg(long, value_delimiter = ',')]
+        beta2: Option<Vec<f64>>,
+        /// Trials run in parallel (default: the number of cores).
+        #[arg(long)]
+        jobs: Option<usize>,
+        /// Skip the verification at the calibrated β₂.
+        #[arg(long)]
+        no_verify: bool,
+        /// Also run the other specimen type at the calibrated β₂.
+        #[arg(long)]
+        other_type: bool,
+        /// Output folder (default: out/calibrate-psc-type-<T>-<resolution>).
+        #[arg(long)]
+        out: Option<PathBuf>,
     },
     /// Creep laws: evaluate and fit Nishihara eq (2) and the non-stationary eq (7).
     #[command(subcommand)]
@@ -317,6 +360,76 @@ fn run(cli: Cli) -> Result<()> {
             );
             Ok(())
         }
+        Command::CalibratePsc {
+            specimen_type,
+            stress_fraction,
+            target_time,
+            scenario: file,
+            resolution,
+            seeds,
+            beta2,
+            jobs,
+            no_verify,
+            other_type,
+            out,
+        } => {
+            use backfill_creep::procedure::calibrate;
+            let (mut sc, origin) = match &file {
+                Some(f) => (creep_scenario::load(f)?, f.display().to_string()),
+                None => (
+                    creep_scenario::CreepScenario::default_scenario(),
+                    "<default scenario>".to_string(),
+                ),
+            };
+            if let Some(t) = specimen_type {
+                sc.specimen.specimen_type = t;
+            }
+            if let Some(r) = resolution {
+                sc.specimen.resolution = r;
+            }
+            if seeds == 0 || seeds > 1000 {
+                return Err(backfill_creep::Error::argument(
+                    "--seeds",
+                    format!("{seeds} is out of range; accepted: 1 to 1000"),
+                ));
+            }
+            let jobs =
+                jobs.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+            let out = out.unwrap_or_else(|| {
+                PathBuf::from(format!(
+                    "out/calibrate-psc-type-{}-{}",
+                    sc.specimen.specimen_type.label(),
+                    format!("{:?}", sc.specimen.resolution).to_lowercase()
+                ))
+            });
+            let set = calibrate::CalibrationSettings {
+                base: sc,
+                stress_fraction,
+                target_time_s: target_time,
+                seeds: (1..=seeds).collect(),
+                beta2_grid: beta2,
+                jobs,
+                verify: !no_verify,
+                other_type,
+            };
+            let cal = calibrate::calibrate(&set, &origin, &out)?;
+            match (cal.beta2_at_target, cal.beta2_se) {
+                (Some(b), Some(se)) => eprintln!(
+                    "calibrate-psc: beta2 = {b:.2} +- {se:.2} gives t_f = {:.4e} s at {} of the \
+                     UCS (type {}); outputs in {}",
+                    cal.target_time_s,
+                    cal.stress_fraction,
+                    cal.specimen_type,
+                    out.display()
+                ),
+                _ => eprintln!(
+                    "calibrate-psc: no beta2 found ({}); outputs in {}",
+                    cal.note.as_deref().unwrap_or("see calibration.json"),
+                    out.display()
+                ),
+            }
+            Ok(())
+        }
         Command::Creep {
             specimen_type,
             scenario: file,
@@ -324,13 +437,22 @@ fn run(cli: Cli) -> Result<()> {
             seed,
             out,
             print_default_scenario,
+            graded,
         } => {
             if print_default_scenario {
-                print!("{}", creep_scenario::DEFAULT_SCENARIO);
+                if graded {
+                    print!("{}", creep_scenario::GRADED_SCENARIO);
+                } else {
+                    print!("{}", creep_scenario::DEFAULT_SCENARIO);
+                }
                 return Ok(());
             }
             let (mut sc, origin) = match &file {
                 Some(f) => (creep_scenario::load(f)?, f.display().to_string()),
+                None if graded => (
+                    creep_scenario::CreepScenario::graded_scenario(),
+                    "<graded scenario>".to_string(),
+                ),
                 None => (
                     creep_scenario::CreepScenario::default_scenario(),
                     "<default scenario>".to_string(),
@@ -347,7 +469,8 @@ fn run(cli: Cli) -> Result<()> {
             }
             let out = out.unwrap_or_else(|| {
                 PathBuf::from(format!(
-                    "out/creep-type-{}-{}",
+                    "out/creep-{}type-{}-{}",
+                    if graded { "graded-" } else { "" },
                     sc.specimen.specimen_type.label(),
                     format!("{:?}", sc.specimen.resolution).to_lowercase()
                 ))

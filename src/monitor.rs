@@ -164,13 +164,17 @@ impl JointKinematics {
         libm::atan2(self.opening, self.slip.abs()).to_degrees()
     }
 
-    /// The failure mode by the stated rule: `slip` when `|slip| ≥ opening` (ψ ≤ 45°),
-    /// `opening` otherwise.
+    /// The failure mode by the stated rule: `slip` when `|slip| ≥ |opening|`
+    /// (|ψ| ≤ 45°); otherwise `opening` when the joint opens (ψ > 45°) and `closing` when
+    /// it closes (ψ < −45°: the groups compact across the joint, neither mode of the
+    /// paper).
     pub fn mode(&self) -> &'static str {
-        if self.slip.abs() >= self.opening {
+        if self.slip.abs() >= self.opening.abs() {
             "slip"
-        } else {
+        } else if self.opening > 0.0 {
             "opening"
+        } else {
+            "closing"
         }
     }
 }
@@ -289,6 +293,22 @@ mod tests {
             assert!((k.dilatancy_angle_deg() - psi).abs() < 1e-10);
             assert_eq!(k.mode(), "slip");
         }
+    }
+
+    /// The mode rule on its three outcomes and their boundary (|ψ| = 45° is slip).
+    #[test]
+    fn mode_rule_names_slip_opening_and_closing() {
+        let k = |slip: f64, opening: f64| JointKinematics {
+            relative: DVec3::ZERO,
+            slip,
+            opening,
+        };
+        assert_eq!(k(1.0, 0.5).mode(), "slip");
+        assert_eq!(k(-1.0, -0.5).mode(), "slip");
+        assert_eq!(k(1.0, 1.0).mode(), "slip");
+        assert_eq!(k(1.0, -1.0).mode(), "slip");
+        assert_eq!(k(0.5, 1.0).mode(), "opening");
+        assert_eq!(k(-0.004, -0.5).mode(), "closing");
     }
 
     /// Oracle: bonds built at known angles to the joint normal (rotation of the normal

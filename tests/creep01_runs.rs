@@ -59,11 +59,16 @@ fn scenario(t: SpecimenType, fraction: f64) -> CreepScenario {
 }
 
 fn out_dir(name: &str) -> PathBuf {
-    let d = std::env::temp_dir()
-        .join(format!("backfill-creep-tests-{}", std::process::id()))
-        .join(name);
+    let d = out_dir_path(name);
     let _ = std::fs::remove_dir_all(&d);
     d
+}
+
+/// Where `out_dir(name)` puts a run (without clearing it).
+fn out_dir_path(name: &str) -> PathBuf {
+    std::env::temp_dir()
+        .join(format!("backfill-creep-tests-{}", std::process::id()))
+        .join(name)
 }
 
 /// A run; `post` keeps the post-failure stage (the pinned runs), otherwise it is off
@@ -273,6 +278,44 @@ fn graded_creep_runs_its_stages_in_order() {
         r.summary.failure_time_s.unwrap(),
     );
     assert!(r.summary.failure_time_s.unwrap() > d);
+    // The joint fit over both stress levels identifies sigma_f (the graded preset's
+    // point): eq (7) fitted with sigma_f free, between 0 and the lower stage's stress
+    // (above it the first stage could not have decelerated), and creep.svg marks the
+    // stage boundary.
+    let fits = r.summary.fits.as_ref().expect("fits on");
+    assert!(
+        fits.sigma_f_rule.starts_with("fitted"),
+        "{}",
+        fits.sigma_f_rule
+    );
+    let eq7 = fits
+        .law(backfill_creep::creep_law::nishihara::Model::Eq7)
+        .unwrap();
+    let whole = eq7.whole.as_ref().unwrap_or_else(|| {
+        panic!("eq (7) not fitted: {:?}", eq7.whole_failure);
+    });
+    assert!(
+        !whole.fixed.iter().any(|f| f == "sigma_f"),
+        "{:?}",
+        whole.fixed
+    );
+    let sf = *whole.params.get("sigma_f").unwrap();
+    eprintln!(
+        "graded: eq (7) sigma_f = {sf:e} Pa (stage 1 at {:e} Pa)",
+        st[0].stress_pa
+    );
+    assert!(sf >= 0.0 && sf < st[0].stress_pa, "sigma_f {sf:e}");
+    measured::record(
+        "creep01_runs.graded_sigma_f_over_ucs",
+        sf / u.peak_stress_pa,
+    );
+    let svg = std::fs::read_to_string(out_dir_path("graded").join("creep.svg")).unwrap();
+    let doc = roxmltree::Document::parse(&svg).unwrap();
+    assert!(
+        doc.descendants()
+            .any(|n| n.text().is_some_and(|t| t.contains("stage 2"))),
+        "creep.svg has no stage-2 marker"
+    );
     for (k, target) in [(1usize, 0.6), (2, 0.85)] {
         let rows: Vec<_> = r.history.iter().filter(|h| h.stage == k).collect();
         assert!(!rows.is_empty());

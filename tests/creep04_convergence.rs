@@ -20,8 +20,14 @@
 //! found) and 10 % of the default's main mean for the three others (the precision a
 //! finding quoted to two digits needs).
 //!
-//! **Cost.** 2 types × (4 settings × 5 seeds + 5 noise seeds) = 50 creep runs with
-//! their genesis and UCS; several hours on one core. Hence `#[ignore]`:
+//! **Sensitivity row** (not a convergence claim): `platen_friction_0.3`, the platens
+//! given friction 0.3 (the specimen's default is 0); its changes, the slip and opening
+//! of the joint at the instability among them, are reported, never asserted.
+//!
+//! **Cost.** 2 types × (5 settings × 5 seeds + 5 noise seeds) = 60 creep runs on 20
+//! specimens (each seed's genesis and UCS built once and shared by its settings), in
+//! parallel over the cores (`CREEP_CONV_JOBS`, default all; every run is single-threaded
+//! and deterministic, so the results do not depend on it). Hence `#[ignore]`:
 //!
 //! ```sh
 //! cargo test --release --test creep04_convergence -- --ignored --nocapture
@@ -32,23 +38,40 @@
 //! `II` or `I,II` (default). With one seed the noise floor is one seed's scatter; the
 //! rows are printed and written to `target/validation/creep04_convergence.csv`.
 
+mod measured;
+
 use backfill_creep::io::creep_scenario::{CreepScenario, Progress, StageSpec};
 use backfill_creep::procedure::creep::{CreepRun, Phase, run_creep_with};
-use backfill_creep::procedure::ucs::{UcsSettings, run_ucs};
-use backfill_creep::specimen::genesis;
+use backfill_creep::procedure::ucs::{UcsResult, UcsSettings, run_ucs};
+use backfill_creep::specimen::genesis::{self, Specimen};
 use backfill_creep::specimen::spec::{Resolution, SpecimenSpec, SpecimenType};
 use std::io::Write;
+use std::sync::Mutex;
+use std::sync::atomic::{AtomicUsize, Ordering};
 
-/// The four quantities of a run, in order.
-const QUANTITIES: [&str; 4] = [
+/// The quantities of a run, in order: the four of the pass rule, then the joint's slip
+/// and opening at the instability (reported only).
+const QUANTITIES: [&str; 6] = [
     "ln_failure_time",
     "creep_strain_at_0.9_life",
     "cracks_at_instability",
     "monitored_lateral_m",
+    "slip_at_instability_m",
+    "opening_at_instability_m",
 ];
+/// Quantities under the pass rule.
+const RULED: usize = 4;
 
-/// The changes compared with the default.
-const CHANGES: [&str; 4] = ["default", "eq_limit_x0.1", "divisor_x2", "ramp_half"];
+/// The settings: the default, the three convergence changes, the sensitivity row.
+const CHANGES: [&str; 5] = [
+    "default",
+    "eq_limit_x0.1",
+    "divisor_x2",
+    "ramp_half",
+    "platen_friction_0.3",
+];
+/// Settings `1..CONVERGENCE_END` are convergence changes; the rest sensitivity rows.
+const CONVERGENCE_END: usize = 4;
 
 fn scenario(t: SpecimenType, seed: u64, change: &str) -> CreepScenario {
     let mut sc = CreepScenario::default_scenario();
@@ -79,16 +102,17 @@ fn scenario(t: SpecimenType, seed: u64, change: &str) -> CreepScenario {
             }
         }
         "ramp_half" => sc.creep.load_strain_rate_per_s *= 0.5,
+        "platen_friction_0.3" => sc.creep.platen_friction = Some(0.3),
         other => panic!("unknown change {other}"),
     }
     sc
 }
 
-/// The four quantities of a failed run (NaN where the run did not fail).
-fn quantities(r: &CreepRun) -> [f64; 4] {
+/// The quantities of a failed run (NaN where the run did not fail).
+fn quantities(r: &CreepRun) -> [f64; 6] {
     let s = &r.summary;
     let Some(tf) = s.failure_time_s else {
-        return [f64::NAN; 4];
+        return [f64::NAN; 6];
     };
     let creep: Vec<_> = r
         .history
@@ -113,20 +137,73 @@ fn quantities(r: &CreepRun) -> [f64; 4] {
         e - s.axial_strain_after_load,
         (last_eq.cracks_tension + last_eq.cracks_shear) as f64,
         s.monitored_mean_lateral_m,
+        s.kinematics_at_last_equilibrium.slip_m,
+        s.kinematics_at_last_equilibrium.opening_m,
     ]
 }
 
-fn mean(v: &[[f64; 4]], q: usize) -> f64 {
+fn mean(v: &[[f64; 6]], q: usize) -> f64 {
     v.iter().map(|x| x[q]).sum::<f64>() / v.len() as f64
 }
 
+/// Run `f` over `items` on `jobs` threads; results in item order (independent runs in
+/// parallel, each single-threaded).
+fn parallel<T: Sync, R: Send>(items: &[T], jobs: usize, f: impl Fn(&T) -> R + Sync) -> Vec<R> {
+    let next = AtomicUsize::new(0);
+    let slots: Mutex<Vec<Option<R>>> = Mutex::new((0..items.len()).map(|_| None).collect());
+    std::thread::scope(|s| {
+        for _ in 0..jobs.clamp(1, items.len().max(1)) {
+            s.spawn(|| {
+                loop {
+                    let k = next.fetch_add(1, Ordering::SeqCst);
+                    if k >= items.len() {
+                        break;
+                    }
+                    let r = f(&items[k]);
+                    slots.lock().unwrap()[k] = Some(r);
+                }
+            });
+        }
+    });
+    slots
+        .into_inner()
+        .unwrap()
+        .into_iter()
+        .map(|r| r.unwrap())
+        .collect()
+}
+
+fn specimen(t: SpecimenType, seed: u64) -> (Specimen, UcsResult) {
+    let spec = SpecimenSpec {
+        seed,
+        ..SpecimenSpec::preset(t, Resolution::Test)
+    };
+    let s = genesis::build(&spec).unwrap();
+    let u = run_ucs(&s, &UcsSettings::default()).unwrap();
+    (s, u)
+}
+
+/// A key's name: `creep04.<type>.<change>.<quantity>.<what>`, dots in names as `_`.
+fn key(t: &str, change: &str, q: &str, what: &str) -> String {
+    format!(
+        "creep04.{t}.{}.{}.{what}",
+        change.replace('.', "_"),
+        q.replace('.', "_")
+    )
+}
+
 #[test]
-#[ignore = "heavy: 50 creep runs, hours; command and wall time in VALIDATION.md (creep section)"]
+#[ignore = "heavy: 60 creep runs, about an hour on 2 cores; command and wall time in VALIDATION.md (C14)"]
 fn creep_ensemble_converges() {
+    let t0 = std::time::Instant::now();
     let n: u64 = std::env::var("CREEP_CONV_SEEDS")
         .ok()
         .and_then(|s| s.parse().ok())
         .unwrap_or(5);
+    let jobs: usize = std::env::var("CREEP_CONV_JOBS")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
     let types: Vec<SpecimenType> = std::env::var("CREEP_CONV_TYPES")
         .unwrap_or_else(|_| "I,II".into())
         .split(',')
@@ -137,69 +214,125 @@ fn creep_ensemble_converges() {
         })
         .collect();
     let dir = std::env::temp_dir().join(format!("backfill-creep-conv-{}", std::process::id()));
+    // Specimens: seeds 1..=n (main) and n+1..=2n (noise) of each type, built once.
+    let keys: Vec<(SpecimenType, u64)> = types
+        .iter()
+        .flat_map(|&t| (1..=2 * n).map(move |s| (t, s)))
+        .collect();
+    let specimens = parallel(&keys, jobs, |&(t, s)| specimen(t, s));
+    eprintln!(
+        "{} specimens in {:.0} s",
+        keys.len(),
+        t0.elapsed().as_secs_f64()
+    );
+    // Runs: every change on the main seeds, the default on the noise seeds.
+    let mut plan: Vec<(SpecimenType, &str, u64, usize)> = Vec::new();
+    for (ki, &(t, seed)) in keys.iter().enumerate() {
+        if seed <= n {
+            for c in CHANGES {
+                plan.push((t, c, seed, ki));
+            }
+        } else {
+            plan.push((t, "noise", seed, ki));
+        }
+    }
+    let results = parallel(&plan, jobs, |&(t, change, seed, ki)| {
+        let (s, u) = &specimens[ki];
+        let c = if change == "noise" { "default" } else { change };
+        let name = format!("{}-{change}-{seed}", t.label());
+        let r = run_creep_with(
+            &scenario(t, seed, c),
+            &name,
+            &dir.join(&name),
+            s.clone(),
+            u.clone(),
+        )
+        .unwrap();
+        let q = quantities(&r);
+        eprintln!(
+            "[{:6.0} s] type {} {change} seed {seed}: {q:?} ({}, {:.0} s)",
+            t0.elapsed().as_secs_f64(),
+            t.label(),
+            r.summary.status,
+            r.summary.wall_time_s
+        );
+        q
+    });
     let mut csv = String::from(
-        "type,change,quantity,default_mean,changed_mean,change,noise_floor,tolerance,pass\n",
+        "type,change,quantity,default_mean,changed_mean,change,noise_floor,tolerance,pass,paired_sd\n",
     );
     let mut failures = Vec::new();
-    for t in types {
-        let mut runs: Vec<(String, Vec<[f64; 4]>)> = Vec::new();
-        let sets: Vec<(&str, std::ops::RangeInclusive<u64>)> = CHANGES
-            .iter()
-            .map(|c| (*c, 1..=n))
-            .chain([("noise", n + 1..=2 * n)])
-            .collect();
-        for (change, seeds) in sets {
-            let mut qs = Vec::new();
-            for seed in seeds {
-                let spec = SpecimenSpec {
-                    seed,
-                    ..SpecimenSpec::preset(t, Resolution::Test)
-                };
-                let s = genesis::build(&spec).unwrap();
-                let u = run_ucs(&s, &UcsSettings::default()).unwrap();
-                let c = if change == "noise" { "default" } else { change };
-                let name = format!("{}-{change}-{seed}", t.label());
-                let r =
-                    run_creep_with(&scenario(t, seed, c), &name, &dir.join(&name), s, u).unwrap();
-                let q = quantities(&r);
-                eprintln!(
-                    "type {} {change} seed {seed}: {q:?} ({})",
-                    t.label(),
-                    r.summary.status
-                );
-                qs.push(q);
-            }
-            runs.push((change.to_string(), qs));
-        }
-        let default = &runs[0].1;
-        let noise = &runs[CHANGES.len()].1;
-        for (change, qs) in &runs[1..CHANGES.len()] {
+    for &t in &types {
+        let set = |change: &str| -> Vec<[f64; 6]> {
+            plan.iter()
+                .zip(&results)
+                .filter(|(p, _)| p.0 == t && p.1 == change)
+                .map(|(_, q)| *q)
+                .collect()
+        };
+        let default = set("default");
+        let noise = set("noise");
+        for (ci, change) in CHANGES.iter().enumerate().skip(1) {
+            let qs = set(change);
             for (qi, q) in QUANTITIES.iter().enumerate() {
-                let (m0, m1) = (mean(default, qi), mean(qs, qi));
-                let floor = (m0 - mean(noise, qi)).abs();
+                let (m0, m1) = (mean(&default, qi), mean(&qs, qi));
+                let floor = (m0 - mean(&noise, qi)).abs();
                 let tol = if qi == 0 { 0.1 } else { 0.1 * m0.abs() };
                 let d = m1 - m0;
+                // Per-seed paired differences: their spread says how far one seed's
+                // change scatters (the fast representative row's bound).
+                let diffs: Vec<f64> = qs
+                    .iter()
+                    .zip(&default)
+                    .map(|(a, b)| a[qi] - b[qi])
+                    .collect();
+                let md = diffs.iter().sum::<f64>() / diffs.len() as f64;
+                let paired_sd = if diffs.len() > 1 {
+                    (diffs.iter().map(|x| (x - md).powi(2)).sum::<f64>() / (diffs.len() - 1) as f64)
+                        .sqrt()
+                } else {
+                    f64::NAN
+                };
+                let ruled = ci < CONVERGENCE_END && qi < RULED;
                 let pass = d.abs() <= floor + tol;
                 csv += &format!(
-                    "{},{change},{q},{m0:e},{m1:e},{d:e},{floor:e},{tol:e},{pass}\n",
-                    t.label()
+                    "{},{change},{q},{m0:e},{m1:e},{d:e},{floor:e},{tol:e},{},{paired_sd:e}\n",
+                    t.label(),
+                    if ruled {
+                        pass.to_string()
+                    } else {
+                        "reported".into()
+                    }
                 );
                 eprintln!(
-                    "type {} {change} {q}: default {m0:.4e}, changed {m1:.4e}, change {d:+.3e}, noise floor {floor:.3e} + tol {tol:.3e}: {}",
+                    "type {} {change} {q}: default {m0:.4e}, changed {m1:.4e}, change {d:+.3e}, \
+                     noise floor {floor:.3e} + tol {tol:.3e}, paired sd {paired_sd:.3e}: {}",
                     t.label(),
-                    if pass { "converged" } else { "NOT converged" }
+                    match (ruled, pass) {
+                        (false, _) => "reported",
+                        (true, true) => "converged",
+                        (true, false) => "NOT converged",
+                    }
                 );
-                if !pass {
+                let l = t.label();
+                measured::record_ignored(&key(l, change, q, "default"), m0);
+                measured::record_ignored(&key(l, change, q, "change"), d);
+                measured::record_ignored(&key(l, change, q, "floor"), floor);
+                measured::record_ignored(&key(l, change, q, "paired_sd"), paired_sd);
+                if ruled && !pass {
                     failures.push(format!("type {} {change} {q}", t.label()));
                 }
             }
         }
     }
-    let out = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("target/validation");
+    measured::record_ignored("creep04.wall_time_s", t0.elapsed().as_secs_f64());
+    measured::record_ignored("creep04.runs", plan.len() as f64);
+    let out = measured::dir();
     std::fs::create_dir_all(&out).unwrap();
     std::fs::File::create(out.join("creep04_convergence.csv"))
         .unwrap()
         .write_all(csv.as_bytes())
         .unwrap();
+    eprintln!("wall time {:.0} s", t0.elapsed().as_secs_f64());
     assert!(failures.is_empty(), "not converged: {failures:?}");
 }

@@ -19,6 +19,10 @@ use std::path::{Path, PathBuf};
 /// The built-in default scenario (TOML text).
 pub const DEFAULT_SCENARIO: &str = include_str!("../../examples/creep_default.toml");
 
+/// The graded-creep preset (TOML text, `creep --graded`): the default scenario with
+/// stages at 0.5, 0.6 and 0.7 UCS for 8 h of PSC time each, then 0.8 until failure.
+pub const GRADED_SCENARIO: &str = include_str!("../../examples/creep_graded.toml");
+
 /// A creep scenario.
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields)]
@@ -168,12 +172,16 @@ fn default_damping() -> f64 {
 }
 /// The PSC settings of a creep run unless the scenario says otherwise: psc.fis's step
 /// control (divisor 4, growth 2: the PFC procedure the paper used), equilibrium ratio
-/// 1e-4, density scaling on (PFC practice for PSC).
+/// 1e-4, density scaling on (PFC practice for PSC), at most 20 000 cycles per equilibrium
+/// and 10⁵ corrosion steps: the values of the built-in default scenario's `[creep.psc]`
+/// (a test checks that a scenario without the section equals it). A partial
+/// `[creep.psc]` section takes its missing fields from [`PscSettings::default`] instead.
 pub fn default_psc() -> PscSettings {
     PscSettings {
         density_scaling: true,
         ratio_limit: 1e-4,
         max_eq_steps: 20_000,
+        max_psc_steps: 100_000,
         control: crate::corrosion::StepControl::PscFis {
             divisor: 4,
             growth: 2.0,
@@ -251,6 +259,11 @@ impl CreepScenario {
     /// The built-in default scenario.
     pub fn default_scenario() -> Self {
         parse(DEFAULT_SCENARIO, "<default scenario>").expect("the default scenario is valid")
+    }
+
+    /// The graded-creep preset ([`GRADED_SCENARIO`]).
+    pub fn graded_scenario() -> Self {
+        parse(GRADED_SCENARIO, "<graded scenario>").expect("the graded scenario is valid")
     }
 
     /// The specimen description this scenario asks for (preset + overrides), checked,
@@ -461,4 +474,28 @@ pub fn parse(text: &str, file: &str) -> Result<CreepScenario> {
 pub fn load(path: &Path) -> Result<CreepScenario> {
     let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
     parse(&text, &path.display().to_string())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn graded_preset_is_the_default_but_for_its_rising_stages() {
+        // Oracle: the built-in default scenario. The preset may differ only in its stages,
+        // which rise, and the last of which runs until failure.
+        let g = CreepScenario::graded_scenario();
+        let mut d = CreepScenario::default_scenario();
+        let f: Vec<f64> = g
+            .creep
+            .stages
+            .iter()
+            .map(|s| s.stress_fraction_of_ucs.unwrap())
+            .collect();
+        assert!(f.len() >= 3 && f.windows(2).all(|w| w[1] > w[0]), "{f:?}");
+        let (last, rest) = g.creep.stages.split_last().unwrap();
+        assert!(last.duration_s.is_none() && rest.iter().all(|s| s.duration_s.is_some()));
+        d.creep.stages = g.creep.stages.clone();
+        assert_eq!(g, d);
+    }
 }

@@ -1,5 +1,6 @@
 //! Procedures: functions over a [`crate::World`] that run the solver and write outputs.
 
+pub mod calibrate;
 pub mod creep;
 pub mod simulate;
 pub mod specimen;

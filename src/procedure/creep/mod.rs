@@ -615,7 +615,7 @@ pub struct Kinematics {
     pub opening_over_slip: Option<f64>,
     /// Dilatancy angle `atan2(opening, |slip|)`, degrees.
     pub dilatancy_angle_deg: f64,
-    /// `slip` or `opening`, by [`Kinematics::RULE`].
+    /// `slip`, `opening` or `closing`, by [`Kinematics::RULE`].
     pub mode: String,
     /// The classification rule.
     pub rule: String,
@@ -627,7 +627,8 @@ pub struct Kinematics {
 
 impl Kinematics {
     /// The rule that names the failure mode.
-    pub const RULE: &str = "slip if |slip| >= opening (dilatancy angle <= 45 deg), else opening";
+    pub const RULE: &str = "slip if |slip| >= |opening| (|dilatancy angle| <= 45 deg), else \
+                            opening if the joint opens, closing if it closes";
 
     fn of(r: &HistoryRow, at: &str) -> Self {
         let k = crate::monitor::JointKinematics {

@@ -1,0 +1,947 @@
+//! PSC time-scale calibration (`backfill-creep calibrate-psc`): the β₂ at which a
+//! specimen fails at a given stress in a target PSC time.
+//!
+//! Potyondy (2007), eq. (12)-(13): a bond's diameter shrinks at `β₁ exp(β₂ σ̄/σ̄_c)`, so
+//! under psc.fis step control a bond that must lose `ΔD` of its diameter at a frozen
+//! stress ratio `ρ = σ̄/σ̄_c` fails after `t = ΔD / (β₁ e^{β₂ ρ})`, and
+//!
+//! ```text
+//! ln t_f = ln(ΔD/β₁) − ρ_eff β₂
+//! ```
+//!
+//! for the specimen, with `ρ_eff` an effective stress ratio of the bonds that decide
+//! failure. β₁ is Table 1's, β₂ is the paper's unstated parameter, so β₂ sets the time
+//! scale. Single runs are chaotic (seeds spread t_f about tenfold), so the calibration
+//! never bisects on single runs:
+//!
+//! 1. **Pilot** (unless a β₂ grid is given): the first seed at the scenario's β₂ and at
+//!    that + 20; their slope predicts the β₂ at the target.
+//! 2. **Grid**: 5 values centred on the prediction, one `1/ρ̂` apart (t_f about e-fold
+//!    per step, e⁴ over the grid), every seed at every value.
+//! 3. **Fit**: ordinary least squares of ln t_f on β₂ over the grid trials that failed,
+//!    inverted at the target: `β₂* = (ln T − a)/b`. Its standard error follows from the
+//!    fit's covariance (delta method); the seed scatter `s/|b|` (s the residual standard
+//!    deviation) says how far one specimen's own β₂ spreads.
+//! 4. **Verification**: every seed at `β₂*` rounded to 0.1: the geometric and arithmetic
+//!    seed means of t_f against the target; optionally the other specimen type too.
+//!
+//! β₂ is set on every bond material with PSC (cement-tailings matrix and interface,
+//! phyllite rock clusters), in the trial scenario's `[specimen.overrides]` (so its
+//! scenario hash differs) and in the specimen's state. Trials share their seed's
+//! specimen and UCS (β₂ changes neither), run without post-failure stage, plots, fits or
+//! snapshots, and run in parallel over `jobs` threads; each trial is single-threaded and
+//! deterministic, so the results do not depend on `jobs`.
+//!
+//! Outputs in the calibration folder: `trials.csv` (every trial), `calibration.json`
+//! (fit, β₂*, verification), `calibration.svg` (ln t_f against β₂ with the fitted line
+//! and the target), and the specimens' caches under `specimens/`.
+
+use crate::error::{Error, Result};
+use crate::io::creep_scenario::{CreepScenario, Progress};
+use crate::io::output::csv_err;
+use crate::io::plot::{Figure, Panel, Series, XAxis, YScale, draw};
+use crate::io::validate::{MAX_ITEMS, Range};
+use crate::procedure::creep::{obtain_specimen, obtain_ucs, run_creep_with};
+use crate::procedure::ucs::UcsResult;
+use crate::specimen::genesis::Specimen;
+use crate::specimen::spec::SpecimenType;
+use serde::Serialize;
+use std::path::{Path, PathBuf};
+use std::sync::Mutex;
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::time::Instant;
+
+/// Step of the pilot pair and the default grid width in β₂ when the pilot gives no
+/// usable slope.
+const PILOT_STEP: f64 = 20.0;
+/// Points of the grid.
+const GRID_POINTS: usize = 5;
+
+/// What to calibrate.
+#[derive(Clone, Debug)]
+pub struct CalibrationSettings {
+    /// The base scenario: specimen type, resolution, rock model, UCS, creep settings.
+    /// Its stages are replaced by one stage at `stress_fraction` until failure.
+    pub base: CreepScenario,
+    /// Creep stress as a fraction of each specimen's UCS.
+    pub stress_fraction: f64,
+    /// Target time to failure in PSC time, s.
+    pub target_time_s: f64,
+    /// Seeds of genesis.
+    pub seeds: Vec<u64>,
+    /// The β₂ grid; none: pilot pair, then a grid around its prediction.
+    pub beta2_grid: Option<Vec<f64>>,
+    /// Parallel trials.
+    pub jobs: usize,
+    /// Run every seed at the calibrated β₂ afterwards.
+    pub verify: bool,
+    /// Also run the other specimen type at the calibrated β₂.
+    pub other_type: bool,
+}
+
+impl CalibrationSettings {
+    /// Check every field, naming it as the command line does: `--stress-fraction` in
+    /// (0, 1), `--target-time` > 0 (finite), 1 to [`MAX_ITEMS`] `--seeds`, `--jobs` 1 to
+    /// 256, `--beta2` values in [0, 500]; the base scenario as every creep scenario.
+    pub fn check(&self, origin: &str) -> Result<()> {
+        self.base.validate(origin)?;
+        let bad = |name: &str, v: String, range: &str| {
+            Err(Error::argument(
+                name,
+                format!("{v} is out of range; accepted: {range}"),
+            ))
+        };
+        if !Range::OPEN_UNIT.contains(self.stress_fraction) {
+            return bad(
+                "--stress-fraction",
+                self.stress_fraction.to_string(),
+                "(0, 1)",
+            );
+        }
+        if !(self.target_time_s.is_finite() && self.target_time_s > 0.0) {
+            return bad(
+                "--target-time",
+                self.target_time_s.to_string(),
+                "> 0 s, finite",
+            );
+        }
+        if self.seeds.is_empty() || self.seeds.len() as u64 > MAX_ITEMS {
+            return bad(
+                "--seeds",
+                self.seeds.len().to_string(),
+                &format!("1 to {MAX_ITEMS} seeds"),
+            );
+        }
+        if !(1..=256).contains(&self.jobs) {
+            return bad("--jobs", self.jobs.to_string(), "1 to 256");
+        }
+        if let Some(g) = &self.beta2_grid {
+            if g.is_empty() || g.len() as u64 > MAX_ITEMS {
+                return bad(
+                    "--beta2",
+                    format!("{} values", g.len()),
+                    &format!("1 to {MAX_ITEMS} values"),
+                );
+            }
+            for (k, b) in g.iter().enumerate() {
+                if !(0.0..=500.0).contains(b) {
+                    return bad(
+                        &format!("--beta2 (value {})", k + 1),
+                        b.to_string(),
+                        "0 to 500",
+                    );
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Parse a duration: a number of seconds, or a number with a unit `s`, `min`, `h`,
+/// `d`, `yr` (365.25 d), e.g. `1d`, `12h`, `3.6e3s`.
+pub fn parse_duration(text: &str) -> std::result::Result<f64, String> {
+    let t = text.trim();
+    let units = [
+        ("min", 60.0),
+        ("yr", 365.25 * 86_400.0),
+        ("s", 1.0),
+        ("h", 3600.0),
+        ("d", 86_400.0),
+    ];
+    let (num, scale) = units
+        .iter()
+        .find_map(|(u, s)| t.strip_suffix(u).map(|n| (n.trim(), *s)))
+        .unwrap_or((t, 1.0));
+    let x: f64 = num
+        .parse()
+        .map_err(|_| format!("`{text}` is not a duration; accepted: e.g. 86400, 3600s, 12h, 1d"))?;
+    let s = x * scale;
+    if !(s.is_finite() && s > 0.0) {
+        return Err(format!(
+            "`{text}` is out of range; accepted: a finite duration > 0"
+        ));
+    }
+    Ok(s)
+}
+
+/// One trial: a creep run of one seed at one β₂.
+#[derive(Clone, Debug, Serialize)]
+pub struct Trial {
+    /// `pilot`, `grid`, `verify` or `other-type`.
+    pub role: String,
+    /// Specimen type.
+    pub specimen_type: String,
+    /// β₂.
+    pub beta2: f64,
+    /// Seed of genesis.
+    pub seed: u64,
+    /// Time to failure in PSC time, s (none: did not fail; censored).
+    pub failure_time_s: Option<f64>,
+    /// The run's status.
+    pub status: String,
+    /// Creep stress, Pa.
+    pub stress_pa: f64,
+    /// The specimen's UCS, Pa.
+    pub ucs_pa: f64,
+    /// Corrosion steps.
+    pub corrosion_steps: u64,
+    /// Cracks (tension, shear) at the end.
+    pub cracks: (usize, usize),
+    /// Wall time of the trial, s.
+    pub wall_time_s: f64,
+}
+
+/// The line `ln t_f = a + b β₂` over the grid trials.
+#[derive(Clone, Debug, Serialize)]
+pub struct LineFit {
+    /// Intercept a.
+    pub intercept: f64,
+    /// Slope b (per unit β₂); `−b` is the effective bond stress ratio ρ_eff.
+    pub slope: f64,
+    /// Standard error of the slope.
+    pub slope_se: f64,
+    /// Residual standard deviation of ln t_f (the seed scatter at fixed β₂).
+    pub residual_sd: f64,
+    /// Trials fitted.
+    pub n: usize,
+    /// R².
+    pub r2: f64,
+    /// Covariance of (a, b): [var a, cov ab, var b].
+    pub covariance: [f64; 3],
+}
+
+/// Ordinary least squares of `y` on `x`; none with fewer than 3 points or one x value.
+pub fn fit_line(points: &[(f64, f64)]) -> Option<LineFit> {
+    let n = points.len();
+    if n < 3 {
+        return None;
+    }
+    let nf = n as f64;
+    let mx = points.iter().map(|p| p.0).sum::<f64>() / nf;
+    let my = points.iter().map(|p| p.1).sum::<f64>() / nf;
+    let sxx: f64 = points.iter().map(|p| (p.0 - mx).powi(2)).sum();
+    let sxy: f64 = points.iter().map(|p| (p.0 - mx) * (p.1 - my)).sum();
+    let syy: f64 = points.iter().map(|p| (p.1 - my).powi(2)).sum();
+    if sxx <= 0.0 {
+        return None;
+    }
+    let b = sxy / sxx;
+    let a = my - b * mx;
+    let sse: f64 = points.iter().map(|p| (p.1 - a - b * p.0).powi(2)).sum();
+    let s2 = sse / (nf - 2.0);
+    let var_b = s2 / sxx;
+    let var_a = s2 * (1.0 / nf + mx * mx / sxx);
+    let cov_ab = -mx * s2 / sxx;
+    Some(LineFit {
+        intercept: a,
+        slope: b,
+        slope_se: var_b.sqrt(),
+        residual_sd: s2.sqrt(),
+        n,
+        r2: if syy > 0.0 { 1.0 - sse / syy } else { 1.0 },
+        covariance: [var_a, cov_ab, var_b],
+    })
+}
+
+impl LineFit {
+    /// The x at which the line reaches `y`, and its standard error by the delta method.
+    pub fn inverse(&self, y: f64) -> (f64, f64) {
+        let x = (y - self.intercept) / self.slope;
+        let [va, cab, vb] = self.covariance;
+        let var = (va + x * x * vb + 2.0 * x * cab) / (self.slope * self.slope);
+        (x, var.max(0.0).sqrt())
+    }
+}
+
+/// The seed means of t_f at one β₂.
+#[derive(Clone, Debug, Serialize)]
+pub struct SeedMeans {
+    /// Specimen type.
+    pub specimen_type: String,
+    /// β₂.
+    pub beta2: f64,
+    /// Trials that failed / trials.
+    pub failed: usize,
+    /// Trials.
+    pub trials: usize,
+    /// Geometric mean of t_f over the failed trials, s.
+    pub geometric_mean_s: Option<f64>,
+    /// Arithmetic mean of t_f over the failed trials, s.
+    pub arithmetic_mean_s: Option<f64>,
+    /// Smallest and largest t_f, s.
+    pub range_s: Option<(f64, f64)>,
+    /// Geometric mean over the target (1 is on target).
+    pub geometric_over_target: Option<f64>,
+    /// Arithmetic mean over the target.
+    pub arithmetic_over_target: Option<f64>,
+}
+
+/// calibration.json.
+#[derive(Clone, Debug, Serialize)]
+pub struct Calibration {
+    /// Crate version.
+    pub version: String,
+    /// Specimen type calibrated.
+    pub specimen_type: String,
+    /// Resolution.
+    pub resolution: String,
+    /// Stress fraction of the UCS.
+    pub stress_fraction: f64,
+    /// Target t_f, s.
+    pub target_time_s: f64,
+    /// Seeds.
+    pub seeds: Vec<u64>,
+    /// Mean intact-bond diameter at the start of creep over the seeds, m (t_f scales
+    /// with it at fixed stress ratios: see VALIDATION.md).
+    pub mean_bond_diameter_m: f64,
+    /// The fit over the grid trials, if one was possible.
+    pub fit: Option<LineFit>,
+    /// β₂ at the target, its standard error (fit) and the seed scatter `s/|b|`.
+    pub beta2_at_target: Option<f64>,
+    /// Standard error of β₂ at the target.
+    pub beta2_se: Option<f64>,
+    /// Seed scatter expressed in β₂.
+    pub beta2_seed_scatter: Option<f64>,
+    /// The β₂ verified (β₂* rounded to 0.1).
+    pub beta2_verified: Option<f64>,
+    /// Seed means per (type, β₂), grid and verification.
+    pub means: Vec<SeedMeans>,
+    /// Why no β₂ could be given, if so.
+    pub note: Option<String>,
+    /// Every trial.
+    pub trials: Vec<Trial>,
+    /// Wall time, s.
+    pub wall_time_s: f64,
+}
+
+/// One seed's specimen and UCS, shared by its trials.
+struct Prepared {
+    specimen: Specimen,
+    ucs: UcsResult,
+}
+
+fn type_dir(t: SpecimenType) -> &'static str {
+    match t {
+        SpecimenType::I => "type-I",
+        SpecimenType::II => "type-II",
+    }
+}
+
+/// The scenario of one trial: the base with one stage at the fraction, β₂ set on every
+/// PSC bond material, and the cheap outputs.
+fn trial_scenario(
+    base: &CreepScenario,
+    t: SpecimenType,
+    seed: u64,
+    fraction: f64,
+    beta2: Option<f64>,
+) -> CreepScenario {
+    let mut sc = base.clone();
+    sc.specimen.specimen_type = t;
+    sc.specimen.seed = seed;
+    sc.creep.stages = vec![crate::io::creep_scenario::StageSpec {
+        stress_pa: None,
+        stress_fraction_of_ucs: Some(fraction),
+        duration_s: None,
+    }];
+    sc.creep.post_failure_strain = 0.0;
+    sc.output.plots = false;
+    sc.output.fit_creep_laws = false;
+    sc.output.vtu_snapshots = 0;
+    sc.output.progress = Progress::None;
+    if let Some(b) = beta2 {
+        let mut over = sc.specimen.overrides.clone().unwrap_or_default();
+        for key in ["cement_bond", "phyllite_bond"] {
+            let mut psc = toml::Table::new();
+            psc.insert("beta2".into(), toml::Value::Float(b));
+            let mut bond = match over.get(key) {
+                Some(toml::Value::Table(t)) => t.clone(),
+                _ => toml::Table::new(),
+            };
+            match bond.get_mut("psc") {
+                Some(toml::Value::Table(p)) => {
+                    p.insert("beta2".into(), toml::Value::Float(b));
+                }
+                _ => {
+                    bond.insert("psc".into(), toml::Value::Table(psc));
+                }
+            }
+            over.insert(key.into(), toml::Value::Table(bond));
+        }
+        sc.specimen.overrides = Some(over);
+    }
+    sc
+}
+
+/// Set β₂ on every bond material of `specimen` that has PSC.
+fn set_beta2(specimen: &mut Specimen, beta2: f64) {
+    for m in &mut specimen.world.bond_materials {
+        if let Some(p) = &mut m.psc {
+            p.beta2 = beta2;
+        }
+    }
+    for m in [
+        &mut specimen.spec.cement_bond,
+        &mut specimen.spec.phyllite_bond,
+    ] {
+        if let Some(p) = &mut m.psc {
+            p.beta2 = beta2;
+        }
+    }
+}
+
+/// Run `f` over `items` on `jobs` threads; results in item order.
+fn parallel<T: Sync, R: Send>(items: &[T], jobs: usize, f: impl Fn(&T) -> R + Sync) -> Vec<R> {
+    let next = AtomicUsize::new(0);
+    let slots: Mutex<Vec<Option<R>>> = Mutex::new((0..items.len()).map(|_| None).collect());
+    std::thread::scope(|s| {
+        for _ in 0..jobs.min(items.len()).max(1) {
+            s.spawn(|| {
+                loop {
+                    let k = next.fetch_add(1, Ordering::SeqCst);
+                    if k >= items.len() {
+                        break;
+                    }
+                    let r = f(&items[k]);
+                    slots.lock().expect("no thread panicked")[k] = Some(r);
+                }
+            });
+        }
+    });
+    slots
+        .into_inner()
+        .expect("no thread panicked")
+        .into_iter()
+        .map(|r| r.expect("every item ran"))
+        .collect()
+}
+
+/// The calibration job: state shared by its phases.
+struct Job<'a> {
+    set: &'a CalibrationSettings,
+    origin: &'a str,
+    out: &'a Path,
+    t0: Instant,
+    /// (type, seed) -> prepared specimen.
+    prepared: Vec<((SpecimenType, u64), Prepared)>,
+}
+
+impl Job<'_> {
+    fn log(&self, msg: &str) {
+        eprintln!(
+            "[{:7.1} s] calibrate-psc: {msg}",
+            self.t0.elapsed().as_secs_f64()
+        );
+    }
+
+    /// Build (or read from the cache) the specimens and UCS of `keys` not prepared yet.
+    fn prepare(&mut self, keys: &[(SpecimenType, u64)]) -> Result<()> {
+        let mut todo: Vec<(SpecimenType, u64)> = Vec::new();
+        for k in keys {
+            if !todo.contains(k) && !self.prepared.iter().any(|(p, _)| p == k) {
+                todo.push(*k);
+            }
+        }
+        if todo.is_empty() {
+            return Ok(());
+        }
+        self.log(&format!(
+            "{} specimen(s) and their UCS (or from the cache in {})",
+            todo.len(),
+            self.out.join("specimens").display()
+        ));
+        let (set, origin, out) = (self.set, self.origin, self.out);
+        let results = parallel(&todo, set.jobs, |&(t, seed)| -> Result<Prepared> {
+            let sc = trial_scenario(&set.base, t, seed, set.stress_fraction, None);
+            let dir = out
+                .join("specimens")
+                .join(format!("{}-seed-{seed}", type_dir(t)));
+            std::fs::create_dir_all(&dir).map_err(|e| Error::io(&dir, e))?;
+            let specimen = obtain_specimen(&sc, origin, &dir)?;
+            let ucs = obtain_ucs(&sc, &specimen, &dir)?;
+            Ok(Prepared { specimen, ucs })
+        });
+        for (k, r) in todo.into_iter().zip(results) {
+            let p = r?;
+            self.log(&format!(
+                "type {} seed {}: UCS {:.3} MPa",
+                k.0.label(),
+                k.1,
+                p.ucs.peak_stress_pa / 1e6
+            ));
+            self.prepared.push((k, p));
+        }
+        Ok(())
+    }
+
+    /// Run trials `(role, type, β₂, seed)`.
+    fn run(&mut self, plan: &[(&str, SpecimenType, f64, u64)]) -> Result<Vec<Trial>> {
+        let keys: Vec<(SpecimenType, u64)> = plan.iter().map(|p| (p.1, p.3)).collect();
+        self.prepare(&keys)?;
+        self.log(&format!(
+            "{} trial(s) on {} thread(s)",
+            plan.len(),
+            self.set.jobs
+        ));
+        let (set, origin, out, t0) = (self.set, self.origin, self.out, self.t0);
+        let prepared = &self.prepared;
+        let done = AtomicUsize::new(0);
+        let results = parallel(plan, set.jobs, |&(role, t, b, seed)| -> Result<Trial> {
+            let start = Instant::now();
+            let p = &prepared
+                .iter()
+                .find(|(k, _)| *k == (t, seed))
+                .expect("prepared")
+                .1;
+            let mut specimen = p.specimen.clone();
+            set_beta2(&mut specimen, b);
+            let sc = trial_scenario(&set.base, t, seed, set.stress_fraction, Some(b));
+            let dir = out
+                .join("trials")
+                .join(format!("{}-beta2-{b}-seed-{seed}", type_dir(t)));
+            let run = run_creep_with(&sc, origin, &dir, specimen, p.ucs.clone())?;
+            let s = &run.summary;
+            let trial = Trial {
+                role: role.into(),
+                specimen_type: t.label().into(),
+                beta2: b,
+                seed,
+                failure_time_s: s.failure_time_s,
+                status: s.status.clone(),
+                stress_pa: set.stress_fraction * p.ucs.peak_stress_pa,
+                ucs_pa: p.ucs.peak_stress_pa,
+                corrosion_steps: s.corrosion_steps,
+                cracks: s.cracks,
+                wall_time_s: start.elapsed().as_secs_f64(),
+            };
+            let n = done.fetch_add(1, Ordering::SeqCst) + 1;
+            eprintln!(
+                "[{:7.1} s] calibrate-psc: trial {n}/{}: {role} type {} β₂ {b} seed {seed}: {} \
+                 ({:.0} s)",
+                t0.elapsed().as_secs_f64(),
+                plan.len(),
+                t.label(),
+                s.failure_time_s
+                    .map_or(format!("no failure ({})", s.status), |x| format!(
+                        "t_f {x:.4e} s"
+                    )),
+                trial.wall_time_s
+            );
+            Ok(trial)
+        });
+        results.into_iter().collect()
+    }
+}
+
+/// Seed means of the trials of `(type, β₂)`.
+fn seed_means(trials: &[&Trial], target: f64) -> SeedMeans {
+    let times: Vec<f64> = trials.iter().filter_map(|t| t.failure_time_s).collect();
+    let n = times.len();
+    let (g, a, r) = if n > 0 {
+        let g = (times.iter().map(|t| t.ln()).sum::<f64>() / n as f64).exp();
+        let a = times.iter().sum::<f64>() / n as f64;
+        let lo = times.iter().copied().fold(f64::INFINITY, f64::min);
+        let hi = times.iter().copied().fold(0.0, f64::max);
+        (Some(g), Some(a), Some((lo, hi)))
+    } else {
+        (None, None, None)
+    };
+    SeedMeans {
+        specimen_type: trials
+            .first()
+            .map_or(String::new(), |t| t.specimen_type.clone()),
+        beta2: trials.first().map_or(f64::NAN, |t| t.beta2),
+        failed: n,
+        trials: trials.len(),
+        geometric_mean_s: g,
+        arithmetic_mean_s: a,
+        range_s: r,
+        geometric_over_target: g.map(|g| g / target),
+        arithmetic_over_target: a.map(|a| a / target),
+    }
+}
+
+fn means_of(trials: &[Trial], roles: &[&str], target: f64) -> Vec<SeedMeans> {
+    let mut keys: Vec<(String, f64)> = Vec::new();
+    for t in trials.iter().filter(|t| roles.contains(&t.role.as_str())) {
+        if !keys
+            .iter()
+            .any(|k| k.0 == t.specimen_type && k.1 == t.beta2)
+        {
+            keys.push((t.specimen_type.clone(), t.beta2));
+        }
+    }
+    keys.sort_by(|a, b| a.0.cmp(&b.0).then(a.1.total_cmp(&b.1)));
+    keys.iter()
+        .map(|(ty, b)| {
+            let group: Vec<&Trial> = trials
+                .iter()
+                .filter(|t| {
+                    roles.contains(&t.role.as_str()) && &t.specimen_type == ty && t.beta2 == *b
+                })
+                .collect();
+            seed_means(&group, target)
+        })
+        .collect()
+}
+
+/// The grid around a predicted β₂: [`GRID_POINTS`] values `h` apart, rounded to 0.5,
+/// none negative.
+fn grid_around(centre: f64, h: f64) -> Vec<f64> {
+    let half = (GRID_POINTS as f64 - 1.0) / 2.0;
+    let lo = (centre - half * h).max(0.0);
+    (0..GRID_POINTS)
+        .map(|k| (2.0 * (lo + k as f64 * h)).round() / 2.0)
+        .collect()
+}
+
+/// Run the calibration into `out`; `origin` names the base scenario in errors.
+pub fn calibrate(set: &CalibrationSettings, origin: &str, out: &Path) -> Result<Calibration> {
+    set.check(origin)?;
+    std::fs::create_dir_all(out).map_err(|e| Error::io(out, e))?;
+    let t = set.base.specimen.specimen_type;
+    let mut job = Job {
+        set,
+        origin,
+        out,
+        t0: Instant::now(),
+        prepared: Vec::new(),
+    };
+    let base_beta2 = set
+        .base
+        .specimen_spec(origin)?
+        .and_then(|s| s.cement_bond.psc.map(|p| p.beta2))
+        .unwrap_or(crate::world::bond::TABLE1_BETA2);
+    let ln_target = set.target_time_s.ln();
+    let mut trials = Vec::new();
+    let mut note = None;
+
+    // 1. The grid: given, or from the pilot pair's slope.
+    let grid = match &set.beta2_grid {
+        Some(g) => g.clone(),
+        None => {
+            let s1 = set.seeds[0];
+            let pilot = job.run(&[
+                ("pilot", t, base_beta2, s1),
+                ("pilot", t, base_beta2 + PILOT_STEP, s1),
+            ])?;
+            let (t_lo, t_hi) = (pilot[0].failure_time_s, pilot[1].failure_time_s);
+            trials.extend(pilot);
+            match (t_lo, t_hi) {
+                (Some(a), Some(b)) if b < a => {
+                    let slope = (b.ln() - a.ln()) / PILOT_STEP;
+                    let centre = base_beta2 + (ln_target - a.ln()) / slope;
+                    grid_around(centre.clamp(0.0, 500.0), (1.0 / -slope).clamp(1.0, 50.0))
+                }
+                _ => {
+                    job.log(
+                        "the pilot pair gives no falling t_f; using a grid around the \
+                         scenario's β₂",
+                    );
+                    grid_around(base_beta2 + PILOT_STEP, PILOT_STEP / 2.0)
+                }
+            }
+        }
+    };
+    job.log(&format!("grid β₂ = {grid:?}"));
+    let plan: Vec<(&str, SpecimenType, f64, u64)> = grid
+        .iter()
+        .flat_map(|&b| set.seeds.iter().map(move |&s| ("grid", t, b, s)))
+        .collect();
+    trials.extend(job.run(&plan)?);
+
+    // 2. The fit over the grid trials that failed.
+    let points: Vec<(f64, f64)> = trials
+        .iter()
+        .filter(|x| x.role == "grid")
+        .filter_map(|x| x.failure_time_s.map(|tf| (x.beta2, tf.ln())))
+        .collect();
+    let censored = trials
+        .iter()
+        .filter(|x| x.role == "grid" && x.failure_time_s.is_none())
+        .count();
+    if censored > 0 {
+        job.log(&format!(
+            "{censored} grid trial(s) did not fail: censored, left out of the fit"
+        ));
+    }
+    let fit = fit_line(&points);
+    let (mut b_star, mut b_se, mut b_scatter) = (None, None, None);
+    match &fit {
+        Some(f) if f.slope < 0.0 => {
+            let (x, se) = f.inverse(ln_target);
+            b_star = Some(x);
+            b_se = Some(se);
+            b_scatter = Some(f.residual_sd / f.slope.abs());
+            job.log(&format!(
+                "ln t_f = {:.3} {:+.4} β₂ (slope se {:.4}, residual sd {:.3}, R² {:.3}, n {}): \
+                 β₂ = {x:.2} ± {se:.2} at the target (seed scatter ± {:.2})",
+                f.intercept,
+                f.slope,
+                f.slope_se,
+                f.residual_sd,
+                f.r2,
+                f.n,
+                f.residual_sd / f.slope.abs()
+            ));
+            if x < grid.iter().copied().fold(f64::INFINITY, f64::min)
+                || x > grid.iter().copied().fold(0.0, f64::max)
+            {
+                note = Some(format!(
+                    "β₂ at the target ({x:.2}) lies outside the grid {grid:?}: extrapolated"
+                ));
+            }
+        }
+        Some(f) => {
+            note = Some(format!(
+                "t_f does not fall with β₂ over the grid (slope {:+.4}): no β₂ given",
+                f.slope
+            ));
+        }
+        None => {
+            note =
+                Some("fewer than 3 failed grid trials or one β₂ value: no fit, no β₂ given".into());
+        }
+    }
+    if let Some(n) = &note {
+        job.log(n);
+    }
+
+    // 3. Verification at β₂* rounded to 0.1, and the other type.
+    let b_verified = b_star.map(|x| (x * 10.0).round() / 10.0);
+    if let Some(bv) = b_verified {
+        let mut plan: Vec<(&str, SpecimenType, f64, u64)> = Vec::new();
+        if set.verify {
+            plan.extend(set.seeds.iter().map(|&s| ("verify", t, bv, s)));
+        }
+        if set.other_type {
+            let o = match t {
+                SpecimenType::I => SpecimenType::II,
+                SpecimenType::II => SpecimenType::I,
+            };
+            plan.extend(set.seeds.iter().map(|&s| ("other-type", o, bv, s)));
+        }
+        if !plan.is_empty() {
+            trials.extend(job.run(&plan)?);
+        }
+    }
+
+    let diam: Vec<f64> = job
+        .prepared
+        .iter()
+        .filter(|(k, _)| k.0 == t)
+        .map(|(_, p)| {
+            let b = &p.specimen.world.bonds;
+            let (mut s, mut n) = (0.0, 0usize);
+            for k in 0..b.len() {
+                if b.intact[k] {
+                    s += 2.0 * b.radius[k];
+                    n += 1;
+                }
+            }
+            s / n.max(1) as f64
+        })
+        .collect();
+    let cal = Calibration {
+        version: env!("CARGO_PKG_VERSION").into(),
+        specimen_type: t.label().into(),
+        resolution: format!("{:?}", set.base.specimen.resolution).to_lowercase(),
+        stress_fraction: set.stress_fraction,
+        target_time_s: set.target_time_s,
+        seeds: set.seeds.clone(),
+        mean_bond_diameter_m: diam.iter().sum::<f64>() / diam.len().max(1) as f64,
+        means: means_of(
+            &trials,
+            &["grid", "verify", "other-type"],
+            set.target_time_s,
+        ),
+        fit,
+        beta2_at_target: b_star,
+        beta2_se: b_se,
+        beta2_seed_scatter: b_scatter,
+        beta2_verified: b_verified,
+        note,
+        trials,
+        wall_time_s: job.t0.elapsed().as_secs_f64(),
+    };
+    for m in cal.means.iter() {
+        job.log(&format!(
+            "type {} β₂ {}: {}/{} failed, t_f geometric mean {} (x{} of the target), \
+             arithmetic {}",
+            m.specimen_type,
+            m.beta2,
+            m.failed,
+            m.trials,
+            m.geometric_mean_s
+                .map_or("-".into(), |g| format!("{g:.4e} s")),
+            m.geometric_over_target
+                .map_or("-".into(), |g| format!("{g:.3}")),
+            m.arithmetic_mean_s
+                .map_or("-".into(), |g| format!("{g:.4e} s")),
+        ));
+    }
+    write_outputs(&cal, out)?;
+    Ok(cal)
+}
+
+/// trials.csv, calibration.json and calibration.svg.
+pub fn write_outputs(cal: &Calibration, out: &Path) -> Result<()> {
+    let p: PathBuf = out.join("trials.csv");
+    let mut w = csv::Writer::from_path(&p).map_err(|e| csv_err(&p, e))?;
+    let csv_err = |e: csv::Error| csv_err(&p, e);
+    w.write_record([
+        "role",
+        "type",
+        "beta2",
+        "seed",
+        "failure_time_s",
+        "ln_failure_time",
+        "status",
+        "stress_pa",
+        "ucs_pa",
+        "corrosion_steps",
+        "cracks_tension",
+        "cracks_shear",
+        "wall_time_s",
+    ])
+    .map_err(csv_err)?;
+    for t in &cal.trials {
+        w.write_record([
+            t.role.clone(),
+            t.specimen_type.clone(),
+            format!("{}", t.beta2),
+            t.seed.to_string(),
+            t.failure_time_s.map_or(String::new(), |x| format!("{x:e}")),
+            t.failure_time_s
+                .map_or(String::new(), |x| format!("{}", x.ln())),
+            t.status.clone(),
+            format!("{:e}", t.stress_pa),
+            format!("{:e}", t.ucs_pa),
+            t.corrosion_steps.to_string(),
+            t.cracks.0.to_string(),
+            t.cracks.1.to_string(),
+            format!("{:.1}", t.wall_time_s),
+        ])
+        .map_err(csv_err)?;
+    }
+    w.flush().map_err(|e| Error::io(&p, e))?;
+    let j = out.join("calibration.json");
+    std::fs::write(
+        &j,
+        serde_json::to_string_pretty(cal).expect("a calibration serialises"),
+    )
+    .map_err(|e| Error::io(&j, e))?;
+
+    // ln t_f against β₂: each trial a short vertical tick (the plot draws lines), the
+    // fitted line, and the target.
+    let mut series = Vec::new();
+    for role in ["pilot", "grid", "verify", "other-type"] {
+        let pts: Vec<(f64, f64)> = cal
+            .trials
+            .iter()
+            .filter(|t| t.role == role)
+            .filter_map(|t| t.failure_time_s.map(|x| (t.beta2, x.ln())))
+            .collect();
+        if pts.is_empty() {
+            continue;
+        }
+        let mut tick = Vec::new();
+        for (x, y) in pts {
+            tick.push((x, y - 0.15));
+            tick.push((x, y + 0.15));
+            tick.push((f64::NAN, f64::NAN));
+        }
+        series.push(Series::new(format!("{role} trials (ln t_f)"), tick));
+    }
+    let xs: Vec<f64> = cal.trials.iter().map(|t| t.beta2).collect();
+    let (lo, hi) = (
+        xs.iter().copied().fold(f64::INFINITY, f64::min),
+        xs.iter().copied().fold(f64::NEG_INFINITY, f64::max),
+    );
+    if let Some(f) = &cal.fit {
+        series.push(Series::new(
+            format!("fit: ln t_f = {:.2} {:+.3} β₂", f.intercept, f.slope),
+            vec![
+                (lo, f.intercept + f.slope * lo),
+                (hi, f.intercept + f.slope * hi),
+            ],
+        ));
+    }
+    series.push(Series::new(
+        format!("target {:.3e} s", cal.target_time_s),
+        vec![(lo, cal.target_time_s.ln()), (hi, cal.target_time_s.ln())],
+    ));
+    let mut notes = Vec::new();
+    if let (Some(b), Some(se)) = (cal.beta2_at_target, cal.beta2_se) {
+        notes.push(format!("β₂ at the target: {b:.2} ± {se:.2}"));
+    }
+    if let Some(n) = &cal.note {
+        notes.push(n.clone());
+    }
+    let markers = cal
+        .beta2_at_target
+        .map(|b| vec![(b, "β₂*".to_string())])
+        .unwrap_or_default();
+    draw(
+        &out.join("calibration.svg"),
+        &Figure {
+            title: format!(
+                "PSC time scale: type {} at {} of the UCS",
+                cal.specimen_type, cal.stress_fraction
+            ),
+            x: XAxis::Plain("β₂".into()),
+            panels: vec![Panel {
+                y_label: "ln(t_f / s)".into(),
+                y_scale: YScale::Plain,
+                series,
+                notes,
+            }],
+            markers,
+        },
+    )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn line_fit_recovers_an_exact_line_and_its_inverse() {
+        let pts: Vec<(f64, f64)> = (0..6).map(|k| (k as f64, 3.0 - 0.5 * k as f64)).collect();
+        let f = fit_line(&pts).unwrap();
+        assert!((f.slope + 0.5).abs() < 1e-14 && (f.intercept - 3.0).abs() < 1e-14);
+        let (x, se) = f.inverse(1.0);
+        assert!((x - 4.0).abs() < 1e-13 && se < 1e-12);
+    }
+
+    #[test]
+    fn line_fit_standard_errors_match_the_textbook_formula() {
+        // y = 1, 2, 2, 4 at x = 0..3: b = 0.9, a = 0.9, SSE = 0.7, s² = 0.35, Sxx = 5.
+        let pts = [(0.0, 1.0), (1.0, 2.0), (2.0, 2.0), (3.0, 4.0)];
+        let f = fit_line(&pts).unwrap();
+        assert!((f.slope - 0.9).abs() < 1e-14);
+        assert!((f.intercept - 0.9).abs() < 1e-14);
+        assert!((f.slope_se - (0.35f64 / 5.0).sqrt()).abs() < 1e-14);
+        let var_a = 0.35 * (0.25 + 2.25 / 5.0);
+        assert!((f.covariance[0] - var_a).abs() < 1e-14);
+        assert!((f.covariance[1] + 1.5 * 0.35 / 5.0).abs() < 1e-14);
+    }
+
+    #[test]
+    fn durations_parse_with_units() {
+        assert_eq!(parse_duration("1d").unwrap(), 86_400.0);
+        assert_eq!(parse_duration("12h").unwrap(), 43_200.0);
+        assert_eq!(parse_duration("90 min").unwrap(), 5_400.0);
+        assert_eq!(parse_duration("3.6e3s").unwrap(), 3_600.0);
+        assert_eq!(parse_duration("86400").unwrap(), 86_400.0);
+        assert!(parse_duration("-1d").is_err());
+        assert!(parse_duration("soon").is_err());
+        assert!(parse_duration("infd").is_err());
+    }
+
+    #[test]
+    fn grid_is_centred_and_non_negative() {
+        assert_eq!(grid_around(50.0, 3.0), vec![44.0, 47.0, 50.0, 53.0, 56.0]);
+        assert_eq!(grid_around(2.0, 3.0)[0], 0.0);
+    }
+}

@@ -1,0 +1,153 @@
+//! `calibrate-psc` from the command line (issue 13, point 3).
+//!
+//! * **Bad input** is refused before any genesis, naming the argument and the range.
+//! * **A small calibration** (test resolution, seed 1, the β₂ grid 50, 55, 60 given, no
+//!   verification): every trial is in trials.csv; the line and the β₂ at the target in
+//!   calibration.json are recomputed here from trials.csv by the textbook least-squares
+//!   formulas (the oracle: the same numbers by an independent computation, to 1e-9
+//!   relative, round-off of ~15 sums); the figure parses and draws the fit; the
+//!   calibrated β₂ reproduces the target by the fitted line.
+//!
+//! Cost: one test-resolution genesis and UCS, three creep runs on two threads (~1-2 min).
+
+mod measured;
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn bin() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_backfill-creep"))
+}
+
+fn out_dir(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("bc-calibrate01-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    d
+}
+
+#[rstest::rstest]
+#[case(&["--stress-fraction", "1.5"], "--stress-fraction", "accepted: (0, 1)")]
+#[case(&["--stress-fraction", "0"], "--stress-fraction", "accepted: (0, 1)")]
+#[case(&["--target-time", "soon"], "--target-time", "not a duration")]
+#[case(&["--target-time=-1d"], "--target-time", "accepted: a finite duration > 0")]
+#[case(&["--target-time", "infd"], "--target-time", "accepted: a finite duration > 0")]
+#[case(&["--seeds", "0"], "--seeds", "accepted: 1 to 1000")]
+#[case(&["--beta2=30,-2,40"], "--beta2 (value 2)", "accepted: 0 to 500")]
+#[case(&["--jobs", "0"], "--jobs", "accepted: 1 to 256")]
+fn bad_input_is_refused_naming_the_argument(
+    #[case] args: &[&str],
+    #[case] field: &str,
+    #[case] words: &str,
+) {
+    let out = out_dir("bad");
+    let t = std::time::Instant::now();
+    let o = bin()
+        .args(["calibrate-psc", "--type", "I", "--resolution", "test"])
+        .args(args)
+        .arg("--out")
+        .arg(&out)
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(!o.status.success(), "{args:?} was accepted");
+    assert!(
+        err.contains(field) && err.contains(words),
+        "{args:?}: expected `{field}` and `{words}` in: {err}"
+    );
+    // Refused at once: no specimen was built.
+    assert!(t.elapsed().as_secs_f64() < 10.0 && !out.join("specimens").exists());
+}
+
+/// Least squares of y on x by the textbook formulas: (a, b, residual sd).
+fn least_squares(pts: &[(f64, f64)]) -> (f64, f64, f64) {
+    let n = pts.len() as f64;
+    let (sx, sy) = pts.iter().fold((0.0, 0.0), |s, p| (s.0 + p.0, s.1 + p.1));
+    let (sxx, sxy) = pts
+        .iter()
+        .fold((0.0, 0.0), |s, p| (s.0 + p.0 * p.0, s.1 + p.0 * p.1));
+    let b = (n * sxy - sx * sy) / (n * sxx - sx * sx);
+    let a = (sy - b * sx) / n;
+    let sse: f64 = pts.iter().map(|p| (p.1 - a - b * p.0).powi(2)).sum();
+    (a, b, (sse / (n - 2.0)).sqrt())
+}
+
+fn read(path: &Path) -> String {
+    std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+}
+
+#[test]
+fn small_calibration_fits_its_trials() {
+    let out = out_dir("small");
+    let o = bin()
+        .args([
+            "calibrate-psc",
+            "--type",
+            "I",
+            "--resolution",
+            "test",
+            "--stress-fraction",
+            "0.8",
+            "--target-time",
+            "1d",
+            "--seeds",
+            "1",
+            "--beta2",
+            "50,55,60",
+            "--no-verify",
+            "--jobs",
+            "2",
+            "--out",
+        ])
+        .arg(&out)
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(o.status.success(), "{err}");
+
+    let mut rd = csv::Reader::from_path(out.join("trials.csv")).unwrap();
+    let head: Vec<String> = rd.headers().unwrap().iter().map(String::from).collect();
+    let col = |n: &str| head.iter().position(|h| h == n).unwrap();
+    let mut pts = Vec::new();
+    for r in rd.records() {
+        let r = r.unwrap();
+        assert_eq!(&r[col("role")], "grid");
+        assert_eq!(
+            &r[col("status")],
+            "failed",
+            "every grid trial fails at 0.8 UCS"
+        );
+        let b: f64 = r[col("beta2")].parse().unwrap();
+        let tf: f64 = r[col("failure_time_s")].parse().unwrap();
+        let ln: f64 = r[col("ln_failure_time")].parse().unwrap();
+        assert!((ln - tf.ln()).abs() < 1e-12);
+        pts.push((b, tf.ln()));
+    }
+    let mut betas: Vec<f64> = pts.iter().map(|p| p.0).collect();
+    betas.sort_by(f64::total_cmp);
+    assert_eq!(betas, vec![50.0, 55.0, 60.0]);
+
+    let (a, b, sd) = least_squares(&pts);
+    let j: serde_json::Value = serde_json::from_str(&read(&out.join("calibration.json"))).unwrap();
+    let rel = |x: f64, y: f64| (x - y).abs() / y.abs().max(1e-300);
+    let fit = &j["fit"];
+    assert!(rel(fit["slope"].as_f64().unwrap(), b) < 1e-9, "{fit}");
+    assert!(rel(fit["intercept"].as_f64().unwrap(), a) < 1e-9, "{fit}");
+    assert!((fit["residual_sd"].as_f64().unwrap() - sd).abs() < 1e-9);
+    let target = 86_400f64;
+    let beta_star = (target.ln() - a) / b;
+    let got = j["beta2_at_target"].as_f64().unwrap();
+    assert!(rel(got, beta_star) < 1e-9, "{got} vs {beta_star}");
+    assert!(b < 0.0, "t_f must fall as beta2 rises: slope {b}");
+    measured::record("calibrate01.slope_test_seed1", b);
+    measured::record("calibrate01.beta2_test_seed1", got);
+    measured::record("calibrate01.residual_sd_test_seed1", sd);
+
+    // The figure: an SVG with the fitted line's legend entry.
+    let svg = read(&out.join("calibration.svg"));
+    let doc = roxmltree::Document::parse(&svg).unwrap();
+    assert!(
+        doc.descendants()
+            .any(|n| n.text().is_some_and(|t| t.starts_with("fit: ln t_f"))),
+        "no fitted line in calibration.svg"
+    );
+}
