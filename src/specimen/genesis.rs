@@ -38,7 +38,7 @@
 use crate::error::{Error, Result};
 use crate::monitor::LateralGauge;
 use crate::rng::Rng;
-use crate::specimen::report::{self, SpecimenReport};
+use crate::specimen::report::{self, GenesisStats, SpecimenReport};
 use crate::specimen::rocks::{
     JointGeometry, RockLayout, RockLayoutSpec, assign, layout_rocks_measured, trim_to_gaps,
 };
@@ -111,27 +111,6 @@ impl Specimen {
     pub fn axial_stress(&self) -> f64 {
         self.axial_stress_of(&self.world)
     }
-}
-
-/// Statistics of a genesis run (part of the report).
-#[derive(Clone, Debug, Default, Serialize, Deserialize, PartialEq)]
-pub struct GenesisStats {
-    /// Cycles of the whole genesis.
-    pub cycles: u64,
-    /// Floaters grown to touch their neighbours.
-    pub floaters_grown: usize,
-    /// Floaters deleted (growth capped).
-    pub floaters_deleted: usize,
-    /// Mean isotropic stress on the vessel before bonding, Pa.
-    pub isotropic_stress_pa: f64,
-    /// Porosity in the vessel before bonding.
-    pub porosity_before_release: f64,
-    /// Equilibrium ratio at the end.
-    pub final_equilibrium_ratio: f64,
-    /// Carved rock balls turned back to cement to keep the gaps and the joint band
-    /// ([`crate::specimen::rocks::trim_to_gaps`]).
-    #[serde(default)]
-    pub rock_balls_trimmed: usize,
 }
 
 fn set_radius(w: &mut World, i: usize, r: f64) {

@@ -13,7 +13,6 @@
 //! * gaps between neighbouring rocks: the polyhedra's (exact, by construction) and the
 //!   particles' (smallest surface-to-surface distance between the two rocks' balls).
 
-use crate::specimen::genesis::GenesisStats;
 use crate::specimen::rocks::RockLayout;
 use crate::specimen::spec::SpecimenSpec;
 use crate::world::World;
@@ -21,6 +20,27 @@ use crate::world::ball::NO_ROCK;
 use glam::DVec3;
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
+
+/// Statistics of a genesis run (part of the report; genesis fills them in).
+#[derive(Clone, Debug, Default, Serialize, Deserialize, PartialEq)]
+pub struct GenesisStats {
+    /// Cycles of the whole genesis.
+    pub cycles: u64,
+    /// Floaters grown to touch their neighbours.
+    pub floaters_grown: usize,
+    /// Floaters deleted (growth capped).
+    pub floaters_deleted: usize,
+    /// Mean isotropic stress on the vessel before bonding, Pa.
+    pub isotropic_stress_pa: f64,
+    /// Porosity in the vessel before bonding.
+    pub porosity_before_release: f64,
+    /// Equilibrium ratio at the end.
+    pub final_equilibrium_ratio: f64,
+    /// Carved rock balls turned back to cement to keep the gaps and the joint band
+    /// ([`crate::specimen::rocks::trim_to_gaps`]).
+    #[serde(default)]
+    pub rock_balls_trimmed: usize,
+}
 
 /// Summary statistics of a sample: count, min, mean, max.
 #[derive(Clone, Copy, Debug, Default, Serialize, Deserialize, PartialEq)]

@@ -28,6 +28,7 @@
 //! half-spring (PFC4's ball-wall rule, with `r = R_ball`). Walls cannot use the ball
 //! modulus convention. Friction of any pair is the smaller of the two coefficients.
 
+use crate::contact::linear::LinearParams;
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 
@@ -102,10 +103,6 @@ impl Material {
         }
     }
 }
-
-/// The linear law's parameters live with the law ([`crate::contact::linear`]); the
-/// material rules here produce them.
-pub use crate::contact::linear::LinearParams;
 
 /// Linear parameters of a ball-ball contact (module doc: series half-springs).
 pub fn ball_ball_params(ma: &Material, ra: f64, mb: &Material, rb: f64) -> LinearParams {
