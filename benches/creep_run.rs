@@ -4,7 +4,7 @@
 //!
 //! `cargo bench --bench creep_run`
 
-use backfill_creep::io::creep_scenario::{CreepScenario, Progress};
+use backfill_creep::io::input::creep_scenario::{CreepScenario, Progress};
 use backfill_creep::procedure::creep::run_creep_with;
 use backfill_creep::procedure::ucs::run_ucs;
 use backfill_creep::specimen::genesis;

@@ -2,7 +2,7 @@
 # Speed against LAMMPS serial: the same bonded ~20 000-ball packing (examples/lammps_speed.rs:
 # packing::dense_packing(20000, 1 mm, 42), radii x 0.95, pairs within 0.05 mm bonded, no
 # damping) compressed by a top wall at 0.05 m/s for STEPS steps, natively and in LAMMPS
-# (exported by io::lammps, one rank, OMP_NUM_THREADS=1). Runs alternate, RUNS of each;
+# (exported by io::peers::lammps, one rank, OMP_NUM_THREADS=1). Runs alternate, RUNS of each;
 # prints the median time per particle-step of each code and their ratio.
 #
 #   benches/lammps_speed.sh [STEPS] [RUNS]        (defaults 400, 3)

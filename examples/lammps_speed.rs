@@ -78,13 +78,13 @@ fn main() {
             let n: usize = args.get(3).map_or(20_000, |s| s.parse().expect(usage));
             let mut w = build(n);
             w.prepare().unwrap();
-            let opts = backfill_creep::io::lammps::ExportOptions {
+            let opts = backfill_creep::io::peers::lammps::ExportOptions {
                 steps,
                 output_every: steps.max(1),
                 wall_fix_per_type: false,
                 ..Default::default()
             };
-            let s = backfill_creep::io::lammps::export(&w, &opts, &dir).unwrap();
+            let s = backfill_creep::io::peers::lammps::export(&w, &opts, &dir).unwrap();
             println!(
                 "exported {} balls ({} types), {} bonds ({} types), dt {:e} s, largest \
                  contact-stiffness error from radius classes {:.2e}",

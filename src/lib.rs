@@ -17,7 +17,7 @@
 //! continuous one.
 //!
 //! ## Data flow
-//! scenario ([`io::scenario`]) → [`world::World`] → solver cycles ([`solver`]) →
+//! scenario ([`io::input::scenario`]) → [`world::World`] → solver cycles ([`solver`]) →
 //! histories and outputs ([`io::output`], [`procedure`]). Nothing downstream reaches
 //! back upstream; the creep laws ([`creep_law`]) know nothing of DEM.
 //!

@@ -1,10 +1,14 @@
 //! The backfill-creep command line: parse, call the library, report.
 #![forbid(unsafe_code)]
 
-use backfill_creep::io::{checkpoint, creep_scenario, lammps, scenario};
+use backfill_creep::io::input::ucs::UcsSettings;
+use backfill_creep::io::input::{checkpoint, creep_scenario, scenario};
+use backfill_creep::io::output::specimen::summary_text;
+use backfill_creep::io::output::ucs::write_ucs;
+use backfill_creep::io::peers::lammps;
 use backfill_creep::procedure::simulate::simulate;
 use backfill_creep::procedure::specimen;
-use backfill_creep::procedure::ucs::{UcsSettings, run_ucs, write_ucs};
+use backfill_creep::procedure::ucs::run_ucs;
 use backfill_creep::specimen::spec::{
     HomogeneousMaterial, Resolution, RockModel, SpecimenSpec, SpecimenType,
 };
@@ -256,7 +260,7 @@ fn run(cli: Cli) -> Result<()> {
             }
             let t0 = std::time::Instant::now();
             let s = specimen::make_specimen(&spec, &out)?;
-            eprintln!("{}", specimen::summary_text(&s));
+            eprintln!("{}", summary_text(&s));
             eprintln!(
                 "specimen: {:.1} s wall time; files in {}",
                 t0.elapsed().as_secs_f64(),

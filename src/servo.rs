@@ -8,82 +8,43 @@
 //! steps (α = 0.5: the wall closes half the force error per step at the current
 //! stiffness). With no contact on the wall it moves towards the balls at `v_max`.
 
-use crate::world::World;
-use serde::{Deserialize, Serialize};
+use crate::contact::store::ContactList;
+use crate::world::servo::Servo;
+use crate::world::wall::Wall;
 
-/// A force servo on one wall.
-#[derive(Clone, Debug, Serialize, Deserialize)]
-pub struct Servo {
-    /// Wall index.
-    pub wall: u32,
-    /// Target compressive force on the wall, N.
-    pub target_force: f64,
-    /// Gain factor α.
-    pub alpha: f64,
-    /// Speed limit, m/s.
-    pub v_max: f64,
-    /// Steps between gain refreshes.
-    pub refresh: u32,
-    /// Current gain, m/(N s).
-    pub gain: f64,
-    /// Steps since the last refresh.
-    pub counter: u32,
-    /// Σ k_n of the wall's contacts at the last refresh, N/m.
-    pub stiffness: f64,
-}
-
-impl Servo {
-    /// A servo on wall index `wall` holding `target_force` N.
-    pub fn new(wall: u32, target_force: f64, v_max: f64) -> Self {
-        Servo {
-            wall,
-            target_force,
-            alpha: 0.5,
-            v_max,
-            refresh: 25,
-            gain: 0.0,
-            counter: 0,
-            stiffness: 0.0,
-        }
-    }
-}
-
-impl World {
-    /// Compressive force on wall `w` (balls pushing against its normal), N.
-    pub fn wall_compression(&self, w: usize) -> f64 {
-        -self.walls[w].force.dot(self.walls[w].normal)
-    }
-
-    /// Set every servo-driven wall's velocity for the coming step.
-    pub(crate) fn apply_servos(&mut self) {
-        for s in 0..self.servos.len() {
-            let w = self.servos[s].wall as usize;
-            if self.servos[s].counter == 0 {
-                let mut k = 0.0;
-                let c = &self.wall_contacts;
-                for i in 0..c.len() {
-                    if c.active[i] && c.b[i] as usize == w {
-                        k += c.params[i].kn;
-                    }
+/// Set every servo-driven wall's velocity for the coming step, from the walls' forces
+/// and their contacts' normal stiffness (`wall_contacts`) at step `dt`.
+pub(crate) fn apply_servos(
+    servos: &mut [Servo],
+    walls: &mut [Wall],
+    wall_contacts: &ContactList,
+    dt: f64,
+) {
+    for sv in servos.iter_mut() {
+        let w = sv.wall as usize;
+        if sv.counter == 0 {
+            let mut k = 0.0;
+            let c = wall_contacts;
+            for i in 0..c.len() {
+                if c.active[i] && c.b[i] as usize == w {
+                    k += c.params[i].kn;
                 }
-                let sv = &mut self.servos[s];
-                sv.stiffness = k;
-                sv.gain = if k > 0.0 && self.dt > 0.0 {
-                    sv.alpha / (k * self.dt)
-                } else {
-                    0.0
-                };
             }
-            let f = self.wall_compression(w);
-            let sv = &mut self.servos[s];
-            sv.counter = (sv.counter + 1) % sv.refresh.max(1);
-            let n = self.walls[w].normal;
-            let v_away = if sv.stiffness > 0.0 {
-                (sv.gain * (f - sv.target_force)).clamp(-sv.v_max, sv.v_max)
+            sv.stiffness = k;
+            sv.gain = if k > 0.0 && dt > 0.0 {
+                sv.alpha / (k * dt)
             } else {
-                -sv.v_max
+                0.0
             };
-            self.walls[w].velocity = -n * v_away;
         }
+        let f = walls[w].compression();
+        sv.counter = (sv.counter + 1) % sv.refresh.max(1);
+        let n = walls[w].normal;
+        let v_away = if sv.stiffness > 0.0 {
+            (sv.gain * (f - sv.target_force)).clamp(-sv.v_max, sv.v_max)
+        } else {
+            -sv.v_max
+        };
+        walls[w].velocity = -n * v_away;
     }
 }

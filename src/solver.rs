@@ -52,7 +52,12 @@ impl World {
             self.prepare()?;
         }
         if !self.servos.is_empty() {
-            self.apply_servos();
+            crate::servo::apply_servos(
+                &mut self.servos,
+                &mut self.walls,
+                &self.wall_contacts,
+                self.dt,
+            );
         }
         self.motion()?;
         self.time += self.dt;

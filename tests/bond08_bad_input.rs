@@ -1,7 +1,7 @@
 //! Bad bond, bond-installation and servo input: each invalid scenario is rejected with
 //! an error naming the field and what is accepted.
 
-use backfill_creep::io::scenario;
+use backfill_creep::io::input::scenario;
 use rstest::rstest;
 
 mod common;

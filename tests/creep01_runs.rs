@@ -21,9 +21,10 @@
 
 mod measured;
 
-use backfill_creep::io::creep_scenario::{CreepScenario, Progress, StageSpec};
+use backfill_creep::io::input::creep_scenario::{CreepScenario, Progress, StageSpec};
+use backfill_creep::io::input::ucs::UcsSettings;
 use backfill_creep::procedure::creep::{CreepRun, run_creep_with};
-use backfill_creep::procedure::ucs::{UcsResult, UcsSettings, run_ucs};
+use backfill_creep::procedure::ucs::{UcsResult, run_ucs};
 use backfill_creep::specimen::genesis::{self, Specimen};
 use backfill_creep::specimen::spec::{Resolution, SpecimenSpec, SpecimenType};
 use serde_json::json;
@@ -439,28 +440,28 @@ fn bad_input_names_the_field() {
         "{e}"
     );
     // Negative duration and unknown type, through the TOML.
-    let text = backfill_creep::io::creep_scenario::DEFAULT_SCENARIO.replace(
+    let text = backfill_creep::io::input::creep_scenario::DEFAULT_SCENARIO.replace(
         "stages = [{ stress_fraction_of_ucs = 0.8 }]",
         "stages = [{ stress_fraction_of_ucs = 0.6, duration_s = -5.0 }, { stress_fraction_of_ucs = 0.8 }]",
     );
-    let e = backfill_creep::io::creep_scenario::parse(&text, "bad.toml")
+    let e = backfill_creep::io::input::creep_scenario::parse(&text, "bad.toml")
         .unwrap_err()
         .to_string();
     assert!(
         e.contains("creep.stages[0].duration_s") && e.contains("> 0"),
         "{e}"
     );
-    let text = backfill_creep::io::creep_scenario::DEFAULT_SCENARIO
+    let text = backfill_creep::io::input::creep_scenario::DEFAULT_SCENARIO
         .replace("type = \"I\"", "type = \"III\"");
-    let e = backfill_creep::io::creep_scenario::parse(&text, "bad.toml")
+    let e = backfill_creep::io::input::creep_scenario::parse(&text, "bad.toml")
         .unwrap_err()
         .to_string();
     assert!(e.contains("specimen.type"), "{e}");
-    let text = backfill_creep::io::creep_scenario::DEFAULT_SCENARIO.replace(
+    let text = backfill_creep::io::input::creep_scenario::DEFAULT_SCENARIO.replace(
         "stress_fraction_of_ucs = 0.8 }]",
         "stress_fraction_of_ucs = 1.2 }]",
     );
-    let e = backfill_creep::io::creep_scenario::parse(&text, "bad.toml")
+    let e = backfill_creep::io::input::creep_scenario::parse(&text, "bad.toml")
         .unwrap_err()
         .to_string();
     assert!(

@@ -16,7 +16,7 @@
 
 mod measured;
 
-use backfill_creep::io::creep_scenario::{CreepScenario, Progress};
+use backfill_creep::io::input::creep_scenario::{CreepScenario, Progress};
 use backfill_creep::procedure::creep::run_creep;
 use backfill_creep::specimen::spec::{Resolution, SpecimenType};
 

@@ -2,11 +2,11 @@
 //! rejected at parse time (before any genesis) with an error that names the file, the
 //! field's full path and what is accepted; none panics.
 //!
-//! The oracle is the schema as documented (module docs of `io::creep_scenario`,
-//! `io::validate`, `specimen::spec`): each case makes one field invalid and states the
+//! The oracle is the schema as documented (module docs of `io::input::creep_scenario`,
+//! `io::input::validate`, `specimen::spec`): each case makes one field invalid and states the
 //! field the error must name and words it must say.
 
-use backfill_creep::io::creep_scenario::{self, DEFAULT_SCENARIO};
+use backfill_creep::io::input::creep_scenario::{self, DEFAULT_SCENARIO};
 use rstest::rstest;
 
 mod measured;

@@ -32,9 +32,10 @@
 //! `II` or `I,II` (default). With one seed the noise floor is one seed's scatter; the
 //! rows are printed and written to `target/validation/creep04_convergence.csv`.
 
-use backfill_creep::io::creep_scenario::{CreepScenario, Progress, StageSpec};
+use backfill_creep::io::input::creep_scenario::{CreepScenario, Progress, StageSpec};
+use backfill_creep::io::input::ucs::UcsSettings;
 use backfill_creep::procedure::creep::{CreepRun, Phase, run_creep_with};
-use backfill_creep::procedure::ucs::{UcsSettings, run_ucs};
+use backfill_creep::procedure::ucs::run_ucs;
 use backfill_creep::specimen::genesis;
 use backfill_creep::specimen::spec::{Resolution, SpecimenSpec, SpecimenType};
 use std::io::Write;

@@ -6,7 +6,7 @@
 
 mod common;
 use backfill_creep::World;
-use backfill_creep::io::checkpoint;
+use backfill_creep::io::input::checkpoint;
 
 fn bits(w: &World) -> Vec<u64> {
     let b = &w.balls;

@@ -1,7 +1,7 @@
 //! Oracle 8: bad input. Each invalid scenario is rejected with an error that names the
 //! file, the field and what is accepted; none panics.
 
-use backfill_creep::io::scenario;
+use backfill_creep::io::input::scenario;
 use rstest::rstest;
 
 mod common;

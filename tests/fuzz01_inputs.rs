@@ -5,9 +5,9 @@
 //! * `simulate` scenarios go through the command line (the built binary, in a fresh
 //!   folder each): a valid one runs its few steps (and its `[psc]` stage, capped at a few
 //!   corrosion steps) and must succeed; a mutated one must either run or be rejected
-//!   with exactly the error that `io::scenario::parse` gives in process.
+//!   with exactly the error that `io::input::scenario::parse` gives in process.
 //! * Creep scenarios, with specimen descriptions as `[specimen.overrides]`, go through
-//!   parsing and validation only (`io::creep_scenario::parse`; a valid one would run a
+//!   parsing and validation only (`io::input::creep_scenario::parse`; a valid one would run a
 //!   whole genesis).
 //!
 //! The oracle is the schema as documented, restated below as a table of field rules
@@ -17,7 +17,7 @@
 //! (`field \`...\``). The case counts are capped so that the file runs in seconds; the
 //! seed is fixed so that a run is repeatable.
 
-use backfill_creep::io::{creep_scenario, scenario};
+use backfill_creep::io::input::{creep_scenario, scenario};
 use proptest::prelude::*;
 use proptest::test_runner::{Config, RngSeed, TestRunner};
 use std::cell::Cell;
@@ -183,7 +183,7 @@ fn bond_psc_rules(prefix: &str) -> Vec<(String, Rule)> {
     .collect()
 }
 
-/// The `simulate` schema's rules (module doc of `io::scenario`, examples/).
+/// The `simulate` schema's rules (module doc of `io::input::scenario`, examples/).
 fn scenario_rules() -> Vec<(String, Rule)> {
     let mut r: Vec<(String, Rule)> = [
         (
@@ -244,7 +244,7 @@ fn scenario_rules() -> Vec<(String, Rule)> {
     r
 }
 
-/// The creep schema's rules (module docs of `io::creep_scenario`, `specimen::spec`),
+/// The creep schema's rules (module docs of `io::input::creep_scenario`, `specimen::spec`),
 /// the specimen description's as `specimen.overrides.*`.
 fn creep_rules() -> Vec<(String, Rule)> {
     let mut r: Vec<(String, Rule)> = [

@@ -2,7 +2,7 @@
 //! `<polyline>` per series that has a finite point and one per vertical marker, the
 //! legend naming those series, and no panic on empty, degenerate or non-finite input.
 
-use backfill_creep::io::plot::{Series, line_plot, series_colour};
+use backfill_creep::io::output::plot::{Series, line_plot, series_colour};
 use std::path::PathBuf;
 
 fn tmp(name: &str) -> PathBuf {
@@ -176,7 +176,7 @@ fn is_raw_float(t: &str) -> bool {
 /// Tick labels by hand: plain decimals with the step's digits, engineering notation beyond.
 #[test]
 fn tick_labels_are_short_and_exact() {
-    use backfill_creep::io::plot::{engineering_exponent, tick_label, time_unit};
+    use backfill_creep::io::output::plot::{engineering_exponent, tick_label, time_unit};
     let cases = [
         (1e9, 1e8, "1e9"),
         (1.5e9, 1e8, "1.5e9"),
@@ -201,8 +201,8 @@ fn tick_labels_are_short_and_exact() {
     assert_eq!(engineering_exponent(999.0), 0);
 }
 
-fn creep_plot(with_fit: bool) -> backfill_creep::io::figures::CreepPlot {
-    use backfill_creep::io::figures::CreepPlot;
+fn creep_plot(with_fit: bool) -> backfill_creep::io::output::figures::CreepPlot {
+    use backfill_creep::io::output::figures::CreepPlot;
     // A creep curve like the test-resolution Type-I run: 2.3e9 s of PSC time, axial strain
     // 2.67e-4 rising to 3.8e-4, followed by nothing (the lost equilibrium is not passed).
     let t: Vec<f64> = (0..200).map(|k| 2.3e9 * k as f64 / 199.0).collect();
@@ -237,7 +237,7 @@ fn creep_plot(with_fit: bool) -> backfill_creep::io::figures::CreepPlot {
 /// label is a raw float.
 #[test]
 fn creep_figure_draws_fits_notes_and_readable_ticks() {
-    use backfill_creep::io::figures::creep_figure;
+    use backfill_creep::io::output::figures::creep_figure;
     for with_fit in [true, false] {
         let path = tmp(&format!("creep_fig_{with_fit}.svg"));
         creep_figure(&path, &creep_plot(with_fit)).unwrap();
@@ -270,7 +270,7 @@ fn creep_figure_draws_fits_notes_and_readable_ticks() {
 /// component), series named by run; cracks.svg: two panels, by mode and by place.
 #[test]
 fn rocks_and_cracks_figures() {
-    use backfill_creep::io::figures::{CrackPlot, RockRun, cracks_figure, rocks_figure};
+    use backfill_creep::io::output::figures::{CrackPlot, RockRun, cracks_figure, rocks_figure};
     let t: Vec<f64> = (0..50).map(|k| k as f64 * 3600.0).collect();
     let run = |label: &str, s: f64| RockRun {
         label: label.into(),

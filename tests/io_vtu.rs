@@ -2,7 +2,7 @@
 //! holds one vertex cell per point and every array under its name with its values bit
 //! for bit; a `.pvd` lists its snapshots and times after every addition.
 
-use backfill_creep::io::vtu::{PvdWriter, VtuWriter, write_balls_vtu};
+use backfill_creep::io::output::vtu::{PvdWriter, VtuWriter, write_balls_vtu};
 use base64::Engine as _;
 use base64::engine::general_purpose::STANDARD as BASE64;
 use glam::DVec3;

@@ -9,7 +9,7 @@
 //! forward Euler in the radius with forces frozen over a step, an error of about half
 //! the bound (VALIDATION row P5a measures 5.0e-4 in process).
 
-use backfill_creep::io::scenario;
+use backfill_creep::io::input::scenario;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 

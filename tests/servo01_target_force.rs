@@ -6,7 +6,7 @@
 //! geometrically; 20 000 steps leave it far below that.
 
 mod measured;
-use backfill_creep::io::scenario;
+use backfill_creep::io::input::scenario;
 
 const TEXT: &str = r#"
 version = 1

@@ -215,7 +215,8 @@ fn slope(points: &[(f64, f64)]) -> f64 {
 /// 0.1/s) to an axial strain of 1e-4 (no bond breaks), least-squares slopes of stress
 /// and lateral strain over 3e-5 to 1e-4 (the same window as L7).
 fn initial_moduli(s: &backfill_creep::specimen::genesis::Specimen) -> (f64, f64) {
-    use backfill_creep::procedure::ucs::{UcsSettings, run_ucs};
+    use backfill_creep::io::input::ucs::UcsSettings;
+    use backfill_creep::procedure::ucs::run_ucs;
     let e0 = s.axial_strain();
     let r = run_ucs(
         s,

@@ -159,7 +159,7 @@ fn bonded_pair_elastic_response_matches_bpm_rotational() {
 
 /// L6: a bonded block of 216 balls on a fixed wall, compressed by a platen at constant
 /// speed (no damping, small random initial velocities), native against the same
-/// scenario written out by the library's LAMMPS exporter (`io::lammps`) and run there:
+/// scenario written out by the library's LAMMPS exporter (`io::peers::lammps`) and run there:
 /// wall force against wall displacement. Normal springs, bonds (axial) and the platen
 /// are the same model; the jitter excites bond shear and bending, where the bond
 /// formulations differ at ~1e-3 of the shear loads (L5); those loads are themselves
@@ -206,12 +206,12 @@ fn compressed_bonded_block_wall_force_matches_lammps() {
 fn exporter_writes_the_committed_compression_inputs() {
     let sc = scenario("xcheck_compression.toml");
     let dir = std::env::temp_dir().join(format!("xcheck-export-{}", std::process::id()));
-    let opts = backfill_creep::io::lammps::ExportOptions {
+    let opts = backfill_creep::io::peers::lammps::ExportOptions {
         steps: 20_000,
         output_every: 200,
         ..Default::default()
     };
-    let s = backfill_creep::io::lammps::export(&sc.world, &opts, &dir).unwrap();
+    let s = backfill_creep::io::peers::lammps::export(&sc.world, &opts, &dir).unwrap();
     assert_eq!(
         (s.atoms, s.atom_types, s.bonds, s.bond_types),
         (216, 1, 540, 1)
@@ -290,7 +290,7 @@ fn cli_export_writes_the_bond_stiffness_mapping() {
 
 /// L8: a rigid two-pebble clump released at rest under gravity onto a frictionless
 /// wall, flat and tilted 0.3 rad, against LAMMPS `fix rigid` (the same state exported
-/// by `io::lammps`: `oracles/lammps/clump_drop_*.csv`). Frictionless, so the wall
+/// by `io::peers::lammps`: `oracles/lammps/clump_drop_*.csv`). Frictionless, so the wall
 /// force passes through the pebble centre and LAMMPS's wall lever arm `R` (L4) does not
 /// matter. Left: (a) the start: the native leapfrog starts from `v(−Δt/2) = 0`,
 /// LAMMPS from `v(0) = 0`, a velocity offset `½ g Δt` and a position offset growing as

@@ -6,7 +6,8 @@
 //! that was exported, bit for bit.
 
 mod measured;
-use backfill_creep::procedure::ucs::{UcsSettings, run_ucs};
+use backfill_creep::io::input::ucs::UcsSettings;
+use backfill_creep::procedure::ucs::run_ucs;
 use backfill_creep::specimen::genesis::build;
 use backfill_creep::specimen::spec::{Resolution, SpecimenSpec, SpecimenType};
 use std::f64::consts::PI;
@@ -125,12 +126,12 @@ fn specimen_export_writes_clumps_platens_and_the_kept_model() {
     let spec = SpecimenSpec::preset(SpecimenType::I, Resolution::Test);
     let s = build(&spec).expect("genesis");
     let dir = std::env::temp_dir().join(format!("xcheck-specimen-export-{}", std::process::id()));
-    let opts = backfill_creep::io::lammps::ExportOptions {
+    let opts = backfill_creep::io::peers::lammps::ExportOptions {
         steps: 10,
         max_radius_classes: 14,
         ..Default::default()
     };
-    let sum = backfill_creep::io::lammps::export_specimen(&s, 0.1, &opts, &dir).unwrap();
+    let sum = backfill_creep::io::peers::lammps::export_specimen(&s, 0.1, &opts, &dir).unwrap();
     assert_eq!(sum.clumps, s.world.clumps.len());
     assert!(sum.clumps > 0);
     let input = std::fs::read_to_string(dir.join("in.lammps")).unwrap();

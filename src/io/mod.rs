@@ -1,13 +1,14 @@
-//! Input and output: scenario files, CSV and JSON outputs, checkpoints, ParaView
-//! snapshots (`.vtu`/`.pvd`) and SVG plots.
+//! Input and output, split by direction:
+//!
+//! * [`input`]: what comes in: scenario files, creep scenarios (with their specimen
+//!   descriptions), the one validator of every description, the UCS settings, and
+//!   checkpoints (the state file, read to resume; its writer sits beside its reader so
+//!   the format lives in one file);
+//! * [`output`]: what goes out: CSV tables, summary JSON, ParaView snapshots
+//!   (`.vtu`/`.pvd`), SVG plots, and the writers of the `simulate`, `specimen`, `ucs`
+//!   and `creep` jobs;
+//! * [`peers`]: exports for other codes (LAMMPS).
 
-pub mod checkpoint;
-pub mod creep_output;
-pub mod creep_scenario;
-pub mod figures;
-pub mod lammps;
+pub mod input;
 pub mod output;
-pub mod plot;
-pub mod scenario;
-pub mod validate;
-pub mod vtu;
+pub mod peers;

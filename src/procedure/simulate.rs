@@ -7,8 +7,8 @@
 use crate::corrosion::{PscOutcome, run_psc_until};
 use crate::energy::EnergyReport;
 use crate::error::{Error, Result};
-use crate::io::output::Outputs;
-use crate::io::scenario::{RunLength, RunSpec};
+use crate::io::input::scenario::{RunLength, RunSpec};
+use crate::io::output::simulate::Outputs;
 use crate::world::World;
 use serde::Serialize;
 use std::path::Path;

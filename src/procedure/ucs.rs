@@ -11,59 +11,11 @@
 //! `stop_fraction` of the peak after it (once the peak is above twice any residual
 //! starting stress), or at `max_strain`.
 
-use crate::error::{Error, Result};
-use crate::io::output::{csv_err, num};
+use crate::error::Result;
+use crate::io::input::ucs::UcsSettings;
 use crate::specimen::genesis::{BOTTOM, Specimen, TOP};
 use glam::DVec3;
 use serde::{Deserialize, Serialize};
-
-/// Settings of a UCS test.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct UcsSettings {
-    /// Axial strain rate, 1/s (each platen moves at `ε̇ H / 2`).
-    pub strain_rate_per_s: f64,
-    /// Local damping during the test.
-    pub damping: f64,
-    /// Stop when the stress falls below this fraction of the peak after the peak.
-    pub stop_fraction: f64,
-    /// Stop at this axial strain.
-    pub max_strain: f64,
-    /// Record a curve point every this many steps.
-    pub record_every: u64,
-}
-
-impl Default for UcsSettings {
-    fn default() -> Self {
-        UcsSettings {
-            strain_rate_per_s: 0.1,
-            damping: 0.7,
-            stop_fraction: 0.7,
-            max_strain: 0.03,
-            record_every: 50,
-        }
-    }
-}
-
-impl UcsSettings {
-    /// Check ranges; `origin` names the source in errors, fields are `ucs.<field>`.
-    pub fn validate(&self, origin: &str) -> Result<()> {
-        self.check(&crate::io::validate::Validator::new(origin).at("ucs"))
-    }
-
-    /// Check ranges at node `v` ([`crate::io::validate`]): strain rate `> 0`, damping in
-    /// `[0, 1)`, stop fraction in `(0, 1)`, strain cap in `(0, 0.5)`, record interval 1
-    /// to `MAX_STEPS`.
-    pub fn check(&self, v: &crate::io::validate::Validator) -> Result<()> {
-        use crate::io::validate::{MAX_STEPS, Range};
-        v.real("strain_rate_per_s", self.strain_rate_per_s, Range::POSITIVE)?;
-        v.real("damping", self.damping, Range::FRACTION)?;
-        v.real("stop_fraction", self.stop_fraction, Range::OPEN_UNIT)?;
-        v.real("max_strain", self.max_strain, Range::open(0.0, 0.5))?;
-        v.count("record_every", self.record_every, 1, MAX_STEPS)?;
-        Ok(())
-    }
-}
 
 /// One point of the curve.
 #[derive(Clone, Copy, Debug, Serialize, Deserialize, PartialEq)]
@@ -182,36 +134,4 @@ pub fn run_ucs(specimen: &Specimen, settings: &UcsSettings) -> Result<UcsResult>
         steps: s.world.step - start,
         curve,
     })
-}
-
-/// Write ucs.csv (the curve) and ucs.json (the result with its curve) into `out`.
-pub fn write_ucs(r: &UcsResult, out: &std::path::Path) -> Result<()> {
-    std::fs::create_dir_all(out).map_err(|e| Error::io(out, e))?;
-    let p = out.join("ucs.csv");
-    let mut w = csv::Writer::from_path(&p).map_err(|e| csv_err(&p, e))?;
-    let io = |e: csv::Error| csv_err(&p, e);
-    w.write_record([
-        "step",
-        "axial_strain",
-        "lateral_strain",
-        "axial_stress_Pa",
-        "cracks_tension",
-        "cracks_shear",
-    ])
-    .map_err(io)?;
-    for c in &r.curve {
-        w.write_record([
-            c.step.to_string(),
-            num(c.axial_strain),
-            num(c.lateral_strain),
-            num(c.axial_stress_pa),
-            c.cracks_tension.to_string(),
-            c.cracks_shear.to_string(),
-        ])
-        .map_err(io)?;
-    }
-    w.flush().map_err(|e| Error::io(&p, e))?;
-    let j = out.join("ucs.json");
-    let text = serde_json::to_string_pretty(r).expect("result serialises");
-    std::fs::write(&j, text).map_err(|e| Error::io(&j, e))
 }

@@ -9,7 +9,7 @@
 //! at least one cement-tailings ball across.
 
 use crate::error::Result;
-use crate::io::validate::{
+use crate::io::input::validate::{
     self, BondFieldNames, MAX_BALLS, MAX_ITEMS, MAX_STEPS, Range, Validator,
 };
 use crate::world::bond::{BondMaterial, LinearAtBonding};
@@ -279,7 +279,7 @@ impl SpecimenSpec {
     }
 
     /// Check every field's range at node `v` (e.g. `specimen.overrides` of a creep
-    /// scenario), with the one validator of every description ([`crate::io::validate`]).
+    /// scenario), with the one validator of every description ([`crate::io::input::validate`]).
     pub fn check(&self, v: &Validator) -> Result<()> {
         v.real("radius_m", self.radius_m, Range::POSITIVE)?;
         v.real("height_m", self.height_m, Range::POSITIVE)?;

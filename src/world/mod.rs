@@ -6,6 +6,7 @@ pub mod bond;
 pub mod clump;
 pub mod mass;
 pub mod material;
+pub mod servo;
 pub mod wall;
 
 use crate::contact::parallel_bond::FailureMode;
@@ -115,7 +116,7 @@ pub struct Crack {
     pub energy: f64,
 }
 
-/// The whole simulation state. Serialising it (see [`crate::io::checkpoint`]) and
+/// The whole simulation state. Serialising it (see [`crate::io::input::checkpoint`]) and
 /// reading it back resumes a run bit for bit.
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct World {
@@ -141,7 +142,7 @@ pub struct World {
     /// PSC time, s (stress-corrosion time, separate from DEM time).
     pub psc_time: f64,
     /// Wall servos.
-    pub servos: Vec<crate::servo::Servo>,
+    pub servos: Vec<servo::Servo>,
     /// Ball-ball candidate contacts.
     pub contacts: ContactList,
     /// Ball-wall candidate contacts.
@@ -251,6 +252,11 @@ impl World {
         self.neighbor.dirty = true;
         self.initialized = false;
         idx
+    }
+
+    /// Compressive force on wall `w` (balls pushing against its normal), N.
+    pub fn wall_compression(&self, w: usize) -> f64 {
+        self.walls[w].compression()
     }
 
     /// Index of a ball by user id (linear search; for setup and tests).

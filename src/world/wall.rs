@@ -63,6 +63,11 @@ pub struct Wall {
 }
 
 impl Wall {
+    /// Compressive force on the wall (balls pushing against its normal), N.
+    pub fn compression(&self) -> f64 {
+        -self.force.dot(self.normal)
+    }
+
     /// A wall at rest with no load.
     pub fn new(id: u64, point: DVec3, normal: DVec3, velocity: DVec3, material: u32) -> Self {
         Wall {

@@ -1,7 +1,7 @@
 //! Helpers shared by the oracle tests.
 #![allow(dead_code)]
 
-use backfill_creep::io::scenario::{self, Scenario};
+use backfill_creep::io::input::scenario::{self, Scenario};
 use std::path::PathBuf;
 
 /// Path of a file under examples/.

@@ -4,7 +4,7 @@
 #![allow(dead_code)]
 
 use backfill_creep::World;
-use backfill_creep::io::scenario::{self, RunLength, Scenario};
+use backfill_creep::io::input::scenario::{self, RunLength, Scenario};
 use glam::DVec3;
 use std::collections::BTreeMap;
 use std::path::PathBuf;

@@ -2,14 +2,15 @@
 //! description is unchanged (`specimen.json`, `ucs_cache.json`, keyed by an FNV-1a hash).
 
 use crate::error::{Error, Result};
-use crate::io::creep_scenario::CreepScenario;
-use crate::io::vtu::write_balls_vtu;
-use crate::procedure::ucs::{UcsResult, run_ucs, write_ucs};
+use crate::io::input::creep_scenario::CreepScenario;
+use crate::io::output::specimen::write_specimen;
+use crate::io::output::ucs::write_ucs;
+use crate::io::output::vtu::rock_id_per_ball;
+use crate::io::output::vtu::write_balls_vtu;
+use crate::procedure::ucs::{UcsResult, run_ucs};
 use crate::specimen::genesis::{self, Specimen};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
-
-use super::monitoring::rock_id_per_ball;
 
 /// 64-bit FNV-1a of `s`, hex.
 pub fn fnv1a(s: &str) -> String {
@@ -37,7 +38,7 @@ pub fn obtain_specimen(sc: &CreepScenario, origin: &str, out: &Path) -> Result<S
         return Ok(s);
     }
     let s = genesis::build(&spec)?;
-    crate::procedure::specimen::write_specimen(&s, out)?;
+    write_specimen(&s, out)?;
     write_balls_vtu(
         &out.join("specimen.vtu"),
         &s.world,

@@ -7,7 +7,7 @@
 
 use super::{Phase, Sinks};
 use crate::error::Result;
-use crate::io::creep_scenario::CreepScenario;
+use crate::io::input::creep_scenario::CreepScenario;
 use crate::specimen::genesis::TOP;
 use crate::world::World;
 

@@ -29,7 +29,7 @@
 //! 7. **After the run**: monitored rocks (named, or the lower portion's rocks with the
 //!    largest outward lateral displacement at the last equilibrium), creep stages
 //!    detected from the strain rate ([`detect`]), eq (2) and eq (7) fitted to the creep
-//!    curve ([`fits`]), and the outputs ([`crate::io::creep_output`]): history.csv,
+//!    curve ([`fits`]), and the outputs ([`crate::io::output::creep`]): history.csv,
 //!    rocks.csv, crack_classes.csv, cracks.csv, VTU snapshots with a .pvd index, SVG
 //!    plots and summary.json. Every output covers creep and post-failure; rows carry
 //!    their `stage` and `phase`.
@@ -45,23 +45,22 @@ pub mod post_failure;
 mod progress;
 pub mod stages;
 
-pub use crate::io::creep_output::write_outputs;
 pub use cache::{fnv1a, obtain_specimen, obtain_ucs};
 pub use detect::{CreepStages, detect_stages};
-pub use monitoring::rock_id_per_ball;
 
 use crate::energy::EnergyReport;
 use crate::equilibrium::{Criterion, Ratios};
 use crate::error::{Error, Result};
-use crate::io::creep_scenario::CreepScenario;
-use crate::io::output::Outputs;
-use crate::io::vtu::{PvdWriter, write_balls_vtu};
+use crate::io::input::creep_scenario::CreepScenario;
+use crate::io::output::creep::write_outputs;
+use crate::io::output::simulate::Outputs;
+use crate::io::output::vtu::{PvdWriter, rock_id_per_ball, write_balls_vtu};
 use crate::monitor::RockDisplacement;
 use crate::procedure::ucs::UcsResult;
-use crate::servo::Servo;
 use crate::specimen::genesis::Specimen;
 use crate::specimen::genesis::TOP;
 use crate::world::World;
+use crate::world::servo::Servo;
 use glam::DVec3;
 use progress::Reporter;
 use serde::{Deserialize, Serialize};
@@ -246,7 +245,7 @@ pub fn run_creep(sc: &CreepScenario, origin: &str, out: &Path) -> Result<CreepRu
     let mut rep = Reporter::new(sc.output.progress);
     rep.line("creep: building the specimen (or reading it from the cache)");
     let specimen = obtain_specimen(sc, origin, out)?;
-    rep.line(&crate::procedure::specimen::summary_text(&specimen));
+    rep.line(&crate::io::output::specimen::summary_text(&specimen));
     rep.line("creep: measuring the UCS (or reading it from the cache)");
     let ucs = obtain_ucs(sc, &specimen, out)?;
     run_creep_on(sc, origin, out, specimen, ucs, rep, t0)

@@ -4,7 +4,7 @@
 
 use super::{HistoryRow, Phase};
 use crate::contact::parallel_bond::FailureMode;
-use crate::io::creep_scenario::CreepScenario;
+use crate::io::input::creep_scenario::CreepScenario;
 use crate::monitor::{
     CrackPlace, RockDisplacement, crack_angle_to_joint_deg, joint_kinematics, rock_displacements,
 };
@@ -14,15 +14,6 @@ use crate::world::World;
 use crate::world::ball::NO_ROCK;
 use glam::DVec3;
 use serde::Serialize;
-
-/// Rock id per ball for VTU output (−1 for matrix balls).
-pub fn rock_id_per_ball(w: &World) -> Vec<i64> {
-    w.balls
-        .rock
-        .iter()
-        .map(|&r| if r == NO_ROCK { -1 } else { r as i64 })
-        .collect()
-}
 
 /// One classified crack (crack_classes.csv).
 #[derive(Clone, Copy, Debug, Serialize)]

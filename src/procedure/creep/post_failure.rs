@@ -17,7 +17,7 @@
 
 use super::{Phase, Sinks};
 use crate::error::Result;
-use crate::io::creep_scenario::CreepScenario;
+use crate::io::input::creep_scenario::CreepScenario;
 use crate::specimen::genesis::{Specimen, TOP};
 use crate::world::World;
 use serde::Serialize;

@@ -1,7 +1,7 @@
 //! Progress reporting to the terminal (a bar on a terminal, log lines otherwise).
 
 use super::HistoryRow;
-use crate::io::creep_scenario::Progress;
+use crate::io::input::creep_scenario::Progress;
 use std::time::Instant;
 
 /// Progress reporting to the terminal.

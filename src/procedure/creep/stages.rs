@@ -10,7 +10,7 @@ use super::{Phase, Sinks, StageRun};
 use crate::corrosion::{PscEnd, run_psc_until};
 use crate::equilibrium::Ratios;
 use crate::error::Result;
-use crate::io::creep_scenario::CreepScenario;
+use crate::io::input::creep_scenario::CreepScenario;
 use crate::world::World;
 
 /// What the stage loop produced.

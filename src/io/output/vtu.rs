@@ -18,6 +18,7 @@
 
 use crate::error::{Error, Result};
 use crate::world::World;
+use crate::world::ball::NO_ROCK;
 use base64::Engine as _;
 use base64::engine::general_purpose::STANDARD as BASE64;
 use glam::DVec3;
@@ -108,7 +109,7 @@ fn write_atomically(path: &Path, text: &str) -> Result<()> {
 /// A `.vtu` file of points (one `VTK_VERTEX` cell each) with named point-data arrays.
 ///
 /// ```no_run
-/// # use backfill_creep::io::vtu::VtuWriter;
+/// # use backfill_creep::io::output::vtu::VtuWriter;
 /// # use glam::DVec3;
 /// let centres = [DVec3::ZERO, DVec3::X];
 /// VtuWriter::new(&centres)
@@ -325,4 +326,13 @@ impl PvdWriter {
     fn write(&self) -> Result<()> {
         write_atomically(&self.path, &self.to_xml())
     }
+}
+
+/// Rock id per ball for VTU output (−1 for matrix balls).
+pub fn rock_id_per_ball(w: &World) -> Vec<i64> {
+    w.balls
+        .rock
+        .iter()
+        .map(|&r| if r == NO_ROCK { -1 } else { r as i64 })
+        .collect()
 }

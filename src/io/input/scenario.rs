@@ -67,13 +67,13 @@
 //! sigma_a_pa = ... }` in `[[bond_materials]]`. Example: `examples/psc_single_bond.toml`.
 //!
 //! See `examples/` for one commented scenario per oracle. Every key is checked by the
-//! one validator of every description ([`crate::io::validate`]): unknown keys are
+//! one validator of every description ([`crate::io::input::validate`]): unknown keys are
 //! rejected at every level, and every error names the file, the field (full dotted
 //! path) and what is accepted.
 
 use crate::corrosion::PscSettings;
 use crate::error::{Error, Result};
-use crate::io::validate::{self, BondFieldNames, MAX_BALLS, MAX_STEPS, Range, Validator};
+use crate::io::input::validate::{self, BondFieldNames, MAX_BALLS, MAX_STEPS, Range, Validator};
 use crate::rng::Rng;
 use crate::world::ball::Fixity;
 use crate::world::material::{Material, Stiffness};
@@ -486,7 +486,7 @@ fn parse_file(text: &str, file: &str) -> Result<ScenarioFile> {
     deserialize_toml(text, file, "")
 }
 
-pub(crate) use crate::io::validate::deserialize_toml;
+pub(crate) use crate::io::input::validate::deserialize_toml;
 
 /// Validate a parsed scenario and build its world.
 pub fn build(spec: &ScenarioFile, file: &str) -> Result<Scenario> {
@@ -892,7 +892,7 @@ fn build_checked(spec: &ScenarioFile, file: &str, need_balls: bool) -> Result<Sc
         v.real("gain", sv.gain, Range::UNIT)?;
         v.count("refresh_steps", sv.refresh_steps.into(), 1, u32::MAX.into())?;
         let mut servo =
-            crate::servo::Servo::new(w as u32, sv.target_force_n, sv.velocity_limit_m_s);
+            crate::world::servo::Servo::new(w as u32, sv.target_force_n, sv.velocity_limit_m_s);
         servo.alpha = sv.gain;
         servo.refresh = sv.refresh_steps;
         world.servos.push(servo);

@@ -3,8 +3,8 @@
 
 use crate::energy::EnergyReport;
 use crate::error::{Error, Result};
-use crate::io::creep_scenario::CreepScenario;
-use crate::io::figures::{
+use crate::io::input::creep_scenario::CreepScenario;
+use crate::io::output::figures::{
     CrackPlot, CreepPlot, RockRun, RunPlot, cracks_figure, creep_figure, rocks_figure, run_figure,
 };
 use crate::io::output::{csv_err, num};

@@ -1,5 +1,5 @@
 //! The creep job's figures, from plain series (no solver types), drawn with
-//! [`crate::io::plot::draw`]:
+//! [`crate::io::output::plot::draw`]:
 //!
 //! * [`creep_figure`] (`creep.svg`): the creep curve up to the onset of instability (the
 //!   caller passes the rows up to the last equilibrium), time in s/h/d/yr, axial strain with
@@ -17,7 +17,7 @@
 //!   (matrix, rock-cement interface, inside rocks).
 
 use crate::error::Result;
-use crate::io::plot::{Figure, Panel, Series, XAxis, YScale, draw};
+use crate::io::output::plot::{Figure, Panel, Series, XAxis, YScale, draw};
 use std::path::Path;
 
 /// What [`creep_figure`] draws. Times in seconds (PSC time), strains dimensionless.

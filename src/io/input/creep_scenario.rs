@@ -5,19 +5,19 @@
 //!
 //! Unknown keys are rejected at every nesting level (`[specimen.overrides]` included)
 //! and every value is range-checked at parse time, the specimen description too, by the
-//! one validator of every description ([`crate::io::validate`]); every error names the
+//! one validator of every description ([`crate::io::input::validate`]); every error names the
 //! file, the field's full path and what is accepted.
 
 use crate::corrosion::PscSettings;
 use crate::error::{Error, Result};
-use crate::io::validate::{self, MAX_ITEMS, MAX_STEPS, Range, Validator, deserialize_toml};
-use crate::procedure::ucs::UcsSettings;
+use crate::io::input::ucs::UcsSettings;
+use crate::io::input::validate::{self, MAX_ITEMS, MAX_STEPS, Range, Validator, deserialize_toml};
 use crate::specimen::spec::{Resolution, RockModel, SpecimenSpec, SpecimenType};
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
 /// The built-in default scenario (TOML text).
-pub const DEFAULT_SCENARIO: &str = include_str!("../../examples/creep_default.toml");
+pub const DEFAULT_SCENARIO: &str = include_str!("../../../examples/creep_default.toml");
 
 /// A creep scenario.
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
@@ -289,7 +289,7 @@ impl CreepScenario {
 
     /// Check every field, the specimen description (preset and overrides) included;
     /// `origin` names the file. Uses the one validator of every description
-    /// ([`crate::io::validate`]).
+    /// ([`crate::io::input::validate`]).
     pub fn validate(&self, origin: &str) -> Result<()> {
         let root = Validator::new(origin);
         if self.version != 1 {

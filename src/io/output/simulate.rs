@@ -6,6 +6,7 @@
 use crate::contact::store::ContactList;
 use crate::energy::EnergyReport;
 use crate::error::{Error, Result};
+use crate::io::output::{csv_err, num};
 use crate::world::World;
 use std::fs::File;
 use std::path::{Path, PathBuf};
@@ -17,21 +18,6 @@ fn open(dir: &Path, name: &str, header: &[&str]) -> Result<(Writer, PathBuf)> {
     let mut w = csv::Writer::from_path(&path).map_err(|e| csv_err(&path, e))?;
     w.write_record(header).map_err(|e| csv_err(&path, e))?;
     Ok((w, path))
-}
-
-pub(crate) fn csv_err(path: &Path, e: csv::Error) -> Error {
-    match e.into_kind() {
-        csv::ErrorKind::Io(io) => Error::io(path, io),
-        other => Error::Data {
-            path: path.display().to_string(),
-            message: format!("{other:?}"),
-        },
-    }
-}
-
-/// Number formatting: shortest representation that round-trips (Rust's `{}`).
-pub(crate) fn num(x: f64) -> String {
-    format!("{x}")
 }
 
 /// One contacts.csv row per active contact of `c`, labelled `kind`, after the step and

@@ -1,5 +1,5 @@
 //! The one validator of every input description: `simulate` scenarios
-//! ([`crate::io::scenario`]), creep scenarios ([`crate::io::creep_scenario`]),
+//! ([`crate::io::input::scenario`]), creep scenarios ([`crate::io::input::creep_scenario`]),
 //! specimen descriptions and their `[specimen.overrides]`
 //! ([`crate::specimen::spec::SpecimenSpec`]), and any description added later.
 //!

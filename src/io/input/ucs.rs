@@ -1,0 +1,54 @@
+//! The settings of a UCS test ([`crate::procedure::ucs::run_ucs`]): the creep TOML's
+//! `[ucs]` section and the `ucs` command's options, checked by the one validator
+//! ([`crate::io::input::validate`]).
+
+use crate::error::Result;
+use serde::{Deserialize, Serialize};
+
+/// Settings of a UCS test.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct UcsSettings {
+    /// Axial strain rate, 1/s (each platen moves at `ε̇ H / 2`).
+    pub strain_rate_per_s: f64,
+    /// Local damping during the test.
+    pub damping: f64,
+    /// Stop when the stress falls below this fraction of the peak after the peak.
+    pub stop_fraction: f64,
+    /// Stop at this axial strain.
+    pub max_strain: f64,
+    /// Record a curve point every this many steps.
+    pub record_every: u64,
+}
+
+impl Default for UcsSettings {
+    fn default() -> Self {
+        UcsSettings {
+            strain_rate_per_s: 0.1,
+            damping: 0.7,
+            stop_fraction: 0.7,
+            max_strain: 0.03,
+            record_every: 50,
+        }
+    }
+}
+
+impl UcsSettings {
+    /// Check ranges; `origin` names the source in errors, fields are `ucs.<field>`.
+    pub fn validate(&self, origin: &str) -> Result<()> {
+        self.check(&crate::io::input::validate::Validator::new(origin).at("ucs"))
+    }
+
+    /// Check ranges at node `v` ([`crate::io::input::validate`]): strain rate `> 0`, damping in
+    /// `[0, 1)`, stop fraction in `(0, 1)`, strain cap in `(0, 0.5)`, record interval 1
+    /// to `MAX_STEPS`.
+    pub fn check(&self, v: &crate::io::input::validate::Validator) -> Result<()> {
+        use crate::io::input::validate::{MAX_STEPS, Range};
+        v.real("strain_rate_per_s", self.strain_rate_per_s, Range::POSITIVE)?;
+        v.real("damping", self.damping, Range::FRACTION)?;
+        v.real("stop_fraction", self.stop_fraction, Range::OPEN_UNIT)?;
+        v.real("max_strain", self.max_strain, Range::open(0.0, 0.5))?;
+        v.count("record_every", self.record_every, 1, MAX_STEPS)?;
+        Ok(())
+    }
+}
