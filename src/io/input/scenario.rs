@@ -592,6 +592,10 @@ fn lattice_size(v: &Validator, count: [u32; 3]) -> Result<u64> {
     Ok(n as u64)
 }
 
+/// Validate `spec` and build its world, section by section, in the order the errors
+/// are reported: header and `[solver]`, `[output]`, `[psc]`, materials, balls and
+/// lattices, clumps, walls, loads, bond materials, bonds, bond installation, servos,
+/// and last the neighbour skin. `need_balls`: a scenario without balls is an error.
 fn build_checked(spec: &ScenarioFile, file: &str, need_balls: bool) -> Result<Scenario> {
     let root = Validator::new(file);
     if spec.version != 1 {
@@ -607,35 +611,83 @@ fn build_checked(spec: &ScenarioFile, file: &str, need_balls: bool) -> Result<Sc
         validate::psc_settings(&root.at("psc"), p)?;
     }
     let materials = materials(&root.at("materials"), &spec.materials)?;
-    let mat_index = |v: &Validator, field: &str, name: &str| -> Result<u32> {
-        materials
-            .iter()
-            .position(|m| m.name == name)
-            .map(|i| i as u32)
-            .ok_or_else(|| {
-                let known: Vec<&str> = materials.iter().map(|m| m.name.as_str()).collect();
-                v.error(
-                    field,
-                    format!("unknown material `{name}`; defined: {}", known.join(", ")),
-                )
-            })
-    };
-    let ball_density = |v: &Validator, m: u32| -> Result<f64> {
-        let d = materials[m as usize].density;
-        if d > 0.0 {
-            Ok(d)
-        } else {
-            Err(v.error(
-                "material",
-                format!(
-                    "material `{}` has no density: balls need density_kg_m3 > 0",
-                    materials[m as usize].name
-                ),
-            ))
-        }
-    };
-
     let mut world = World::new(settings);
+    balls(&root, spec, &materials, &mut world)?;
+    if need_balls && world.balls.is_empty() {
+        return Err(root.error(
+            "balls",
+            "the scenario has no balls; add [[balls]] or [[lattice]]",
+        ));
+    }
+    clumps(&root.at("clumps"), &spec.clumps, &materials, &mut world)?;
+    walls(&root.at("walls"), &spec.walls, &materials, &mut world)?;
+    loads(&root.at("loads"), &spec.loads, &mut world)?;
+    world.materials = materials.clone();
+    bond_materials(&root.at("bond_materials"), &spec.bond_materials, &mut world)?;
+    bonds(&root.at("bonds"), spec, &mut world)?;
+    bond_install(&root.at("bond_install"), spec, &materials, &mut world)?;
+    servos(&root.at("servos"), &spec.servos, &mut world)?;
+    let rmin = world
+        .balls
+        .radius
+        .iter()
+        .copied()
+        .fold(f64::INFINITY, f64::min);
+    world.settings.skin = match spec.solver.skin_m {
+        Some(v) => v,
+        None => 0.2 * rmin,
+    };
+    Ok(Scenario {
+        world,
+        run: RunSpec {
+            length,
+            output_interval: spec.solver.output_interval,
+            output: spec.output.clone(),
+            psc: spec.psc.clone(),
+        },
+    })
+}
+
+/// The index of material `name` in `materials`; the error at `field` lists the known
+/// names.
+fn mat_index(materials: &[Material], v: &Validator, field: &str, name: &str) -> Result<u32> {
+    materials
+        .iter()
+        .position(|m| m.name == name)
+        .map(|i| i as u32)
+        .ok_or_else(|| {
+            let known: Vec<&str> = materials.iter().map(|m| m.name.as_str()).collect();
+            v.error(
+                field,
+                format!("unknown material `{name}`; defined: {}", known.join(", ")),
+            )
+        })
+}
+
+/// The density of ball material `m`; balls need one `> 0`.
+fn ball_density(materials: &[Material], v: &Validator, m: u32) -> Result<f64> {
+    let d = materials[m as usize].density;
+    if d > 0.0 {
+        Ok(d)
+    } else {
+        Err(v.error(
+            "material",
+            format!(
+                "material `{}` has no density: balls need density_kg_m3 > 0",
+                materials[m as usize].name
+            ),
+        ))
+    }
+}
+
+/// `[[balls]]` then `[[lattice]]` (at `root.balls` and `root.lattice`): ball ids
+/// unique across both, the total capped at [`MAX_BALLS`].
+fn balls(
+    root: &Validator,
+    spec: &ScenarioFile,
+    materials: &[Material],
+    world: &mut World,
+) -> Result<()> {
     let mut ids = BTreeSet::new();
     let mut total_balls = spec.balls.len() as u64;
     for (k, b) in spec.balls.iter().enumerate() {
@@ -649,8 +701,8 @@ fn build_checked(spec: &ScenarioFile, file: &str, need_balls: bool) -> Result<Sc
                 ),
             ));
         }
-        let m = mat_index(&v, "material", &b.material)?;
-        let density = ball_density(&v, m)?;
+        let m = mat_index(materials, &v, "material", &b.material)?;
+        let density = ball_density(materials, &v, m)?;
         let r = v.real("radius_m", b.radius_m, Range::POSITIVE)?;
         let x = v.vec3("position_m", b.position_m)?;
         let vel = v.vec3("velocity_m_s", b.velocity_m_s)?;
@@ -661,8 +713,8 @@ fn build_checked(spec: &ScenarioFile, file: &str, need_balls: bool) -> Result<Sc
     }
     for (k, l) in spec.lattice.iter().enumerate() {
         let v = root.at("lattice").item(k);
-        let m = mat_index(&v, "material", &l.material)?;
-        let density = ball_density(&v, m)?;
+        let m = mat_index(materials, &v, "material", &l.material)?;
+        let density = ball_density(materials, &v, m)?;
         let r = v.real("radius_m", l.radius_m, Range::POSITIVE)?;
         let a = v.real("spacing_m", l.spacing_m, Range::POSITIVE)?;
         let o = v.vec3("origin_m", l.origin_m)?;
@@ -718,15 +770,20 @@ fn build_checked(spec: &ScenarioFile, file: &str, need_balls: bool) -> Result<Sc
             }
         }
     }
-    if need_balls && world.balls.is_empty() {
-        return Err(root.error(
-            "balls",
-            "the scenario has no balls; add [[balls]] or [[lattice]]",
-        ));
-    }
+    Ok(())
+}
+
+/// `[[clumps]]` at `v`: unique ids, existing balls not yet pebbles, mass properties
+/// from the pebbles at the clump's density (default: its first pebble's material's).
+fn clumps(
+    v: &Validator,
+    specs: &[ClumpSpec],
+    materials: &[Material],
+    world: &mut World,
+) -> Result<()> {
     let mut clump_ids = BTreeSet::new();
-    for (k, cs) in spec.clumps.iter().enumerate() {
-        let v = root.at("clumps").item(k);
+    for (k, cs) in specs.iter().enumerate() {
+        let v = v.item(k);
         if !clump_ids.insert(cs.id) {
             return Err(v.error(
                 "id",
@@ -762,9 +819,20 @@ fn build_checked(spec: &ScenarioFile, file: &str, need_balls: bool) -> Result<Sc
         let (moments, orient) = crate::world::mass::principal_axes(mp.inertia);
         world.add_clump(cs.id, idx, mp.mass, mp.centroid, moments, orient);
     }
+    Ok(())
+}
+
+/// `[[walls]]` at `v`: unique ids, a wall material (not `ball_modulus`), a non-zero
+/// normal.
+fn walls(
+    v: &Validator,
+    specs: &[WallSpec],
+    materials: &[Material],
+    world: &mut World,
+) -> Result<()> {
     let mut wall_ids = BTreeSet::new();
-    for (k, w) in spec.walls.iter().enumerate() {
-        let v = root.at("walls").item(k);
+    for (k, w) in specs.iter().enumerate() {
+        let v = v.item(k);
         if !wall_ids.insert(w.id) {
             return Err(v.error(
                 "id",
@@ -774,7 +842,7 @@ fn build_checked(spec: &ScenarioFile, file: &str, need_balls: bool) -> Result<Sc
                 ),
             ));
         }
-        let m = mat_index(&v, "material", &w.material)?;
+        let m = mat_index(materials, &v, "material", &w.material)?;
         if matches!(
             materials[m as usize].stiffness,
             Stiffness::BallModulus { .. }
@@ -796,8 +864,13 @@ fn build_checked(spec: &ScenarioFile, file: &str, need_balls: bool) -> Result<Sc
         let vel = v.vec3("velocity_m_s", w.velocity_m_s)?;
         world.walls.push(Wall::new(w.id, p, n, vel, m));
     }
-    for (k, l) in spec.loads.iter().enumerate() {
-        let v = root.at("loads").item(k);
+    Ok(())
+}
+
+/// `[[loads]]` at `v` on existing balls, sorted by ball index.
+fn loads(v: &Validator, specs: &[LoadSpec], world: &mut World) -> Result<()> {
+    for (k, l) in specs.iter().enumerate() {
+        let v = v.item(k);
         let ball = world
             .ball_index(l.ball)
             .ok_or_else(|| v.error("ball", format!("no ball with id {}", l.ball)))?;
@@ -810,10 +883,15 @@ fn build_checked(spec: &ScenarioFile, file: &str, need_balls: bool) -> Result<Sc
         });
     }
     world.loads.sort_by_key(|l| l.ball);
-    world.materials = materials.clone();
+    Ok(())
+}
+
+/// `[[bond_materials]]` at `v`: unique non-empty names, every field range-checked by
+/// the shared bond rule ([`validate::bond_material`]).
+fn bond_materials(v: &Validator, specs: &[BondMaterialSpec], world: &mut World) -> Result<()> {
     let mut bnames = BTreeSet::new();
-    for (k, m) in spec.bond_materials.iter().enumerate() {
-        let v = root.at("bond_materials").item(k);
+    for (k, m) in specs.iter().enumerate() {
+        let v = v.item(k);
         if m.name.is_empty() || !bnames.insert(m.name.clone()) {
             return Err(v.error(
                 "name",
@@ -838,16 +916,24 @@ fn build_checked(spec: &ScenarioFile, file: &str, need_balls: bool) -> Result<Sc
         validate::bond_material(&v, &bm, &BondFieldNames::SCENARIO)?;
         world.bond_materials.push(bm);
     }
-    let bond_mat = |v: &Validator, name: &str| -> Result<u32> {
-        spec.bond_materials
-            .iter()
-            .position(|m| m.name == name)
-            .map(|i| i as u32)
-            .ok_or_else(|| v.error("material", format!("unknown bond material `{name}`")))
-    };
+    Ok(())
+}
+
+/// The index of bond material `name` among `spec`'s bond materials.
+fn bond_mat(spec: &ScenarioFile, v: &Validator, name: &str) -> Result<u32> {
+    spec.bond_materials
+        .iter()
+        .position(|m| m.name == name)
+        .map(|i| i as u32)
+        .ok_or_else(|| v.error("material", format!("unknown bond material `{name}`")))
+}
+
+/// `[[bonds]]` at `v`: explicit bonds between two different existing balls, each pair
+/// once.
+fn bonds(v: &Validator, spec: &ScenarioFile, world: &mut World) -> Result<()> {
     for (k, b) in spec.bonds.iter().enumerate() {
-        let v = root.at("bonds").item(k);
-        let m = bond_mat(&v, &b.material)?;
+        let v = v.item(k);
+        let m = bond_mat(spec, &v, &b.material)?;
         let i = world
             .ball_index(b.balls[0])
             .ok_or_else(|| v.error("balls", format!("no ball with id {}", b.balls[0])))?;
@@ -862,12 +948,26 @@ fn build_checked(spec: &ScenarioFile, file: &str, need_balls: bool) -> Result<Sc
             return Err(v.error("balls", "this pair is already bonded"));
         }
     }
+    Ok(())
+}
+
+/// `[[bond_install]]` at `v`: bond every pair within a gap, optionally between two
+/// materials.
+fn bond_install(
+    v: &Validator,
+    spec: &ScenarioFile,
+    materials: &[Material],
+    world: &mut World,
+) -> Result<()> {
     for (k, r) in spec.bond_install.iter().enumerate() {
-        let v = root.at("bond_install").item(k);
-        let material = bond_mat(&v, &r.material)?;
+        let v = v.item(k);
+        let material = bond_mat(spec, &v, &r.material)?;
         let gap = v.real("gap_m", r.gap_m, Range::FINITE)?;
         let between = match &r.between {
-            Some([m1, m2]) => Some((mat_index(&v, "between", m1)?, mat_index(&v, "between", m2)?)),
+            Some([m1, m2]) => Some((
+                mat_index(materials, &v, "between", m1)?,
+                mat_index(materials, &v, "between", m2)?,
+            )),
             None => None,
         };
         world.install_bonds(
@@ -880,8 +980,13 @@ fn build_checked(spec: &ScenarioFile, file: &str, need_balls: bool) -> Result<Sc
             r.seed,
         );
     }
-    for (k, sv) in spec.servos.iter().enumerate() {
-        let v = root.at("servos").item(k);
+    Ok(())
+}
+
+/// `[[servos]]` at `v`: a force servo on an existing wall.
+fn servos(v: &Validator, specs: &[ServoSpec], world: &mut World) -> Result<()> {
+    for (k, sv) in specs.iter().enumerate() {
+        let v = v.item(k);
         let w = world
             .walls
             .iter()
@@ -897,23 +1002,5 @@ fn build_checked(spec: &ScenarioFile, file: &str, need_balls: bool) -> Result<Sc
         servo.refresh = sv.refresh_steps;
         world.servos.push(servo);
     }
-    let rmin = world
-        .balls
-        .radius
-        .iter()
-        .copied()
-        .fold(f64::INFINITY, f64::min);
-    world.settings.skin = match spec.solver.skin_m {
-        Some(v) => v,
-        None => 0.2 * rmin,
-    };
-    Ok(Scenario {
-        world,
-        run: RunSpec {
-            length,
-            output_interval: spec.solver.output_interval,
-            output: spec.output.clone(),
-            psc: spec.psc.clone(),
-        },
-    })
+    Ok(())
 }
