@@ -17,12 +17,13 @@
 //! continuous one.
 //!
 //! ## Data flow
-//! scenario ([`io::input::scenario`]) → [`world::World`] → solver cycles ([`solver`]) →
-//! histories and outputs ([`io::output`], [`procedure`]). Nothing downstream reaches
-//! back upstream; the creep laws ([`creep_law`]) know nothing of DEM.
+//! descriptions ([`io::input`]) → [`world::World`] → solver cycles ([`solver`]) →
+//! procedures ([`procedure`]) → outputs ([`io::output`]) and exports ([`io::peers`]).
+//! Nothing downstream reaches back upstream; the creep laws ([`creep_law`]) know
+//! nothing of DEM.
 //!
 //! ## Modules
-//! * [`world`]: state (balls, walls, materials, loads, settings).
+//! * [`world`]: state (balls, walls, materials, loads, settings, servo state).
 //! * [`contact`]: contact geometry, the linear law, the contact store.
 //! * [`neighbor`]: cell list with a Verlet skin.
 //! * [`motion`]: law of motion and local damping.
@@ -30,10 +31,12 @@
 //! * [`solver`]: the cycle.
 //! * [`corrosion`]: parallel-bond stress corrosion (PSC) and its outer loop.
 //! * [`equilibrium`]: equilibrium ratio, equilibrate, density scaling.
-//! * [`io`]: scenario files, CSV/JSON output, checkpoints.
+//! * [`io`]: by direction: [`io::input`] (scenarios, creep and specimen descriptions,
+//!   the validator, UCS settings, checkpoints), [`io::output`] (CSV, JSON, VTU, SVG, the
+//!   jobs' writers), [`io::peers`] (the LAMMPS export).
 //! * [`procedure`]: commands over a world (`simulate`, `specimen`, `ucs`, `creep`).
 //! * [`packing`]: reproducible dense packings for benchmarks and cross-checks.
-//! * [`servo`]: wall servos holding a target force.
+//! * [`servo`]: the wall servo's control law (its state is [`world::servo::Servo`]).
 //! * [`rng`]: the pinned random number generator and sampling.
 //! * [`creep_law`]: Nishihara eq (2) and the non-stationary eq (7), and their fitting.
 //! * [`specimen`]: specimen geometry: the centre joint and polyhedral waste rocks.
