@@ -1,4 +1,4 @@
-//! Oracle 5 of issue 4: the UCS test is quasi-static (`src/procedure/ucs.rs`).
+//! Oracle 5 of issue 4: the UCS test is quasi-static (`src/procedure/ucs.rs`, settings in `src/io/input/ucs.rs`).
 //!
 //! Halving the platen velocity changes the peak stress by less than 2 % (a test fast
 //! enough to be dynamic would show a rate-dependent peak). Also checked: the curve's
