@@ -40,9 +40,10 @@
 
 mod measured;
 
-use backfill_creep::io::creep_scenario::{CreepScenario, Progress, StageSpec};
+use backfill_creep::io::input::creep_scenario::{CreepScenario, Progress, StageSpec};
+use backfill_creep::io::input::ucs::UcsSettings;
 use backfill_creep::procedure::creep::{CreepRun, Phase, run_creep_with};
-use backfill_creep::procedure::ucs::{UcsResult, UcsSettings, run_ucs};
+use backfill_creep::procedure::ucs::{UcsResult, run_ucs};
 use backfill_creep::specimen::genesis::{self, Specimen};
 use backfill_creep::specimen::spec::{Resolution, SpecimenSpec, SpecimenType};
 use std::io::Write;

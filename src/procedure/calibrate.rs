@@ -37,16 +37,15 @@
 //! and the target), and the specimens' caches under `specimens/`.
 
 use crate::error::{Error, Result};
-use crate::io::creep_scenario::{CreepScenario, Progress};
-use crate::io::output::csv_err;
-use crate::io::plot::{Figure, Panel, Series, XAxis, YScale, draw};
-use crate::io::validate::{MAX_ITEMS, Range};
+use crate::io::input::creep_scenario::{CreepScenario, Progress, StageSpec};
+use crate::io::input::validate::{MAX_ITEMS, Range};
+use crate::io::output::calibration::write_outputs;
 use crate::procedure::creep::{obtain_specimen, obtain_ucs, run_creep_with};
 use crate::procedure::ucs::UcsResult;
 use crate::specimen::genesis::Specimen;
 use crate::specimen::spec::SpecimenType;
 use serde::Serialize;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::sync::Mutex;
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::Instant;
@@ -339,7 +338,7 @@ fn trial_scenario(
     let mut sc = base.clone();
     sc.specimen.specimen_type = t;
     sc.specimen.seed = seed;
-    sc.creep.stages = vec![crate::io::creep_scenario::StageSpec {
+    sc.creep.stages = vec![StageSpec {
         stress_pa: None,
         stress_fraction_of_ucs: Some(fraction),
         duration_s: None,
@@ -782,123 +781,6 @@ pub fn calibrate(set: &CalibrationSettings, origin: &str, out: &Path) -> Result<
     }
     write_outputs(&cal, out)?;
     Ok(cal)
-}
-
-/// trials.csv, calibration.json and calibration.svg.
-pub fn write_outputs(cal: &Calibration, out: &Path) -> Result<()> {
-    let p: PathBuf = out.join("trials.csv");
-    let mut w = csv::Writer::from_path(&p).map_err(|e| csv_err(&p, e))?;
-    let csv_err = |e: csv::Error| csv_err(&p, e);
-    w.write_record([
-        "role",
-        "type",
-        "beta2",
-        "seed",
-        "failure_time_s",
-        "ln_failure_time",
-        "status",
-        "stress_pa",
-        "ucs_pa",
-        "corrosion_steps",
-        "cracks_tension",
-        "cracks_shear",
-        "wall_time_s",
-    ])
-    .map_err(csv_err)?;
-    for t in &cal.trials {
-        w.write_record([
-            t.role.clone(),
-            t.specimen_type.clone(),
-            format!("{}", t.beta2),
-            t.seed.to_string(),
-            t.failure_time_s.map_or(String::new(), |x| format!("{x:e}")),
-            t.failure_time_s
-                .map_or(String::new(), |x| format!("{}", x.ln())),
-            t.status.clone(),
-            format!("{:e}", t.stress_pa),
-            format!("{:e}", t.ucs_pa),
-            t.corrosion_steps.to_string(),
-            t.cracks.0.to_string(),
-            t.cracks.1.to_string(),
-            format!("{:.1}", t.wall_time_s),
-        ])
-        .map_err(csv_err)?;
-    }
-    w.flush().map_err(|e| Error::io(&p, e))?;
-    let j = out.join("calibration.json");
-    std::fs::write(
-        &j,
-        serde_json::to_string_pretty(cal).expect("a calibration serialises"),
-    )
-    .map_err(|e| Error::io(&j, e))?;
-
-    // ln t_f against β₂: each trial a short vertical tick (the plot draws lines), the
-    // fitted line, and the target.
-    let mut series = Vec::new();
-    for role in ["pilot", "grid", "verify", "other-type"] {
-        let pts: Vec<(f64, f64)> = cal
-            .trials
-            .iter()
-            .filter(|t| t.role == role)
-            .filter_map(|t| t.failure_time_s.map(|x| (t.beta2, x.ln())))
-            .collect();
-        if pts.is_empty() {
-            continue;
-        }
-        let mut tick = Vec::new();
-        for (x, y) in pts {
-            tick.push((x, y - 0.15));
-            tick.push((x, y + 0.15));
-            tick.push((f64::NAN, f64::NAN));
-        }
-        series.push(Series::new(format!("{role} trials (ln t_f)"), tick));
-    }
-    let xs: Vec<f64> = cal.trials.iter().map(|t| t.beta2).collect();
-    let (lo, hi) = (
-        xs.iter().copied().fold(f64::INFINITY, f64::min),
-        xs.iter().copied().fold(f64::NEG_INFINITY, f64::max),
-    );
-    if let Some(f) = &cal.fit {
-        series.push(Series::new(
-            format!("fit: ln t_f = {:.2} {:+.3} β₂", f.intercept, f.slope),
-            vec![
-                (lo, f.intercept + f.slope * lo),
-                (hi, f.intercept + f.slope * hi),
-            ],
-        ));
-    }
-    series.push(Series::new(
-        format!("target {:.3e} s", cal.target_time_s),
-        vec![(lo, cal.target_time_s.ln()), (hi, cal.target_time_s.ln())],
-    ));
-    let mut notes = Vec::new();
-    if let (Some(b), Some(se)) = (cal.beta2_at_target, cal.beta2_se) {
-        notes.push(format!("β₂ at the target: {b:.2} ± {se:.2}"));
-    }
-    if let Some(n) = &cal.note {
-        notes.push(n.clone());
-    }
-    let markers = cal
-        .beta2_at_target
-        .map(|b| vec![(b, "β₂*".to_string())])
-        .unwrap_or_default();
-    draw(
-        &out.join("calibration.svg"),
-        &Figure {
-            title: format!(
-                "PSC time scale: type {} at {} of the UCS",
-                cal.specimen_type, cal.stress_fraction
-            ),
-            x: XAxis::Plain("β₂".into()),
-            panels: vec![Panel {
-                y_label: "ln(t_f / s)".into(),
-                y_scale: YScale::Plain,
-                series,
-                notes,
-            }],
-            markers,
-        },
-    )
 }
 
 #[cfg(test)]
