@@ -38,6 +38,8 @@
 //! * [`creep_law`]: Nishihara eq (2) and the non-stationary eq (7), and their fitting.
 //! * [`specimen`]: specimen geometry: the centre joint and polyhedral waste rocks.
 //! * [`monitor`]: strain gauges and rock displacements (the paper's Fig. 5).
+//! * [`study`]: reproduction studies: case matrices run locally or on a cluster,
+//!   findings with statistics, the report.
 //! * [`error`]: the one error type.
 #![forbid(unsafe_code)]
 
@@ -57,6 +59,7 @@ pub mod rng;
 pub mod servo;
 pub mod solver;
 pub mod specimen;
+pub mod study;
 pub mod world;
 
 pub use error::{Error, Result};

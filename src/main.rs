@@ -112,6 +112,49 @@ enum Command {
     /// Export a model for another code.
     #[command(subcommand)]
     Export(ExportCommand),
+    /// A reproduction study: a matrix of creep cases (type x joint angle x seed x stress
+    /// fraction x resolution) run in parallel across cases, resumable; writes
+    /// DIR/cases/<case>/, study.csv and study.json. Also `study plan`, `study collect`,
+    /// `study report`.
+    #[command(args_conflicts_with_subcommands = true)]
+    Study {
+        /// Study TOML (see examples/study_*.toml).
+        study: Option<PathBuf>,
+        /// Output folder.
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Cases run at once (default: the number of cores).
+        #[arg(long)]
+        jobs: Option<usize>,
+        #[command(subcommand)]
+        action: Option<StudyCommand>,
+    },
+}
+
+#[derive(Subcommand)]
+enum StudyCommand {
+    /// Write one creep scenario per case, a job list (jobs.tsv) and a Slurm array script
+    /// (slurm.sh) into DIR.
+    Plan {
+        /// Study TOML.
+        study: PathBuf,
+        /// Output folder.
+        #[arg(long)]
+        out: PathBuf,
+    },
+    /// Aggregate the finished cases of DIR into study.csv and study.json.
+    Collect {
+        /// Study folder (written by `study` or `study plan`).
+        dir: PathBuf,
+    },
+    /// Write REPRODUCTION.md with its figures (in reproduction-figures/ beside it).
+    Report {
+        /// Study folder.
+        dir: PathBuf,
+        /// Report path (default DIR/REPRODUCTION.md).
+        #[arg(long)]
+        report: Option<PathBuf>,
+    },
 }
 
 #[derive(Subcommand)]
@@ -385,6 +428,12 @@ fn run(cli: Cli) -> Result<()> {
             Ok(())
         }
         Command::CreepLaw(cmd) => creep_law::cli::run(cmd),
+        Command::Study {
+            study: file,
+            out,
+            jobs,
+            action,
+        } => run_study_command(file, out, jobs, action),
         Command::Export(ExportCommand::Lammps {
             source,
             out,
@@ -439,6 +488,86 @@ fn run(cli: Cli) -> Result<()> {
             for n in &s.notes {
                 eprintln!("  note: {n}");
             }
+            Ok(())
+        }
+    }
+}
+
+fn print_verdicts(j: &backfill_creep::study::StudyJson) {
+    for f in &j.findings {
+        eprintln!(
+            "study: {} ({} reading): {}: {}",
+            f.id, f.reading, f.claim, f.verdict
+        );
+    }
+}
+
+fn run_study_command(
+    file: Option<PathBuf>,
+    out: Option<PathBuf>,
+    jobs: Option<usize>,
+    action: Option<StudyCommand>,
+) -> Result<()> {
+    use backfill_creep::study;
+    match action {
+        None => {
+            let (Some(file), Some(out)) = (file, out) else {
+                return Err(backfill_creep::Error::argument(
+                    "study",
+                    "give STUDY.toml --out DIR, or one of plan, collect, report",
+                ));
+            };
+            if jobs == Some(0) {
+                return Err(backfill_creep::Error::argument(
+                    "--jobs",
+                    "0 is out of range; accepted: 1 or more",
+                ));
+            }
+            let j = study::run_study(&file, &out, jobs)?;
+            print_verdicts(&j);
+            eprintln!(
+                "study: {} of {} cases in {}/study.csv; `backfill-creep study report {}` \
+                 writes the report",
+                j.rows.len(),
+                j.cases_total,
+                out.display(),
+                out.display()
+            );
+            Ok(())
+        }
+        Some(StudyCommand::Plan { study: file, out }) => {
+            let s = study::spec::load(&file)?;
+            let n = study::plan::plan(&s, &out)?;
+            eprintln!(
+                "study plan: {n} cases in {dir}/jobs.tsv; on the cluster, from {dir}: \
+                 sbatch --array=0-{} slurm.sh; then backfill-creep study collect {dir}",
+                n.saturating_sub(1),
+                dir = out.display()
+            );
+            Ok(())
+        }
+        Some(StudyCommand::Collect { dir }) => {
+            let j = study::collect(&dir)?;
+            print_verdicts(&j);
+            eprintln!(
+                "study collect: {} of {} cases finished{}; {}/study.csv",
+                j.rows.len(),
+                j.cases_total,
+                if j.missing.is_empty() {
+                    String::new()
+                } else {
+                    format!(" (not finished: {})", j.missing.join(", "))
+                },
+                dir.display()
+            );
+            Ok(())
+        }
+        Some(StudyCommand::Report { dir, report }) => {
+            let s = study::load_folder(&dir)?;
+            let j = study::aggregate(&s, &dir)?;
+            let p = study::report::write_report(&s, &j, &dir, report.as_deref())?;
+            print_verdicts(&j);
+            eprintln!("study report: {}", p.display());
             Ok(())
         }
     }

@@ -266,6 +266,56 @@ pub fn tick_label(v: f64, step: f64) -> String {
 ///
 /// Errors: the file cannot be written ([`Error::Io`]).
 pub fn draw(path: &Path, figure: &Figure) -> Result<()> {
+    draw_inner(path, figure, 0)
+}
+
+/// Draw `series` as a scatter plot at `path`: each series' finite points as small filled
+/// circles in its colour (no line), one panel, plain axes.
+///
+/// Errors: the file cannot be written ([`Error::Io`]).
+pub fn scatter(
+    path: &Path,
+    title: &str,
+    x_label: &str,
+    y_label: &str,
+    series: &[Series],
+) -> Result<()> {
+    scatter_with_lines(path, title, x_label, y_label, series, &[])
+}
+
+/// As [`scatter`], with `lines` drawn as lines after the point series (e.g. a fitted
+/// line), coloured after them.
+///
+/// Errors: the file cannot be written ([`Error::Io`]).
+pub fn scatter_with_lines(
+    path: &Path,
+    title: &str,
+    x_label: &str,
+    y_label: &str,
+    points: &[Series],
+    lines: &[Series],
+) -> Result<()> {
+    let mut series = points.to_vec();
+    series.extend_from_slice(lines);
+    draw_inner(
+        path,
+        &Figure {
+            title: title.into(),
+            x: XAxis::Plain(x_label.into()),
+            panels: vec![Panel {
+                y_label: y_label.into(),
+                y_scale: YScale::Plain,
+                series,
+                notes: Vec::new(),
+            }],
+            markers: Vec::new(),
+        },
+        points.len(),
+    )
+}
+
+/// Draw `figure`; the first `points_only` series of each panel as points.
+fn draw_inner(path: &Path, figure: &Figure, points_only: usize) -> Result<()> {
     let err = |e: &dyn std::fmt::Display| Error::io(path, std::io::Error::other(e.to_string()));
     let markers: Vec<&(f64, String)> = figure
         .markers
@@ -388,6 +438,16 @@ pub fn draw(path: &Path, figure: &Figure) -> Result<()> {
                 continue;
             }
             let colour = series_colour(i);
+            if i < points_only {
+                let drawn = chart
+                    .draw_series(pts.iter().map(|p| Circle::new(*p, 4, colour.filled())))
+                    .map_err(|e| err(&e))?;
+                drawn.label(s.name.as_str()).legend(move |(x, y)| {
+                    Rectangle::new([(x, y - 5), (x + 10, y + 5)], colour.filled())
+                });
+                legend = true;
+                continue;
+            }
             let drawn = chart
                 .draw_series(LineSeries::new(pts.iter().copied(), colour.stroke_width(2)))
                 .map_err(|e| err(&e))?;

@@ -1,0 +1,127 @@
+//! Reproduction studies (issue 15): a matrix of creep cases (type × joint angle × seed ×
+//! stress fraction × resolution, on a base scenario with overrides), run locally in
+//! parallel or planned for a cluster, aggregated into `study.csv` / `study.json`, the
+//! paper's findings F1-F5 evaluated with statistics, and a report.
+//!
+//! * [`spec`]: the study description (validated like every other) and its cases;
+//! * [`run`]: the local runner (`backfill-creep study STUDY.toml --out DIR [--jobs N]`);
+//! * [`plan`]: `study plan` (scenarios, job list, Slurm array script);
+//! * [`table`]: one row per case from its folder (`study collect` and the local study
+//!   read the same files);
+//! * [`stats`]: t distribution, Welch's t, bootstrap;
+//! * [`findings`]: F1-F5 at stated common points;
+//! * [`report`]: REPRODUCTION.md and its figures (`study report DIR`).
+//!
+//! Folder of a study: `study.toml` + `base_scenario.toml` (the study, resolved),
+//! `cases/<case>/` (the creep outputs, `scenario.toml`, `done.json`), `specimens/<key>/`
+//! (shared genesis and UCS of a local study), `study.csv`, `study.json`.
+
+pub mod findings;
+pub mod plan;
+pub mod report;
+pub mod run;
+pub mod spec;
+pub mod stats;
+pub mod table;
+
+use crate::error::{Error, Result};
+use serde::Serialize;
+use spec::{Study, reading_label};
+use std::path::Path;
+use table::CaseRow;
+
+/// study.json.
+#[derive(Clone, Debug, Serialize)]
+pub struct StudyJson {
+    /// Crate version.
+    pub version: String,
+    /// Study name.
+    pub name: Option<String>,
+    /// Cases in the study.
+    pub cases_total: usize,
+    /// Unfinished cases.
+    pub missing: Vec<String>,
+    /// One row per finished case, sorted by name.
+    pub rows: Vec<CaseRow>,
+    /// The findings per reading of the joint angles.
+    pub findings: Vec<findings::Finding>,
+}
+
+/// The study of folder `dir` (its resolved `study.toml`).
+pub fn load_folder(dir: &Path) -> Result<Study> {
+    spec::load(&dir.join("study.toml"))
+}
+
+/// Read the finished cases of the study in `dir`, evaluate the findings and write
+/// `study.csv` and `study.json`.
+pub fn aggregate(study: &Study, dir: &Path) -> Result<StudyJson> {
+    let cases = study.cases()?;
+    let (rows, missing) = table::collect_rows(dir, &cases)?;
+    let p = dir.join("study.csv");
+    table::write_csv(&p, &rows)?;
+    let mut found = Vec::new();
+    for r in &study.spec.angle_from {
+        found.extend(findings::evaluate(
+            &rows,
+            reading_label(*r),
+            &study.spec.findings,
+        ));
+    }
+    let j = StudyJson {
+        version: env!("CARGO_PKG_VERSION").into(),
+        name: study.spec.name.clone(),
+        cases_total: cases.len(),
+        missing,
+        rows,
+        findings: found,
+    };
+    let p = dir.join("study.json");
+    let text = serde_json::to_string_pretty(&j).expect("serialises");
+    std::fs::write(&p, text).map_err(|e| Error::io(&p, e))?;
+    Ok(j)
+}
+
+/// `backfill-creep study STUDY.toml --out DIR [--jobs N]`: run every unfinished case,
+/// then aggregate. Errors after aggregating if any case stopped with an error.
+pub fn run_study(path: &Path, out: &Path, jobs: Option<usize>) -> Result<StudyJson> {
+    let study = spec::load(path)?;
+    study.write_resolved(out)?;
+    let cases = study.cases()?;
+    let jobs = jobs.unwrap_or_else(|| {
+        std::thread::available_parallelism()
+            .map(|n| n.get())
+            .unwrap_or(1)
+    });
+    let rep = run::run_cases(&study, &cases, out, jobs)?;
+    eprintln!(
+        "study: {} cases run, {} skipped as done, {} errors; {:.1} s wall time",
+        rep.ran,
+        rep.skipped,
+        rep.errors.len(),
+        rep.wall_time_s
+    );
+    let j = aggregate(&study, out)?;
+    if !rep.errors.is_empty() {
+        return Err(Error::Data {
+            path: out.display().to_string(),
+            message: format!(
+                "{} of {} cases stopped with an error (each case folder has error.txt): {}",
+                rep.errors.len(),
+                rep.total,
+                rep.errors
+                    .iter()
+                    .map(|e| format!("{}: {}", e.0, e.1))
+                    .collect::<Vec<_>>()
+                    .join("; ")
+            ),
+        });
+    }
+    Ok(j)
+}
+
+/// `backfill-creep study collect DIR`: aggregate the finished cases of a planned (or
+/// local) study.
+pub fn collect(dir: &Path) -> Result<StudyJson> {
+    let study = load_folder(dir)?;
+    aggregate(&study, dir)
+}

@@ -1,0 +1,160 @@
+//! The local runner: every case of a study as an independent creep run, in parallel
+//! across cases on std threads (each run single-threaded), resumable, with one progress
+//! display for the whole study.
+//!
+//! * **Determinism.** A case's run depends only on its scenario (and its specimen and
+//!   UCS, which are deterministic in the scenario), never on `--jobs` or on the order
+//!   in which cases finish; rows are sorted by case name.
+//! * **Resume.** A finished case writes `done.json` with its scenario hash; a case
+//!   whose folder holds a `done.json` with the hash of its present scenario is skipped.
+//! * **Shared specimens.** Cases with the same specimen and UCS settings (they differ
+//!   only in stress or creep settings) share one genesis and UCS, built once (under
+//!   `DIR/specimens/<key>/`, reused on resume through the creep job's caches) and
+//!   handed to [`crate::procedure::creep::run_creep_with`].
+
+use super::spec::{Case, Study};
+use super::table;
+use crate::error::{Error, Result};
+use crate::procedure::creep::{obtain_specimen, obtain_ucs, run_creep_with};
+use crate::procedure::ucs::UcsResult;
+use crate::specimen::genesis::Specimen;
+use std::collections::BTreeMap;
+use std::path::Path;
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::{Arc, Mutex, OnceLock};
+use std::time::Instant;
+
+type Shared = OnceLock<std::result::Result<Arc<(Specimen, UcsResult)>, String>>;
+
+/// What a local study did.
+#[derive(Clone, Debug, Default)]
+pub struct RunReport {
+    /// Cases in the study.
+    pub total: usize,
+    /// Cases run now.
+    pub ran: usize,
+    /// Cases skipped as already done.
+    pub skipped: usize,
+    /// Cases that stopped with an error: (name, message).
+    pub errors: Vec<(String, String)>,
+    /// Wall time, s.
+    pub wall_time_s: f64,
+}
+
+/// Write `done.json` (the scenario hash) into a case folder.
+pub fn write_done(dir: &Path, hash: &str) -> Result<()> {
+    let p = dir.join("done.json");
+    std::fs::write(&p, format!("{{\"scenario_hash\":\"{hash}\"}}\n")).map_err(|e| Error::io(&p, e))
+}
+
+/// Run every unfinished case of `study` into `out` with `jobs` threads.
+pub fn run_cases(study: &Study, cases: &[Case], out: &Path, jobs: usize) -> Result<RunReport> {
+    let t0 = Instant::now();
+    let jobs = jobs.max(1);
+    let todo: Vec<&Case> = cases
+        .iter()
+        .filter(|c| !table::is_done(&out.join("cases").join(&c.name), &c.scenario_hash))
+        .collect();
+    let total = cases.len();
+    let skipped = total - todo.len();
+    eprintln!(
+        "study: {total} cases, {skipped} already done, {} to run on {jobs} threads",
+        todo.len()
+    );
+    let mut shared: BTreeMap<&str, Shared> = BTreeMap::new();
+    for c in &todo {
+        shared.entry(c.specimen_key.as_str()).or_default();
+    }
+    let next = AtomicUsize::new(0);
+    let done = AtomicUsize::new(skipped);
+    let errors: Mutex<Vec<(String, String)>> = Mutex::new(Vec::new());
+    let line = |s: String| {
+        eprintln!("[{:8.1} s] study: {s}", t0.elapsed().as_secs_f64());
+    };
+    std::thread::scope(|scope| {
+        for _ in 0..jobs.min(todo.len().max(1)) {
+            scope.spawn(|| {
+                loop {
+                    let k = next.fetch_add(1, Ordering::SeqCst);
+                    let Some(c) = todo.get(k) else { break };
+                    line(format!(
+                        "start  {} ({} of {} to run)",
+                        c.name,
+                        k + 1,
+                        todo.len()
+                    ));
+                    let t = Instant::now();
+                    let r = run_case(study, c, out, &shared[c.specimen_key.as_str()]);
+                    let d = done.fetch_add(1, Ordering::SeqCst) + 1;
+                    match r {
+                        Ok(msg) => line(format!(
+                            "done   {} [{d}/{total}] {msg}, {:.1} s",
+                            c.name,
+                            t.elapsed().as_secs_f64()
+                        )),
+                        Err(e) => {
+                            line(format!("error  {} [{d}/{total}]: {e}", c.name));
+                            let dir = out.join("cases").join(&c.name);
+                            let _ = std::fs::create_dir_all(&dir);
+                            let _ = std::fs::write(dir.join("error.txt"), format!("{e}\n"));
+                            errors
+                                .lock()
+                                .expect("no thread panics holding it")
+                                .push((c.name.clone(), e.to_string()));
+                        }
+                    }
+                }
+            });
+        }
+    });
+    let mut errors = errors.into_inner().expect("threads joined");
+    errors.sort();
+    Ok(RunReport {
+        total,
+        ran: todo.len(),
+        skipped,
+        errors,
+        wall_time_s: t0.elapsed().as_secs_f64(),
+    })
+}
+
+/// One case: its specimen and UCS (shared), the creep run, `scenario.toml` and the
+/// done marker. Returns a short outcome.
+fn run_case(study: &Study, c: &Case, out: &Path, shared: &Shared) -> Result<String> {
+    let origin = format!("{} (case {})", study.origin, c.name);
+    let prepared = shared
+        .get_or_init(|| {
+            let dir = out.join("specimens").join(&c.specimen_key);
+            std::fs::create_dir_all(&dir).map_err(|e| Error::io(&dir, e).to_string())?;
+            let s = obtain_specimen(&c.scenario, &origin, &dir).map_err(|e| e.to_string())?;
+            let u = obtain_ucs(&c.scenario, &s, &dir).map_err(|e| e.to_string())?;
+            Ok(Arc::new((s, u)))
+        })
+        .clone()
+        .map_err(|e| Error::Data {
+            path: origin.clone(),
+            message: format!("specimen or UCS: {e}"),
+        })?;
+    let dir = out.join("cases").join(&c.name);
+    let _ = std::fs::remove_file(dir.join("done.json"));
+    std::fs::create_dir_all(&dir).map_err(|e| Error::io(&dir, e))?;
+    let p = dir.join("scenario.toml");
+    std::fs::write(
+        &p,
+        toml::to_string(&c.scenario).expect("a scenario serialises"),
+    )
+    .map_err(|e| Error::io(&p, e))?;
+    let run = run_creep_with(
+        &c.scenario,
+        &origin,
+        &dir,
+        prepared.0.clone(),
+        prepared.1.clone(),
+    )?;
+    write_done(&dir, &run.summary.scenario_hash)?;
+    let _ = std::fs::remove_file(dir.join("error.txt"));
+    Ok(match run.summary.failure_time_s {
+        Some(t) => format!("failed at {t:.4e} s PSC time"),
+        None => run.summary.status.clone(),
+    })
+}

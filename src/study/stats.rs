@@ -1,0 +1,406 @@
+//! The statistics of a study: sample summaries with a 95 % t interval, Welch's t test
+//! of a difference of means, a one-sample t test, and percentile bootstrap intervals
+//! with a fixed seed (the crate's own generator, [`crate::rng`]).
+//!
+//! Student's t distribution is computed here from the regularised incomplete beta
+//! function (continued fraction, modified Lentz; `ln Γ` from `libm`):
+//! `P(T ≤ t) = 1 − ½ I_{ν/(ν+t²)}(ν/2, ½)` for `t ≥ 0`, and its quantile by bisection.
+//! The unit tests check it against closed forms (ν = 1, 2, 3) and the Welch degrees of
+//! freedom against a hand-computed example.
+
+use crate::rng::Rng;
+use serde::Serialize;
+
+/// Mean of `x` (NaN when empty).
+pub fn mean(x: &[f64]) -> f64 {
+    if x.is_empty() {
+        return f64::NAN;
+    }
+    x.iter().sum::<f64>() / x.len() as f64
+}
+
+/// Sample standard deviation of `x` (divisor n − 1; NaN below two values).
+pub fn sd(x: &[f64]) -> f64 {
+    if x.len() < 2 {
+        return f64::NAN;
+    }
+    let m = mean(x);
+    (x.iter().map(|v| (v - m) * (v - m)).sum::<f64>() / (x.len() - 1) as f64).sqrt()
+}
+
+/// A sample: size, mean, standard deviation and the 95 % t interval of the mean.
+#[derive(Clone, Copy, Debug, Serialize, PartialEq)]
+pub struct Sample {
+    /// Number of values.
+    pub n: usize,
+    /// Mean.
+    pub mean: f64,
+    /// Sample standard deviation (NaN below two values).
+    pub sd: f64,
+    /// Lower end of the 95 % interval of the mean, `mean − t₀.₉₇₅ sd/√n`.
+    pub ci_lo: f64,
+    /// Upper end.
+    pub ci_hi: f64,
+}
+
+/// The sample of the finite values of `x`.
+pub fn sample(x: &[f64]) -> Sample {
+    let v: Vec<f64> = x.iter().copied().filter(|v| v.is_finite()).collect();
+    let (m, s) = (mean(&v), sd(&v));
+    let half = if v.len() >= 2 {
+        t_quantile(0.975, (v.len() - 1) as f64) * s / (v.len() as f64).sqrt()
+    } else {
+        f64::NAN
+    };
+    Sample {
+        n: v.len(),
+        mean: m,
+        sd: s,
+        ci_lo: m - half,
+        ci_hi: m + half,
+    }
+}
+
+/// The regularised incomplete beta function `I_x(a, b)` for `a, b > 0`, `x` in [0, 1].
+pub fn inc_beta(a: f64, b: f64, x: f64) -> f64 {
+    if !(a > 0.0 && b > 0.0) || x.is_nan() {
+        return f64::NAN;
+    }
+    if x <= 0.0 {
+        return 0.0;
+    }
+    if x >= 1.0 {
+        return 1.0;
+    }
+    let ln_front = libm::lgamma(a + b) - libm::lgamma(a) - libm::lgamma(b)
+        + a * libm::log(x)
+        + b * libm::log(1.0 - x);
+    let front = libm::exp(ln_front);
+    // The continued fraction converges fast for x < (a + 1)/(a + b + 2); use the
+    // symmetry I_x(a, b) = 1 − I_{1−x}(b, a) otherwise.
+    if x < (a + 1.0) / (a + b + 2.0) {
+        front * beta_cf(a, b, x) / a
+    } else {
+        1.0 - front * beta_cf(b, a, 1.0 - x) / b
+    }
+}
+
+/// The continued fraction of the incomplete beta function (modified Lentz).
+fn beta_cf(a: f64, b: f64, x: f64) -> f64 {
+    const TINY: f64 = 1e-300;
+    let (qab, qap, qam) = (a + b, a + 1.0, a - 1.0);
+    let mut c = 1.0;
+    let mut d = 1.0 - qab * x / qap;
+    if d.abs() < TINY {
+        d = TINY;
+    }
+    d = 1.0 / d;
+    let mut h = d;
+    for m in 1..=10_000 {
+        let m = m as f64;
+        let m2 = 2.0 * m;
+        let aa = m * (b - m) * x / ((qam + m2) * (a + m2));
+        d = 1.0 + aa * d;
+        if d.abs() < TINY {
+            d = TINY;
+        }
+        c = 1.0 + aa / c;
+        if c.abs() < TINY {
+            c = TINY;
+        }
+        d = 1.0 / d;
+        h *= d * c;
+        let aa = -(a + m) * (qab + m) * x / ((a + m2) * (qap + m2));
+        d = 1.0 + aa * d;
+        if d.abs() < TINY {
+            d = TINY;
+        }
+        c = 1.0 + aa / c;
+        if c.abs() < TINY {
+            c = TINY;
+        }
+        d = 1.0 / d;
+        let del = d * c;
+        h *= del;
+        if (del - 1.0).abs() < 1e-16 {
+            break;
+        }
+    }
+    h
+}
+
+/// `P(T ≤ t)` for Student's t with `df > 0` degrees of freedom.
+pub fn t_cdf(t: f64, df: f64) -> f64 {
+    if t.is_nan() || df.is_nan() || df <= 0.0 {
+        return f64::NAN;
+    }
+    if t.is_infinite() {
+        return if t > 0.0 { 1.0 } else { 0.0 };
+    }
+    let tail = 0.5 * inc_beta(0.5 * df, 0.5, df / (df + t * t));
+    if t >= 0.0 { 1.0 - tail } else { tail }
+}
+
+/// The `p` quantile of Student's t with `df` degrees of freedom (bisection on
+/// [`t_cdf`] to 1e-12 relative).
+pub fn t_quantile(p: f64, df: f64) -> f64 {
+    if !(p > 0.0 && p < 1.0 && df > 0.0) {
+        return f64::NAN;
+    }
+    if p < 0.5 {
+        return -t_quantile(1.0 - p, df);
+    }
+    let (mut lo, mut hi) = (0.0, 1.0);
+    while t_cdf(hi, df) < p {
+        hi *= 2.0;
+        if hi > 1e300 {
+            return f64::INFINITY;
+        }
+    }
+    for _ in 0..2000 {
+        let mid = 0.5 * (lo + hi);
+        if t_cdf(mid, df) < p {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+        if hi - lo <= 1e-12 * hi {
+            break;
+        }
+    }
+    0.5 * (lo + hi)
+}
+
+/// A t test: statistic, degrees of freedom and p-values.
+#[derive(Clone, Copy, Debug, Serialize, PartialEq)]
+pub struct TTest {
+    /// The t statistic.
+    pub t: f64,
+    /// Degrees of freedom (Welch-Satterthwaite for two samples).
+    pub df: f64,
+    /// One-sided p-value of the alternative "greater" (second mean above the first;
+    /// one sample: mean above μ₀).
+    pub p_greater: f64,
+    /// Two-sided p-value.
+    pub p_two_sided: f64,
+}
+
+fn test_of(t: f64, df: f64) -> TTest {
+    let c = t_cdf(t, df);
+    TTest {
+        t,
+        df,
+        p_greater: 1.0 - c,
+        p_two_sided: 2.0 * c.min(1.0 - c),
+    }
+}
+
+/// Welch's t test of `mean(b) − mean(a)` (finite values; none below two values each or
+/// when both variances are zero).
+pub fn welch(a: &[f64], b: &[f64]) -> Option<TTest> {
+    let a: Vec<f64> = a.iter().copied().filter(|v| v.is_finite()).collect();
+    let b: Vec<f64> = b.iter().copied().filter(|v| v.is_finite()).collect();
+    if a.len() < 2 || b.len() < 2 {
+        return None;
+    }
+    let (na, nb) = (a.len() as f64, b.len() as f64);
+    let (va, vb) = (sd(&a).powi(2) / na, sd(&b).powi(2) / nb);
+    if va + vb <= 0.0 {
+        return None;
+    }
+    let t = (mean(&b) - mean(&a)) / (va + vb).sqrt();
+    Some(test_of(t, welch_df(va, na, vb, nb)))
+}
+
+/// The Welch-Satterthwaite degrees of freedom from the squared standard errors
+/// `va = s_a²/n_a`, `vb = s_b²/n_b` and the sizes.
+pub fn welch_df(va: f64, na: f64, vb: f64, nb: f64) -> f64 {
+    (va + vb).powi(2) / (va * va / (na - 1.0) + vb * vb / (nb - 1.0))
+}
+
+/// One-sample t test of `mean(x) > mu0` (finite values; none below two or for zero
+/// variance).
+pub fn one_sample(x: &[f64], mu0: f64) -> Option<TTest> {
+    let x: Vec<f64> = x.iter().copied().filter(|v| v.is_finite()).collect();
+    if x.len() < 2 {
+        return None;
+    }
+    let s = sd(&x);
+    if s <= 0.0 {
+        return None;
+    }
+    let n = x.len() as f64;
+    Some(test_of((mean(&x) - mu0) / (s / n.sqrt()), n - 1.0))
+}
+
+/// Percentile bootstrap interval (level `1 − alpha`) of `mean(b) − mean(a)` from
+/// `resamples` resamples of each group with replacement, drawn from the crate's
+/// generator seeded with `seed` (finite values; none if a group is empty).
+pub fn bootstrap_diff(
+    a: &[f64],
+    b: &[f64],
+    resamples: usize,
+    seed: u64,
+    alpha: f64,
+) -> Option<(f64, f64)> {
+    let a: Vec<f64> = a.iter().copied().filter(|v| v.is_finite()).collect();
+    let b: Vec<f64> = b.iter().copied().filter(|v| v.is_finite()).collect();
+    if a.is_empty() || b.is_empty() || resamples == 0 {
+        return None;
+    }
+    let mut rng = Rng::new(seed);
+    let mut d: Vec<f64> = (0..resamples)
+        .map(|_| resample_mean(&b, &mut rng) - resample_mean(&a, &mut rng))
+        .collect();
+    Some(percentiles(&mut d, alpha))
+}
+
+/// Percentile bootstrap interval of `mean(x)` (as [`bootstrap_diff`]).
+pub fn bootstrap_mean(x: &[f64], resamples: usize, seed: u64, alpha: f64) -> Option<(f64, f64)> {
+    let x: Vec<f64> = x.iter().copied().filter(|v| v.is_finite()).collect();
+    if x.is_empty() || resamples == 0 {
+        return None;
+    }
+    let mut rng = Rng::new(seed);
+    let mut d: Vec<f64> = (0..resamples)
+        .map(|_| resample_mean(&x, &mut rng))
+        .collect();
+    Some(percentiles(&mut d, alpha))
+}
+
+fn resample_mean(x: &[f64], rng: &mut Rng) -> f64 {
+    let n = x.len();
+    let mut s = 0.0;
+    for _ in 0..n {
+        let k = ((rng.uniform() * n as f64) as usize).min(n - 1);
+        s += x[k];
+    }
+    s / n as f64
+}
+
+/// The `alpha/2` and `1 − alpha/2` order statistics of `d` (nearest rank).
+fn percentiles(d: &mut [f64], alpha: f64) -> (f64, f64) {
+    d.sort_by(f64::total_cmp);
+    let n = d.len();
+    let at = |q: f64| d[((q * n as f64).ceil() as usize).clamp(1, n) - 1];
+    (at(0.5 * alpha), at(1.0 - 0.5 * alpha))
+}
+
+/// Least-squares line `y = a + b x` of the finite pairs: `(a, b, r²)`; none below two
+/// distinct x.
+pub fn line_fit(x: &[f64], y: &[f64]) -> Option<(f64, f64, f64)> {
+    let p: Vec<(f64, f64)> = x
+        .iter()
+        .zip(y)
+        .map(|(a, b)| (*a, *b))
+        .filter(|(a, b)| a.is_finite() && b.is_finite())
+        .collect();
+    if p.len() < 2 {
+        return None;
+    }
+    let n = p.len() as f64;
+    let mx = p.iter().map(|q| q.0).sum::<f64>() / n;
+    let my = p.iter().map(|q| q.1).sum::<f64>() / n;
+    let sxx: f64 = p.iter().map(|q| (q.0 - mx).powi(2)).sum();
+    let sxy: f64 = p.iter().map(|q| (q.0 - mx) * (q.1 - my)).sum();
+    let syy: f64 = p.iter().map(|q| (q.1 - my).powi(2)).sum();
+    if sxx <= 0.0 {
+        return None;
+    }
+    let b = sxy / sxx;
+    let r2 = if syy > 0.0 {
+        sxy * sxy / (sxx * syy)
+    } else {
+        1.0
+    };
+    Some((my - b * mx, b, r2))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::f64::consts::PI;
+
+    #[test]
+    fn incomplete_beta_matches_closed_forms() {
+        for &x in &[0.01, 0.2, 0.5, 0.77, 0.99] {
+            for &a in &[0.5, 1.0, 2.5, 7.0] {
+                // I_x(a, 1) = x^a and I_x(1, b) = 1 − (1 − x)^b.
+                assert!((inc_beta(a, 1.0, x) - x.powf(a)).abs() < 1e-14);
+                assert!((inc_beta(1.0, a, x) - (1.0 - (1.0 - x).powf(a))).abs() < 1e-14);
+            }
+        }
+        for &a in &[0.5, 3.0, 20.0] {
+            assert!((inc_beta(a, a, 0.5) - 0.5).abs() < 1e-14);
+        }
+    }
+
+    #[test]
+    fn t_cdf_matches_closed_forms() {
+        for &t in &[-30.0, -2.5, -0.3, 0.0, 0.7, 1.96, 4.0, 100.0] {
+            let t: f64 = t;
+            // ν = 1: the Cauchy distribution.
+            let c1 = 0.5 + t.atan() / PI;
+            // ν = 2: 1/2 + t / (2 sqrt(2 + t²)).
+            let c2 = 0.5 + t / (2.0 * (2.0 + t * t).sqrt());
+            // ν = 3: 1/2 + [t/(√3 (1 + t²/3)) + atan(t/√3)] / π.
+            let s3 = 3f64.sqrt();
+            let c3 = 0.5 + (t / (s3 * (1.0 + t * t / 3.0)) + (t / s3).atan()) / PI;
+            assert!((t_cdf(t, 1.0) - c1).abs() < 1e-13, "{t}");
+            assert!((t_cdf(t, 2.0) - c2).abs() < 1e-13, "{t}");
+            assert!((t_cdf(t, 3.0) - c3).abs() < 1e-13, "{t}");
+        }
+    }
+
+    #[test]
+    fn t_quantiles_match_closed_forms_and_tables() {
+        // ν = 1: tan(π (p − 1/2)); ν = 2: (2p − 1)/sqrt(2 p (1 − p)).
+        let p: f64 = 0.975;
+        assert!((t_quantile(p, 1.0) - (PI * (p - 0.5)).tan()).abs() < 1e-9);
+        let q2 = (2.0 * p - 1.0) / (2.0 * p * (1.0 - p)).sqrt();
+        assert!((t_quantile(p, 2.0) - q2).abs() < 1e-10);
+        // Printed tables: t₀.₉₇₅ for ν = 4 is 2.776, for ν = 30 2.042.
+        assert!((t_quantile(p, 4.0) - 2.776).abs() < 5e-4);
+        assert!((t_quantile(p, 30.0) - 2.042).abs() < 5e-4);
+        assert!((t_quantile(0.025, 4.0) + t_quantile(0.975, 4.0)).abs() < 1e-12);
+    }
+
+    #[test]
+    fn welch_on_a_hand_example() {
+        // a: mean 5/2, s² = 5/3, s²/n = 5/12; b: mean 6, s² = 10, s²/n = 2.
+        // t = 3.5 / sqrt(29/12); df = (29/12)² / ((5/12)²/3 + 2²/4) = 2523/457.
+        let a = [1.0, 2.0, 3.0, 4.0];
+        let b = [2.0, 4.0, 6.0, 8.0, 10.0];
+        let w = welch(&a, &b).unwrap();
+        assert!((w.df - 2523.0 / 457.0).abs() < 1e-12, "{}", w.df);
+        assert!((w.t - 3.5 / (29.0f64 / 12.0).sqrt()).abs() < 1e-12);
+        assert!((w.p_greater - (1.0 - t_cdf(w.t, w.df))).abs() < 1e-15);
+        assert!((w.p_two_sided - 2.0 * w.p_greater).abs() < 1e-15);
+        assert!(welch(&[1.0], &b).is_none());
+        let o = one_sample(&[1.0, 2.0, 3.0], 0.0).unwrap();
+        // mean 2, s = 1, t = 2 √3, df 2.
+        assert!((o.t - 2.0 * 3f64.sqrt()).abs() < 1e-12 && o.df == 2.0);
+    }
+
+    #[test]
+    fn sample_interval_and_bootstrap_are_as_defined() {
+        let s = sample(&[1.0, 2.0, 3.0, f64::NAN]);
+        assert_eq!(s.n, 3);
+        assert!((s.mean - 2.0).abs() < 1e-15 && (s.sd - 1.0).abs() < 1e-15);
+        let half = t_quantile(0.975, 2.0) / 3f64.sqrt();
+        assert!((s.ci_hi - 2.0 - half).abs() < 1e-12);
+        // Constant groups: every resample gives the same difference.
+        let d = bootstrap_diff(&[1.0, 1.0], &[3.0, 3.0, 3.0], 200, 7, 0.05).unwrap();
+        assert_eq!(d, (2.0, 2.0));
+        // Fixed seed: repeatable.
+        let x = [0.3, 1.2, 2.2, 0.1, 5.0];
+        assert_eq!(
+            bootstrap_mean(&x, 500, 3, 0.05),
+            bootstrap_mean(&x, 500, 3, 0.05)
+        );
+        let (lo, hi) = bootstrap_mean(&x, 2000, 3, 0.05).unwrap();
+        assert!(lo < mean(&x) && mean(&x) < hi);
+        let (a, b, r2) = line_fit(&[0.0, 1.0, 2.0], &[1.0, 3.0, 5.0]).unwrap();
+        assert!((a - 1.0).abs() < 1e-15 && (b - 2.0).abs() < 1e-15 && (r2 - 1.0).abs() < 1e-15);
+    }
+}

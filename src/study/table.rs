@@ -1,0 +1,499 @@
+//! `study.csv` and `study.json`: one row per finished case, read back from the case's
+//! folder (`summary.json`, `rocks.csv`), so a local study and `study collect` of a
+//! cluster run give the same rows from the same files.
+
+use super::spec::{Case, reading_label, resolution_label};
+use crate::error::{Error, Result};
+use serde::Serialize;
+use serde_json::Value;
+use std::path::Path;
+
+/// One case's numbers (every numeric summary number the findings or a reader need).
+#[derive(Clone, Debug, Serialize, Default)]
+pub struct CaseRow {
+    /// Case name.
+    pub case: String,
+    /// Specimen type.
+    pub specimen_type: String,
+    /// Joint angle from the axis, degrees.
+    pub joint_angle_axis_deg: f64,
+    /// Readings (`axis`, `horizontal`) joined by `;`.
+    pub readings: String,
+    /// Seed.
+    pub seed: u64,
+    /// Stress fraction of the UCS (NaN: the scenario's stages).
+    pub stress_fraction: f64,
+    /// Resolution.
+    pub resolution: String,
+    /// Scenario hash.
+    pub scenario_hash: String,
+    /// Run status.
+    pub status: String,
+    /// 1 if the run failed (creep failure), else 0.
+    pub failed: u8,
+    /// Time to failure, PSC time, s (NaN: no failure).
+    pub failure_time_s: f64,
+    /// ln of it.
+    pub ln_failure_time: f64,
+    /// PSC time at the end of the last stage run, s.
+    pub psc_time_end_s: f64,
+    /// UCS, Pa.
+    pub ucs_pa: f64,
+    /// Stage reached.
+    pub stage_reached: f64,
+    /// Axial strain at the last equilibrium (the onset of instability).
+    pub axial_strain_onset: f64,
+    /// Lateral strain there.
+    pub lateral_strain_onset: f64,
+    /// Volumetric strain there.
+    pub volumetric_strain_onset: f64,
+    /// Axial strain after loading.
+    pub axial_strain_after_load: f64,
+    /// Creep strain: onset minus after loading.
+    pub creep_strain: f64,
+    /// Monitored rocks' mean outward lateral displacement at the onset, m.
+    pub monitored_lateral_onset_m: f64,
+    /// Their mean axial displacement at the onset, m.
+    pub monitored_axial_onset_m: f64,
+    /// Monitored rocks' mean lateral displacement at the end of the run, m.
+    pub monitored_lateral_end_m: f64,
+    /// Their mean axial displacement at the end of the run, m.
+    pub monitored_axial_end_m: f64,
+    /// |monitored axial| / monitored lateral at the onset.
+    pub axial_over_lateral_onset: f64,
+    /// |monitored axial| / (axial strain × height) at the onset.
+    pub axial_over_shortening_onset: f64,
+    /// Lower-half rocks' mean outward radial displacement at the onset, m.
+    pub lower_rocks_radial_onset_m: f64,
+    /// Lateral surface's mean radial displacement at the onset, m.
+    pub surface_radial_onset_m: f64,
+    /// Joint slip at the onset, m.
+    pub slip_onset_m: f64,
+    /// Joint opening at the onset, m.
+    pub opening_onset_m: f64,
+    /// Dilatancy angle at the onset, degrees.
+    pub dilatancy_onset_deg: f64,
+    /// Mode at the onset.
+    pub mode_onset: String,
+    /// Lower-half rocks' radial displacement at the end of the run, m.
+    pub lower_rocks_radial_end_m: f64,
+    /// Lateral surface at the end, m.
+    pub surface_radial_end_m: f64,
+    /// Slip at the end, m.
+    pub slip_end_m: f64,
+    /// Opening at the end, m.
+    pub opening_end_m: f64,
+    /// Dilatancy angle at the end, degrees.
+    pub dilatancy_end_deg: f64,
+    /// Mode at the end (slip or opening).
+    pub mode_end: String,
+    /// Axial strain at the end of the run.
+    pub axial_strain_end: f64,
+    /// Tension cracks.
+    pub cracks_tension: f64,
+    /// Shear cracks.
+    pub cracks_shear: f64,
+    /// Creep cracks in the joint band.
+    pub cracks_creep_joint_band: f64,
+    /// Creep cracks at interfaces.
+    pub cracks_creep_interface: f64,
+    /// Creep cracks in the matrix.
+    pub cracks_creep_matrix: f64,
+    /// Creep cracks inside rocks.
+    pub cracks_creep_rock: f64,
+    /// Post-failure cracks.
+    pub cracks_post_failure: f64,
+    /// Bonds broken in loading.
+    pub bonds_broken_in_loading: f64,
+    /// Balls.
+    pub balls: f64,
+    /// Bonds at the start of creep.
+    pub bonds: f64,
+    /// Corrosion steps.
+    pub corrosion_steps: f64,
+    /// DEM steps.
+    pub dem_steps: f64,
+    /// End of primary creep, s.
+    pub primary_end_s: f64,
+    /// Start of accelerating creep, s.
+    pub tertiary_start_s: f64,
+    /// Slowest bin rate, 1/s.
+    pub min_rate_per_s: f64,
+    /// Early rate / slowest.
+    pub early_over_min: f64,
+    /// Late rate / slowest.
+    pub late_over_min: f64,
+    /// 1 if three creep stages were detected (see [`three_stages`]).
+    pub three_stages: u8,
+    /// Equilibria.
+    pub eq_count: f64,
+    /// Cycles per equilibrium: minimum.
+    pub eq_cycles_min: f64,
+    /// Median.
+    pub eq_cycles_median: f64,
+    /// Maximum.
+    pub eq_cycles_max: f64,
+    /// One wave crossing, cycles.
+    pub eq_wave_crossing_cycles: f64,
+    /// Post-failure cycles.
+    pub post_failure_cycles: f64,
+    /// Creep points fitted.
+    pub fit_points: f64,
+    /// Points in the accelerating stage.
+    pub fit_points_accelerating: f64,
+    /// Eq (2) AIC over the accelerating stage.
+    pub eq2_acc_aic: f64,
+    /// Eq (2) R² over the accelerating stage.
+    pub eq2_acc_r2: f64,
+    /// Eq (7) AIC over the accelerating stage.
+    pub eq7_acc_aic: f64,
+    /// Eq (7) R² over the accelerating stage.
+    pub eq7_acc_r2: f64,
+    /// AIC(eq 2) − AIC(eq 7) over the accelerating stage (positive: eq (7) better).
+    pub delta_aic_acc: f64,
+    /// Eq (2) R², whole creep curve.
+    pub eq2_whole_r2: f64,
+    /// Eq (7) R², whole creep curve.
+    pub eq7_whole_r2: f64,
+    /// Eq (2) AIC, whole curve.
+    pub eq2_whole_aic: f64,
+    /// Eq (7) AIC, whole curve.
+    pub eq7_whole_aic: f64,
+    /// Wall time of the creep command, s (differs between runs; excluded from equality).
+    pub wall_time_s: f64,
+}
+
+/// The three-stage rule (VALIDATION C2): the mean strain rates of the first and of the
+/// last fifth of the creep time both exceed twice the slowest of 20 bins.
+pub fn three_stages(early_over_min: f64, late_over_min: f64) -> bool {
+    early_over_min > 2.0 && late_over_min > 2.0
+}
+
+fn f(v: &Value, path: &[&str]) -> f64 {
+    let mut x = v;
+    for p in path {
+        match x.get(p) {
+            Some(y) => x = y,
+            None => return f64::NAN,
+        }
+    }
+    x.as_f64().unwrap_or(f64::NAN)
+}
+
+fn s(v: &Value, path: &[&str]) -> String {
+    let mut x = v;
+    for p in path {
+        match x.get(p) {
+            Some(y) => x = y,
+            None => return String::new(),
+        }
+    }
+    x.as_str().unwrap_or("").to_string()
+}
+
+/// The fit numbers of law `label` (`eq (2)`, `eq (7)`) in part `part`.
+fn fit(v: &Value, label: &str, part: &str, what: &str) -> f64 {
+    v.get("fits")
+        .and_then(|f| f.get("laws"))
+        .and_then(|l| l.as_array())
+        .and_then(|l| {
+            l.iter()
+                .find(|x| x.get("label").and_then(|s| s.as_str()) == Some(label))
+        })
+        .and_then(|x| x.get(part))
+        .and_then(|p| p.get(what))
+        .and_then(|w| w.as_f64())
+        .unwrap_or(f64::NAN)
+}
+
+/// Whether the case's folder holds a finished run of its scenario: `done.json` with its
+/// hash.
+pub fn is_done(dir: &Path, hash: &str) -> bool {
+    std::fs::read_to_string(dir.join("done.json"))
+        .ok()
+        .and_then(|t| serde_json::from_str::<Value>(&t).ok())
+        .is_some_and(|v| v.get("scenario_hash").and_then(|h| h.as_str()) == Some(hash))
+        && dir.join("summary.json").exists()
+}
+
+/// The per-row series of one case from rocks.csv: creep rows up to the onset (the lost
+/// equilibrium of a failed run left out) with the monitored rocks' mean axial and lateral
+/// displacement, and the monitored means at the end of the run.
+#[derive(Clone, Debug, Default)]
+pub struct RockSeries {
+    /// PSC times of the creep rows, s.
+    pub times_s: Vec<f64>,
+    /// Mean axial displacement of the monitored rocks, m.
+    pub axial: Vec<f64>,
+    /// Mean lateral displacement, m.
+    pub lateral: Vec<f64>,
+    /// At the last row of the run: (axial, lateral), m.
+    pub end: (f64, f64),
+}
+
+/// Read rocks.csv of `dir` for the monitored rock ids `ids`.
+pub fn rock_series(dir: &Path, ids: &[u64], failed: bool) -> Result<RockSeries> {
+    let p = dir.join("rocks.csv");
+    let mut r = csv::Reader::from_path(&p).map_err(|e| data(&p, e))?;
+    // Row groups: consecutive records of one history row (same time, stage, phase).
+    let mut groups: Vec<(f64, String, f64, f64, usize)> = Vec::new();
+    let mut last_key = String::new();
+    for rec in r.records() {
+        let rec = rec.map_err(|e| data(&p, e))?;
+        let key = format!("{}|{}|{}", &rec[0], &rec[1], &rec[2]);
+        if key != last_key || groups.is_empty() {
+            groups.push((
+                rec[0].parse().unwrap_or(f64::NAN),
+                rec[2].to_string(),
+                0.0,
+                0.0,
+                0,
+            ));
+            last_key = key;
+        }
+        let rock: u64 = rec[3].parse().unwrap_or(u64::MAX);
+        if ids.contains(&rock) {
+            let g = groups.last_mut().expect("pushed");
+            g.2 += rec[7].parse::<f64>().unwrap_or(f64::NAN);
+            g.3 += rec[8].parse::<f64>().unwrap_or(f64::NAN);
+            g.4 += 1;
+        }
+    }
+    let mean = |g: &(f64, String, f64, f64, usize)| {
+        let n = g.4.max(1) as f64;
+        (g.2 / n, g.3 / n)
+    };
+    let mut creep: Vec<&(f64, String, f64, f64, usize)> =
+        groups.iter().filter(|g| g.1 == "creep").collect();
+    if failed && creep.len() >= 2 {
+        creep.pop();
+    }
+    let mut out = RockSeries {
+        end: groups.last().map_or((f64::NAN, f64::NAN), mean),
+        ..Default::default()
+    };
+    for g in creep {
+        let (a, l) = mean(g);
+        out.times_s.push(g.0);
+        out.axial.push(a);
+        out.lateral.push(l);
+    }
+    Ok(out)
+}
+
+fn data(p: &Path, e: impl std::fmt::Display) -> Error {
+    Error::Data {
+        path: p.display().to_string(),
+        message: e.to_string(),
+    }
+}
+
+/// The row of a finished case (its folder `dir`).
+pub fn case_row(case: &Case, dir: &Path) -> Result<CaseRow> {
+    let p = dir.join("summary.json");
+    let text = std::fs::read_to_string(&p).map_err(|e| Error::io(&p, e))?;
+    let v: Value = serde_json::from_str(&text).map_err(|e| data(&p, e))?;
+    let failed = v.get("failure_time_s").and_then(|x| x.as_f64()).is_some();
+    let ids: Vec<u64> = v
+        .get("monitored_rocks")
+        .and_then(|m| m.as_array())
+        .map(|m| {
+            m.iter()
+                .filter_map(|r| r.get("rock").and_then(|x| x.as_u64()))
+                .collect()
+        })
+        .unwrap_or_default();
+    let rocks = rock_series(dir, &ids, failed)?;
+    let tf = f(&v, &["failure_time_s"]);
+    let axial_on = f(&v, &["axial_strain_at_end"]);
+    let mon_lat = f(&v, &["monitored_mean_lateral_m"]);
+    let mon_ax = f(&v, &["monitored_mean_axial_m"]);
+    let min_rate = f(&v, &["creep_stages", "min_rate_per_s"]);
+    let early = f(&v, &["creep_stages", "early_rate_per_s"]) / min_rate;
+    let late = f(&v, &["creep_stages", "late_rate_per_s"]) / min_rate;
+    let k0 = ["kinematics_at_last_equilibrium"];
+    let k1 = ["kinematics_at_end"];
+    let kin = |k: &[&str; 1], w: &str| f(&v, &[k[0], w]);
+    let cc = |w: &str| f(&v, &["crack_classes", "creep", w]);
+    let pf: f64 = ["joint_band", "interface", "matrix", "rock"]
+        .iter()
+        .map(|w| f(&v, &["crack_classes", "post_failure", w]))
+        .sum();
+    let cracks = v.get("cracks").and_then(|c| c.as_array());
+    let crack = |i: usize| {
+        cracks
+            .and_then(|c| c.get(i))
+            .and_then(|x| x.as_f64())
+            .unwrap_or(f64::NAN)
+    };
+    let end_s = v
+        .get("stages")
+        .and_then(|s| s.as_array())
+        .and_then(|s| s.last())
+        .and_then(|s| s.get("end_s"))
+        .and_then(|x| x.as_f64())
+        .unwrap_or(f64::NAN);
+    let eq2a = fit(&v, "eq (2)", "accelerating", "aic");
+    let eq7a = fit(&v, "eq (7)", "accelerating", "aic");
+    Ok(CaseRow {
+        case: case.name.clone(),
+        specimen_type: case.specimen_type.label().into(),
+        joint_angle_axis_deg: case.joint_angle_axis_deg,
+        readings: case
+            .readings
+            .iter()
+            .map(|r| reading_label(*r))
+            .collect::<Vec<_>>()
+            .join(";"),
+        seed: case.seed,
+        stress_fraction: case.stress_fraction.unwrap_or(f64::NAN),
+        resolution: resolution_label(case.resolution).into(),
+        scenario_hash: s(&v, &["scenario_hash"]),
+        status: s(&v, &["status"]),
+        failed: failed as u8,
+        failure_time_s: tf,
+        ln_failure_time: libm::log(tf),
+        psc_time_end_s: end_s,
+        ucs_pa: f(&v, &["ucs_pa"]),
+        stage_reached: f(&v, &["stage_reached"]),
+        axial_strain_onset: axial_on,
+        lateral_strain_onset: f(&v, &["lateral_strain_at_end"]),
+        volumetric_strain_onset: f(&v, &["volumetric_strain_at_end"]),
+        axial_strain_after_load: f(&v, &["axial_strain_after_load"]),
+        creep_strain: axial_on - f(&v, &["axial_strain_after_load"]),
+        monitored_lateral_onset_m: mon_lat,
+        monitored_axial_onset_m: mon_ax,
+        monitored_lateral_end_m: rocks.end.1,
+        monitored_axial_end_m: rocks.end.0,
+        axial_over_lateral_onset: mon_ax.abs() / mon_lat,
+        axial_over_shortening_onset: mon_ax.abs() / (axial_on * case.height_m),
+        lower_rocks_radial_onset_m: kin(&k0, "lower_rocks_radial_m"),
+        surface_radial_onset_m: kin(&k0, "surface_radial_m"),
+        slip_onset_m: kin(&k0, "slip_m"),
+        opening_onset_m: kin(&k0, "opening_m"),
+        dilatancy_onset_deg: kin(&k0, "dilatancy_angle_deg"),
+        mode_onset: s(&v, &[k0[0], "mode"]),
+        lower_rocks_radial_end_m: kin(&k1, "lower_rocks_radial_m"),
+        surface_radial_end_m: kin(&k1, "surface_radial_m"),
+        slip_end_m: kin(&k1, "slip_m"),
+        opening_end_m: kin(&k1, "opening_m"),
+        dilatancy_end_deg: kin(&k1, "dilatancy_angle_deg"),
+        mode_end: s(&v, &[k1[0], "mode"]),
+        axial_strain_end: kin(&k1, "axial_strain"),
+        cracks_tension: crack(0),
+        cracks_shear: crack(1),
+        cracks_creep_joint_band: cc("joint_band"),
+        cracks_creep_interface: cc("interface"),
+        cracks_creep_matrix: cc("matrix"),
+        cracks_creep_rock: cc("rock"),
+        cracks_post_failure: pf,
+        bonds_broken_in_loading: f(&v, &["bonds_broken_in_loading"]),
+        balls: f(&v, &["balls"]),
+        bonds: f(&v, &["bonds"]),
+        corrosion_steps: f(&v, &["corrosion_steps"]),
+        dem_steps: f(&v, &["dem_steps"]),
+        primary_end_s: f(&v, &["creep_stages", "primary_end_s"]),
+        tertiary_start_s: f(&v, &["creep_stages", "tertiary_start_s"]),
+        min_rate_per_s: min_rate,
+        early_over_min: early,
+        late_over_min: late,
+        three_stages: three_stages(early, late) as u8,
+        eq_count: f(&v, &["equilibrium", "count"]),
+        eq_cycles_min: f(&v, &["equilibrium", "cycles_min"]),
+        eq_cycles_median: f(&v, &["equilibrium", "cycles_median"]),
+        eq_cycles_max: f(&v, &["equilibrium", "cycles_max"]),
+        eq_wave_crossing_cycles: f(&v, &["equilibrium", "wave_crossing_cycles"]),
+        post_failure_cycles: f(&v, &["post_failure", "cycles"]),
+        fit_points: f(&v, &["fits", "n_points"]),
+        fit_points_accelerating: f(&v, &["fits", "n_accelerating"]),
+        eq2_acc_aic: eq2a,
+        eq2_acc_r2: fit(&v, "eq (2)", "accelerating", "r2"),
+        eq7_acc_aic: eq7a,
+        eq7_acc_r2: fit(&v, "eq (7)", "accelerating", "r2"),
+        delta_aic_acc: eq2a - eq7a,
+        eq2_whole_r2: fit(&v, "eq (2)", "whole", "r2"),
+        eq7_whole_r2: fit(&v, "eq (7)", "whole", "r2"),
+        eq2_whole_aic: fit(&v, "eq (2)", "whole", "aic"),
+        eq7_whole_aic: fit(&v, "eq (7)", "whole", "aic"),
+        wall_time_s: f(&v, &["wall_time_s"]),
+    })
+}
+
+/// The rows of every finished case of `cases` under `dir/cases/`, sorted by name, and
+/// the names of the unfinished ones.
+pub fn collect_rows(dir: &Path, cases: &[Case]) -> Result<(Vec<CaseRow>, Vec<String>)> {
+    let mut rows = Vec::new();
+    let mut missing = Vec::new();
+    for c in cases {
+        let d = dir.join("cases").join(&c.name);
+        if is_done(&d, &c.scenario_hash) {
+            rows.push(case_row(c, &d)?);
+        } else {
+            missing.push(c.name.clone());
+        }
+    }
+    rows.sort_by(|a, b| a.case.cmp(&b.case));
+    Ok((rows, missing))
+}
+
+/// A JSON value as one CSV cell: numbers in Rust's shortest round-trip form (`NaN` as
+/// an empty cell), strings as they are.
+fn cell(v: &Value) -> String {
+    match v {
+        Value::Null => String::new(),
+        Value::Number(n) => match n.as_f64() {
+            Some(x) if n.is_f64() => format!("{x}"),
+            _ => n.to_string(),
+        },
+        Value::String(s) => s.clone(),
+        other => other.to_string(),
+    }
+}
+
+/// A JSON object's entries in the order written (serde_json's `Value` sorts keys).
+struct Ordered(Vec<(String, Value)>);
+
+impl<'de> serde::Deserialize<'de> for Ordered {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> std::result::Result<Self, D::Error> {
+        struct V;
+        impl<'de> serde::de::Visitor<'de> for V {
+            type Value = Ordered;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str("an object")
+            }
+            fn visit_map<A: serde::de::MapAccess<'de>>(
+                self,
+                mut m: A,
+            ) -> std::result::Result<Ordered, A::Error> {
+                let mut out = Vec::new();
+                while let Some((k, v)) = m.next_entry::<String, Value>()? {
+                    out.push((k, v));
+                }
+                Ok(Ordered(out))
+            }
+        }
+        d.deserialize_map(V)
+    }
+}
+
+/// The (column, cell) pairs of a row, in [`CaseRow`]'s field order.
+pub fn cells(r: &CaseRow) -> Vec<(String, String)> {
+    let text = serde_json::to_string(r).expect("a row serialises");
+    let o: Ordered = serde_json::from_str(&text).expect("a row reads back");
+    o.0.into_iter().map(|(k, v)| (k, cell(&v))).collect()
+}
+
+/// Write `rows` as `path` (CSV, one row per case, columns in [`CaseRow`]'s order).
+pub fn write_csv(path: &Path, rows: &[CaseRow]) -> Result<()> {
+    let mut w = csv::Writer::from_path(path).map_err(|e| data(path, e))?;
+    let head: Vec<String> = cells(&CaseRow::default())
+        .into_iter()
+        .map(|c| c.0)
+        .collect();
+    w.write_record(&head).map_err(|e| data(path, e))?;
+    for r in rows {
+        let rec: Vec<String> = cells(r).into_iter().map(|c| c.1).collect();
+        w.write_record(&rec).map_err(|e| data(path, e))?;
+    }
+    w.flush().map_err(|e| Error::io(path, e))
+}
