@@ -374,3 +374,105 @@ fn syntax_errors_and_missing_sections_name_the_document() {
         "{e}"
     );
 }
+
+/// A valid study description (issue 15) the study cases below break one field of.
+const STUDY: &str = "version = 1
+types = [\"I\", \"II\"]
+seeds = [1, 2]
+stress_fractions = [0.8]
+resolutions = [\"test\"]
+[joint_angles_deg]
+I = [40.0, 50.0]
+II = [60.0, 70.0]
+[findings]
+alpha = 0.05
+bootstrap_resamples = 1000
+[scenario.overrides]
+creep = { damping = 0.7 }
+";
+
+#[test]
+fn the_study_description_passes() {
+    let s =
+        backfill_creep::study::spec::parse(STUDY, "good.toml", std::path::Path::new(".")).unwrap();
+    // 2 Type-I angles + 2 Type-II angles, 2 seeds each.
+    assert_eq!(s.cases().unwrap().len(), 8);
+}
+
+#[rstest]
+#[case::unknown_key("seeds = [1, 2]", "seed = [1, 2]", "seed", "unknown field")]
+#[case::duplicate_seed("seeds = [1, 2]", "seeds = [1, 1]", "seeds[1]", "listed twice")]
+#[case::fraction_above_one(
+    "stress_fractions = [0.8]",
+    "stress_fractions = [0.8, 1.2]",
+    "stress_fractions[1]",
+    "1.2 is out of range; accepted: (0, 1)"
+)]
+#[case::angle_above_90(
+    "II = [60.0, 70.0]",
+    "II = [60.0, 95.0]",
+    "joint_angles_deg.II[1]",
+    "95 is out of range; accepted: [0, 90]"
+)]
+#[case::alpha("alpha = 0.05", "alpha = 0.7", "findings.alpha", "accepted: (0, 0.5)")]
+#[case::resamples(
+    "bootstrap_resamples = 1000",
+    "bootstrap_resamples = 10",
+    "findings.bootstrap_resamples",
+    "accepted: 100 to 10000000"
+)]
+#[case::override_typo(
+    "creep = { damping = 0.7 }",
+    "creep = { dampin = 0.7 }",
+    "scenario.overrides.creep.dampin",
+    "unknown field"
+)]
+#[case::override_range(
+    "creep = { damping = 0.7 }",
+    "creep = { damping = 1.0 }",
+    "scenario.overrides.creep.damping",
+    "1 is out of range; accepted: [0, 1)"
+)]
+#[case::no_types(
+    "types = [\"I\", \"II\"]",
+    "types = []",
+    "types",
+    "accepted: 1 to 2 entries"
+)]
+#[case::unknown_type(
+    "types = [\"I\", \"II\"]",
+    "types = [\"I\", \"III\"]",
+    "types[1]",
+    "unknown variant"
+)]
+#[case::unknown_reading(
+    "resolutions = [\"test\"]",
+    "resolutions = [\"test\"]\nangle_from = [\"vertical\"]",
+    "angle_from[0]",
+    "unknown variant"
+)]
+#[case::missing_base(
+    "[scenario.overrides]",
+    "[scenario]\nbase = \"no-such-scenario.toml\"\n[scenario.overrides]",
+    "scenario.base",
+    "does not exist"
+)]
+#[case::study_version("version = 1", "version = 2", "version", "accepted: 1")]
+fn invalid_studies_name_the_field(
+    #[case] from: &str,
+    #[case] to: &str,
+    #[case] field: &str,
+    #[case] says: &str,
+) {
+    assert!(STUDY.contains(from), "fixture lacks {from:?}");
+    let text = STUDY.replacen(from, to, 1);
+    let msg = backfill_creep::study::spec::parse(&text, "bad.toml", std::path::Path::new("."))
+        .expect_err("must be rejected")
+        .to_string();
+    assert!(msg.starts_with("bad.toml: "), "{msg}");
+    assert!(
+        msg.contains(&format!("field `{field}`")),
+        "error does not name `{field}`: {msg}"
+    );
+    assert!(msg.contains(says), "error does not say {says:?}: {msg}");
+}
