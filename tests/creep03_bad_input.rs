@@ -397,6 +397,29 @@ fn the_study_description_passes() {
         backfill_creep::study::spec::parse(STUDY, "good.toml", std::path::Path::new(".")).unwrap();
     // 2 Type-I angles + 2 Type-II angles, 2 seeds each.
     assert_eq!(s.cases().unwrap().len(), 8);
+    // The horizontal reading as well: Type-I's {40, 50} swap (the same two cases, now in
+    // both readings); Type-II's 60 and 70 from the horizontal are 30 and 20 from the axis.
+    let text = STUDY.replacen(
+        "resolutions = [\"test\"]",
+        "resolutions = [\"test\"]\nangle_from = [\"axis\", \"horizontal\"]",
+        1,
+    );
+    let s =
+        backfill_creep::study::spec::parse(&text, "good.toml", std::path::Path::new(".")).unwrap();
+    let cases = s.cases().unwrap();
+    assert_eq!(cases.len(), 12);
+    let names: Vec<&str> = cases.iter().map(|c| c.name.as_str()).collect();
+    assert!(names.contains(&"II-a20-s1-f0.8-test") && names.contains(&"II-a30-s2-f0.8-test"));
+    let i40 = cases
+        .iter()
+        .find(|c| c.name == "I-a40-s1-f0.8-test")
+        .unwrap();
+    assert_eq!(i40.readings.len(), 2);
+    let ii20 = cases
+        .iter()
+        .find(|c| c.name == "II-a20-s1-f0.8-test")
+        .unwrap();
+    assert_eq!(ii20.readings.len(), 1);
 }
 
 #[rstest]

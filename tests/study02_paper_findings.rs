@@ -22,7 +22,7 @@ use std::path::{Path, PathBuf};
 
 /// The findings this model reproduces at the test resolution (asserted): the verdicts
 /// of the run recorded in VALIDATION.md ("Paper findings").
-const REPRODUCED: &[&str] = &[];
+const REPRODUCED: &[&str] = &["F4"];
 
 fn out_dir() -> PathBuf {
     std::env::var_os("CARGO_TARGET_DIR")
@@ -32,7 +32,7 @@ fn out_dir() -> PathBuf {
 }
 
 #[test]
-#[ignore = "six test-resolution creep runs to failure with post-failure stages (about 15 \
+#[ignore = "six test-resolution creep runs to failure with post-failure stages (about 11
             minutes on 2 shared cores); run with --ignored"]
 fn paper_findings_over_three_seeds_per_type() {
     let file = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/study_test.toml");
