@@ -183,7 +183,7 @@ fn fig5(rows: &[&CaseRow], dir: &Path, path: &Path) -> Result<()> {
             if runs.is_empty() {
                 continue;
             }
-            let at = |k: usize| -> Vec<f64> { runs.iter().map(|r| r[k] * 1e3).collect() };
+            let at = |k: usize| -> Vec<f64> { runs.iter().map(|r| r[k] * 1e6).collect() };
             let m: Vec<(f64, f64)> = (0..N).map(|k| (grid[k], stats::mean(&at(k)))).collect();
             let sd: Vec<f64> = (0..N)
                 .map(|k| {
@@ -213,13 +213,13 @@ fn fig5(rows: &[&CaseRow], dir: &Path, path: &Path) -> Result<()> {
             x: XAxis::Plain("fraction of the creep life (end of loading to onset)".into()),
             panels: vec![
                 Panel {
-                    y_label: "axial displacement (mm)".into(),
+                    y_label: "axial displacement (µm)".into(),
                     y_scale: YScale::Plain,
                     series: axial,
                     notes: Vec::new(),
                 },
                 Panel {
-                    y_label: "outward lateral displacement (mm)".into(),
+                    y_label: "outward lateral displacement (µm)".into(),
                     y_scale: YScale::Plain,
                     series: lateral,
                     notes: Vec::new(),
