@@ -540,6 +540,22 @@ fn run(cli: Cli) -> Result<()> {
                 s.wall_time_s,
                 out.display()
             );
+            let p = &s.phase_wall_times_s;
+            eprintln!(
+                "creep: wall time by phase: specimen {:.1} s, UCS {:.1} s, load {:.1} s, creep \
+                 {:.1} s, post-failure {:.1} s, fits {:.1} s; {} equilibria, cycles per \
+                 equilibrium min {} / median {} / max {}",
+                p.specimen,
+                p.ucs,
+                p.load,
+                p.creep,
+                p.post_failure,
+                p.fits,
+                s.equilibrium.count,
+                s.equilibrium.cycles_min,
+                s.equilibrium.cycles_median,
+                s.equilibrium.cycles_max
+            );
             let k = &s.kinematics_at_end;
             eprintln!(
                 "creep: at the end ({}): joint slip {:.4} mm, opening {:.4} mm, dilatancy \

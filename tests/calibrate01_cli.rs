@@ -146,8 +146,9 @@ fn small_calibration_fits_its_trials() {
     let svg = read(&out.join("calibration.svg"));
     let doc = roxmltree::Document::parse(&svg).unwrap();
     assert!(
-        doc.descendants()
-            .any(|n| n.text().is_some_and(|t| t.starts_with("fit: ln t_f"))),
+        doc.descendants().any(|n| n
+            .text()
+            .is_some_and(|t| t.trim().starts_with("fit: ln t_f"))),
         "no fitted line in calibration.svg"
     );
 }

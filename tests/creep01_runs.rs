@@ -228,6 +228,58 @@ fn creep_curve_decelerates_steadies_and_accelerates() {
     }
 }
 
+/// A value of the committed record of heavy `#[ignore]`d runs (`validation/ignored.json`).
+fn ignored_value(key: &str) -> f64 {
+    let p = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("validation/ignored.json");
+    let j: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&p).unwrap()).unwrap();
+    j[key]
+        .as_f64()
+        .unwrap_or_else(|| panic!("{} lacks {key}: rerun creep04_convergence", p.display()))
+}
+
+/// C14's fast representative row: the load ramp halved (0.1 → 0.05 /s) on the Type-I
+/// seed-1 specimen, against the default run. One seed cannot give a seed mean, so the
+/// bound is the ensemble's own: the 0.1 tolerance of C14 plus three standard deviations
+/// of the per-seed paired change of ln t_f that the C14 ensemble measured for this row
+/// (`validation/ignored.json`).
+#[test]
+fn halved_load_ramp_changes_ln_tf_within_the_ensemble_scatter() {
+    let (s, u) = prepared(SpecimenType::I);
+    let mut sc = scenario(SpecimenType::I, 0.8);
+    sc.creep.post_failure_strain = 0.0;
+    sc.creep.load_strain_rate_per_s *= 0.5;
+    let slow = run_creep_with(
+        &sc,
+        "ramp_half",
+        &out_dir("ramp_half"),
+        s.clone(),
+        u.clone(),
+    )
+    .unwrap();
+    let def = run_i();
+    let d = slow.summary.failure_time_s.expect("failed").ln()
+        - def.summary.failure_time_s.expect("failed").ln();
+    let sd = ignored_value("creep04.I.ramp_half.ln_failure_time.paired_sd");
+    eprintln!(
+        "ramp halved: Δ ln t_f = {d:+.4} (bound 0.1 + 3 × {sd:.4}); bonds broken in loading \
+         {} (default {})",
+        slow.summary.bonds_broken_in_loading, def.summary.bonds_broken_in_loading
+    );
+    measured::record("creep01_runs.ramp_half_dln_tf", d);
+    measured::record(
+        "creep01_runs.ramp_half_bonds_broken_in_loading",
+        slow.summary.bonds_broken_in_loading as f64,
+    );
+    measured::record(
+        "creep01_runs.default_bonds_broken_in_loading",
+        def.summary.bonds_broken_in_loading as f64,
+    );
+    assert!(
+        d.abs() <= 0.1 + 3.0 * sd,
+        "Δ ln t_f {d} beyond 0.1 + 3 × {sd}"
+    );
+}
+
 #[test]
 fn higher_creep_stress_fails_sooner() {
     let lo = run(SpecimenType::I, 0.75, "type_i_0.75", false);
@@ -280,9 +332,10 @@ fn graded_creep_runs_its_stages_in_order() {
     );
     assert!(r.summary.failure_time_s.unwrap() > d);
     // The joint fit over both stress levels identifies sigma_f (the graded preset's
-    // point): eq (7) fitted with sigma_f free, between 0 and the lower stage's stress
-    // (above it the first stage could not have decelerated), and creep.svg marks the
-    // stage boundary.
+    // point): eq (7) fitted with sigma_f free, in [0, last stage's stress) (the last
+    // stage accelerates to failure, so its viscoplastic element acts; the first may
+    // creep by its Kelvin elements alone, so sigma_f may lie above it), and creep.svg
+    // marks the stage boundary.
     let fits = r.summary.fits.as_ref().expect("fits on");
     assert!(
         fits.sigma_f_rule.starts_with("fitted"),
@@ -302,10 +355,14 @@ fn graded_creep_runs_its_stages_in_order() {
     );
     let sf = *whole.params.get("sigma_f").unwrap();
     eprintln!(
-        "graded: eq (7) sigma_f = {sf:e} Pa (stage 1 at {:e} Pa)",
-        st[0].stress_pa
+        "graded: eq (7) sigma_f = {sf:e} Pa (stages at {:e} and {:e} Pa)",
+        st[0].stress_pa, st[1].stress_pa
     );
-    assert!(sf >= 0.0 && sf < st[0].stress_pa, "sigma_f {sf:e}");
+    let last = st.last().unwrap().stress_pa;
+    assert!(
+        sf >= 0.0 && sf < last,
+        "sigma_f {sf:e} outside [0, {last:e})"
+    );
     measured::record(
         "creep01_runs.graded_sigma_f_over_ucs",
         sf / u.peak_stress_pa,
@@ -598,8 +655,10 @@ fn post_failure_stage_reaches_its_strain_target() {
         );
         assert_eq!(p.end, "strain target reached");
         let expect = rate * p.dem_time_s;
+        // Round-off: the platen position (~0.15 m) takes ~5·10⁴ increments, each rounded
+        // to ~2e-16 × 0.15 m, against an extra shortening of ~3e-4 m: ~6e-9 relative.
         assert!(
-            (p.extra_axial_strain - expect).abs() <= 1e-9 * expect,
+            (p.extra_axial_strain - expect).abs() <= 1e-8 * expect,
             "{} vs {expect}",
             p.extra_axial_strain
         );

@@ -48,7 +48,10 @@ fn the_default_scenario_and_a_valid_override_pass() {
     assert_eq!(spec.cement_bond.psc.unwrap().beta1_m_s, 8e-16);
     assert_eq!(spec.porosity, 0.41);
     // The rest of the PSC table keeps the preset's values (the merge is per key).
-    assert_eq!(spec.cement_bond.psc.unwrap().beta2, 20.0);
+    assert_eq!(
+        spec.cement_bond.psc.unwrap().beta2,
+        backfill_creep::world::bond::TABLE1_BETA2
+    );
 }
 
 #[rstest]

@@ -16,7 +16,7 @@
 //!   interval of the mean below 1 in each type), and `|axial| / (ε_a H)` (relative to the
 //!   specimen's shortening) reported beside it.
 //! * **F3** failure mode per type from the joint kinematics at the end (slip if |slip| ≥
-//!   opening): counts of slip, opening and closing joints (opening < 0); the paper's
+//!   |opening|, else opening or closing): counts of slip, opening and closing joints (opening < 0); the paper's
 //!   reading is slip in Type-I and opening in Type-II. Welch's t on the dilatancy angle.
 //! * **F4** three creep stages in every run (the rule of [`super::table::three_stages`]):
 //!   counts.
@@ -325,7 +325,7 @@ pub fn evaluate(all: &[CaseRow], reading: &str, s: &FindingSettings) -> Vec<Find
     // F3.
     let counts = vec![
         (
-            "slip (|slip| >= opening) at the end".to_string(),
+            "slip (|slip| >= |opening|) at the end".to_string(),
             count(&rows, "I", |r| r.mode_end == "slip"),
             count(&rows, "II", |r| r.mode_end == "slip"),
         ),

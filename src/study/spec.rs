@@ -505,7 +505,7 @@ impl Study {
         let spec = scenario
             .specimen_spec(&origin)?
             .expect("a study case has a preset specimen");
-        let hash = fnv1a(&toml::to_string(&scenario).expect("scenario serialises"));
+        let hash = crate::procedure::creep::cache::scenario_hash(&scenario, &origin);
         let key = fnv1a(&format!(
             "{}{}",
             toml::to_string(&scenario.specimen).expect("serialises"),

@@ -280,11 +280,14 @@ impl crate::world::World {
     }
 }
 
-/// The PSC parameter β₂ used by the Table 1 presets (the paper does not give it): with
-/// Table 1's β₁ it makes a bond at 50-80 % of its strength lose a tenth of a 2 mm
-/// diameter in 4·10³ s to 2·10⁷ s (an hour to months), the scale of laboratory creep
-/// tests (VALIDATION.md, "Table 1 mapping").
-pub const TABLE1_BETA2: f64 = 20.0;
+/// The PSC parameter β₂ used by the Table 1 presets (the paper does not give it), found
+/// by `backfill-creep calibrate-psc --type I --resolution test --stress-fraction 0.8
+/// --target-time 1d --seeds 3`: with Table 1's β₁, a Type-I test-resolution specimen
+/// under 80 % of its UCS fails in about one day of PSC time (seed geometric mean), the
+/// scale of a laboratory creep stage (the paper's "short-time creep"). The record is
+/// `validation/calibration/`, and `tests/calibrate02_shipped_beta2.rs` checks that this
+/// constant is its verified value (VALIDATION.md, "PSC time scale").
+pub const TABLE1_BETA2: f64 = 54.8;
 
 impl BondMaterial {
     /// Table 1 of the paper, phyllite (waste rock) bonds: strengths read as MPa (the
@@ -343,21 +346,6 @@ mod tests {
         ] {
             let p = m.psc.unwrap();
             assert!(p.sigma_a_pa < m.tensile_strength);
-        }
-    }
-
-    #[test]
-    fn table1_beta2_gives_hours_to_days() {
-        // Time to lose 0.2 mm of diameter at constant rate, stress ratio 0.5..0.8.
-        for m in [
-            BondMaterial::table1_phyllite(),
-            BondMaterial::table1_cement_tailings(),
-        ] {
-            let p = m.psc.unwrap();
-            for ratio in [0.5, 0.8] {
-                let t = 2e-4 / (p.beta1_m_s * (p.beta2 * ratio).exp());
-                assert!((1e3..1e8).contains(&t), "{} at {ratio}: {t:e} s", m.name);
-            }
         }
     }
 }

@@ -22,6 +22,23 @@ pub fn fnv1a(s: &str) -> String {
     format!("{h:016x}")
 }
 
+/// The identity of a creep run: FNV-1a of the scenario's canonical TOML and of the
+/// specimen description it resolves to (preset and overrides), so that a change of a
+/// preset's default (β₂, say) changes the hash even where the scenario file does not
+/// (a study's resume key). A scenario naming a specimen file hashes the file's path.
+pub fn scenario_hash(sc: &CreepScenario, origin: &str) -> String {
+    let spec = sc
+        .specimen_spec(origin)
+        .ok()
+        .flatten()
+        .map(|s| serde_json::to_string(&s).expect("spec serialises"))
+        .unwrap_or_default();
+    fnv1a(&format!(
+        "{}{spec}",
+        toml::to_string(sc).expect("scenario serialises")
+    ))
+}
+
 /// The specimen of a scenario: loaded, taken from the cache in `out`, or built.
 pub fn obtain_specimen(sc: &CreepScenario, origin: &str, out: &Path) -> Result<Specimen> {
     if let Some(f) = &sc.specimen.file {

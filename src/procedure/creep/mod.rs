@@ -160,7 +160,8 @@ pub struct CreepSummary {
     pub specimen_type: String,
     /// Seed.
     pub seed: u64,
-    /// FNV-1a hash of the scenario's canonical TOML.
+    /// FNV-1a hash of the scenario's canonical TOML and its resolved specimen
+    /// description ([`cache::scenario_hash`]).
     pub scenario_hash: String,
     /// Time to failure in PSC time, s (none if it did not fail).
     pub failure_time_s: Option<f64>,
@@ -210,12 +211,32 @@ pub struct CreepSummary {
     pub post_failure: Option<post_failure::PostFailure>,
     /// The equilibria between corrosion steps: cycles and ratios reached.
     pub equilibrium: EquilibriumSummary,
-    /// Wall time of the whole command, s.
+    /// Wall time of the whole command, s (up to summary.json; the files follow).
     pub wall_time_s: f64,
+    /// Wall time per phase, s.
+    pub phase_wall_times_s: PhaseTimes,
     /// Eq (2) and eq (7) fitted to the creep curve
     /// ([`crate::creep_law::record::fit_creep_record`]), with the reason for any fit that
     /// failed; none if fitting is switched off.
     pub fits: Option<crate::creep_law::record::CreepFitReport>,
+}
+
+/// Wall time per phase of a creep run, s (0 for a phase that did not run or was read
+/// from the cache: a cached specimen or UCS costs only its reading).
+#[derive(Clone, Copy, Debug, Default, Serialize)]
+pub struct PhaseTimes {
+    /// Genesis (or reading the cached specimen).
+    pub specimen: f64,
+    /// The UCS test (or reading its cache).
+    pub ucs: f64,
+    /// The instantaneous load stage.
+    pub load: f64,
+    /// The creep stages to failure.
+    pub creep: f64,
+    /// The post-failure stage and its snapshots.
+    pub post_failure: f64,
+    /// The final snapshot and energy row, stage detection and the creep-law fits.
+    pub fits: f64,
 }
 
 /// Everything a creep run produced (also written to its folder).
@@ -244,11 +265,14 @@ pub fn run_creep(sc: &CreepScenario, origin: &str, out: &Path) -> Result<CreepRu
     std::fs::create_dir_all(out).map_err(|e| Error::io(out, e))?;
     let mut rep = Reporter::new(sc.output.progress);
     rep.line("creep: building the specimen (or reading it from the cache)");
+    let mut times = PhaseTimes::default();
     let specimen = obtain_specimen(sc, origin, out)?;
+    times.specimen = t0.elapsed().as_secs_f64();
     rep.line(&crate::io::output::specimen::summary_text(&specimen));
     rep.line("creep: measuring the UCS (or reading it from the cache)");
     let ucs = obtain_ucs(sc, &specimen, out)?;
-    run_creep_on(sc, origin, out, specimen, ucs, rep, t0)
+    times.ucs = t0.elapsed().as_secs_f64() - times.specimen;
+    run_creep_on(sc, origin, out, specimen, ucs, rep, t0, times)
 }
 
 /// Run the creep stages of `sc` on a given specimen and its UCS (for callers that
@@ -264,7 +288,16 @@ pub fn run_creep_with(
     sc.validate(origin)?;
     std::fs::create_dir_all(out).map_err(|e| Error::io(out, e))?;
     let rep = Reporter::new(sc.output.progress);
-    run_creep_on(sc, origin, out, specimen, ucs, rep, Instant::now())
+    run_creep_on(
+        sc,
+        origin,
+        out,
+        specimen,
+        ucs,
+        rep,
+        Instant::now(),
+        PhaseTimes::default(),
+    )
 }
 
 /// Where a run's rows, progress, snapshots and simulate-style outputs go.
@@ -316,6 +349,7 @@ fn stage_stresses(sc: &CreepScenario, origin: &str, ucs: &UcsResult) -> Result<V
     Ok(stresses)
 }
 
+#[allow(clippy::too_many_arguments)]
 fn run_creep_on(
     sc: &CreepScenario,
     origin: &str,
@@ -324,6 +358,7 @@ fn run_creep_on(
     ucs: UcsResult,
     mut rep: Reporter,
     t0: Instant,
+    mut times: PhaseTimes,
 ) -> Result<CreepRun> {
     rep.line(&format!(
         "creep: UCS {:.3} MPa, E {:.2} GPa",
@@ -364,7 +399,10 @@ fn run_creep_on(
         outputs: Outputs::create(out, false, false, false)?,
     };
 
+    let phase = Instant::now();
     let loaded = load::load_stage(sc, &mut w, stresses[0], area, &mut sinks)?;
+    times.load = phase.elapsed().as_secs_f64();
+    let phase = Instant::now();
     let after_load = loaded.after_load;
     let mut wave_cycles = 0.0;
     let mut min_eq_steps = sc.creep.psc.min_eq_steps;
@@ -398,6 +436,8 @@ fn run_creep_on(
             equilibria: Vec::new(),
         }
     };
+    times.creep = phase.elapsed().as_secs_f64();
+    let phase = Instant::now();
     // The last creep row: a failed run's last creep row is the lost equilibrium.
     let creep_rows_end = sinks.mon.history.len();
     let post = if run.failure_time.is_some() && sc.creep.post_failure_strain > 0.0 {
@@ -412,6 +452,8 @@ fn run_creep_on(
     } else {
         None
     };
+    times.post_failure = phase.elapsed().as_secs_f64();
+    let phase = Instant::now();
     sinks.snap(&w, "final")?;
     sinks.outputs.write(&w, &w.energy())?;
     sinks.outputs.flush()?;
@@ -459,7 +501,7 @@ fn run_creep_on(
         status: run.status,
         specimen_type: specimen.spec.specimen_type.label().into(),
         seed: specimen.spec.seed,
-        scenario_hash: fnv1a(&toml::to_string(sc).expect("scenario serialises")),
+        scenario_hash: cache::scenario_hash(sc, origin),
         failure_time_s: failure_time,
         stage_reached: run.stage_reached,
         stages: run.stage_runs,
@@ -486,6 +528,10 @@ fn run_creep_on(
         crack_classes: CrackSummary::of(&mon.crack_classes),
         equilibrium: EquilibriumSummary::of(sc, &run.equilibria, min_eq_steps, wave_cycles),
         wall_time_s: t0.elapsed().as_secs_f64(),
+        phase_wall_times_s: PhaseTimes {
+            fits: phase.elapsed().as_secs_f64(),
+            ..times
+        },
         fits,
     };
     let run = CreepRun {
