@@ -421,19 +421,8 @@ fn run(cli: Cli) -> Result<()> {
             out,
         } => {
             use backfill_creep::procedure::calibrate;
-            let (mut sc, origin) = match &file {
-                Some(f) => (creep_scenario::load(f)?, f.display().to_string()),
-                None => (
-                    creep_scenario::CreepScenario::default_scenario(),
-                    "<default scenario>".to_string(),
-                ),
-            };
-            if let Some(t) = specimen_type {
-                sc.specimen.specimen_type = t;
-            }
-            if let Some(r) = resolution {
-                sc.specimen.resolution = r;
-            }
+            let (sc, origin) =
+                base_scenario(file.as_deref(), false, specimen_type, resolution, None)?;
             if seeds == 0 || seeds > 1000 {
                 return Err(backfill_creep::Error::argument(
                     "--seeds",
@@ -494,26 +483,8 @@ fn run(cli: Cli) -> Result<()> {
                 }
                 return Ok(());
             }
-            let (mut sc, origin) = match &file {
-                Some(f) => (creep_scenario::load(f)?, f.display().to_string()),
-                None if graded => (
-                    creep_scenario::CreepScenario::graded_scenario(),
-                    "<graded scenario>".to_string(),
-                ),
-                None => (
-                    creep_scenario::CreepScenario::default_scenario(),
-                    "<default scenario>".to_string(),
-                ),
-            };
-            if let Some(t) = specimen_type {
-                sc.specimen.specimen_type = t;
-            }
-            if let Some(r) = resolution {
-                sc.specimen.resolution = r;
-            }
-            if let Some(s) = seed {
-                sc.specimen.seed = s;
-            }
+            let (sc, origin) =
+                base_scenario(file.as_deref(), graded, specimen_type, resolution, seed)?;
             let out = out.unwrap_or_else(|| {
                 PathBuf::from(format!(
                     "out/creep-{}type-{}-{}",
@@ -721,4 +692,37 @@ fn main() {
         eprintln!("error: {e}");
         std::process::exit(1);
     }
+}
+
+/// The creep scenario a command starts from: the file, or the built-in default (the
+/// graded preset with `graded`), with the command line's type, resolution and seed
+/// applied; and its name for error messages.
+fn base_scenario(
+    file: Option<&std::path::Path>,
+    graded: bool,
+    specimen_type: Option<SpecimenType>,
+    resolution: Option<Resolution>,
+    seed: Option<u64>,
+) -> Result<(creep_scenario::CreepScenario, String)> {
+    let (mut sc, origin) = match file {
+        Some(f) => (creep_scenario::load(f)?, f.display().to_string()),
+        None if graded => (
+            creep_scenario::CreepScenario::graded_scenario(),
+            "<graded scenario>".to_string(),
+        ),
+        None => (
+            creep_scenario::CreepScenario::default_scenario(),
+            "<default scenario>".to_string(),
+        ),
+    };
+    if let Some(t) = specimen_type {
+        sc.specimen.specimen_type = t;
+    }
+    if let Some(r) = resolution {
+        sc.specimen.resolution = r;
+    }
+    if let Some(s) = seed {
+        sc.specimen.seed = s;
+    }
+    Ok((sc, origin))
 }

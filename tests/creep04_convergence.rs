@@ -43,12 +43,11 @@ mod measured;
 use backfill_creep::io::input::creep_scenario::{CreepScenario, Progress, StageSpec};
 use backfill_creep::io::input::ucs::UcsSettings;
 use backfill_creep::procedure::creep::{CreepRun, Phase, run_creep_with};
+use backfill_creep::procedure::parallel::map;
 use backfill_creep::procedure::ucs::{UcsResult, run_ucs};
 use backfill_creep::specimen::genesis::{self, Specimen};
 use backfill_creep::specimen::spec::{Resolution, SpecimenSpec, SpecimenType};
 use std::io::Write;
-use std::sync::Mutex;
-use std::sync::atomic::{AtomicUsize, Ordering};
 
 /// The quantities of a run, in order: the four of the pass rule, then the joint's slip
 /// and opening at the instability (reported only).
@@ -147,33 +146,6 @@ fn mean(v: &[[f64; 6]], q: usize) -> f64 {
     v.iter().map(|x| x[q]).sum::<f64>() / v.len() as f64
 }
 
-/// Run `f` over `items` on `jobs` threads; results in item order (independent runs in
-/// parallel, each single-threaded).
-fn parallel<T: Sync, R: Send>(items: &[T], jobs: usize, f: impl Fn(&T) -> R + Sync) -> Vec<R> {
-    let next = AtomicUsize::new(0);
-    let slots: Mutex<Vec<Option<R>>> = Mutex::new((0..items.len()).map(|_| None).collect());
-    std::thread::scope(|s| {
-        for _ in 0..jobs.clamp(1, items.len().max(1)) {
-            s.spawn(|| {
-                loop {
-                    let k = next.fetch_add(1, Ordering::SeqCst);
-                    if k >= items.len() {
-                        break;
-                    }
-                    let r = f(&items[k]);
-                    slots.lock().unwrap()[k] = Some(r);
-                }
-            });
-        }
-    });
-    slots
-        .into_inner()
-        .unwrap()
-        .into_iter()
-        .map(|r| r.unwrap())
-        .collect()
-}
-
 fn specimen(t: SpecimenType, seed: u64) -> (Specimen, UcsResult) {
     let spec = SpecimenSpec {
         seed,
@@ -220,7 +192,7 @@ fn creep_ensemble_converges() {
         .iter()
         .flat_map(|&t| (1..=2 * n).map(move |s| (t, s)))
         .collect();
-    let specimens = parallel(&keys, jobs, |&(t, s)| specimen(t, s));
+    let specimens = map(&keys, jobs, |&(t, s)| specimen(t, s));
     eprintln!(
         "{} specimens in {:.0} s",
         keys.len(),
@@ -237,7 +209,7 @@ fn creep_ensemble_converges() {
             plan.push((t, "noise", seed, ki));
         }
     }
-    let results = parallel(&plan, jobs, |&(t, change, seed, ki)| {
+    let results = map(&plan, jobs, |&(t, change, seed, ki)| {
         let (s, u) = &specimens[ki];
         let c = if change == "noise" { "default" } else { change };
         let name = format!("{}-{change}-{seed}", t.label());

@@ -41,12 +41,12 @@ use crate::io::input::creep_scenario::{CreepScenario, Progress, StageSpec};
 use crate::io::input::validate::{MAX_ITEMS, Range};
 use crate::io::output::calibration::write_outputs;
 use crate::procedure::creep::{obtain_specimen, obtain_ucs, run_creep_with};
+use crate::procedure::parallel::map;
 use crate::procedure::ucs::UcsResult;
 use crate::specimen::genesis::Specimen;
 use crate::specimen::spec::SpecimenType;
 use serde::Serialize;
 use std::path::Path;
-use std::sync::Mutex;
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::Instant;
 
@@ -389,32 +389,6 @@ fn set_beta2(specimen: &mut Specimen, beta2: f64) {
     }
 }
 
-/// Run `f` over `items` on `jobs` threads; results in item order.
-fn parallel<T: Sync, R: Send>(items: &[T], jobs: usize, f: impl Fn(&T) -> R + Sync) -> Vec<R> {
-    let next = AtomicUsize::new(0);
-    let slots: Mutex<Vec<Option<R>>> = Mutex::new((0..items.len()).map(|_| None).collect());
-    std::thread::scope(|s| {
-        for _ in 0..jobs.min(items.len()).max(1) {
-            s.spawn(|| {
-                loop {
-                    let k = next.fetch_add(1, Ordering::SeqCst);
-                    if k >= items.len() {
-                        break;
-                    }
-                    let r = f(&items[k]);
-                    slots.lock().expect("no thread panicked")[k] = Some(r);
-                }
-            });
-        }
-    });
-    slots
-        .into_inner()
-        .expect("no thread panicked")
-        .into_iter()
-        .map(|r| r.expect("every item ran"))
-        .collect()
-}
-
 /// The calibration job: state shared by its phases.
 struct Job<'a> {
     set: &'a CalibrationSettings,
@@ -450,7 +424,7 @@ impl Job<'_> {
             self.out.join("specimens").display()
         ));
         let (set, origin, out) = (self.set, self.origin, self.out);
-        let results = parallel(&todo, set.jobs, |&(t, seed)| -> Result<Prepared> {
+        let results = map(&todo, set.jobs, |&(t, seed)| -> Result<Prepared> {
             let sc = trial_scenario(&set.base, t, seed, set.stress_fraction, None);
             let dir = out
                 .join("specimens")
@@ -485,7 +459,7 @@ impl Job<'_> {
         let (set, origin, out, t0) = (self.set, self.origin, self.out, self.t0);
         let prepared = &self.prepared;
         let done = AtomicUsize::new(0);
-        let results = parallel(plan, set.jobs, |&(role, t, b, seed)| -> Result<Trial> {
+        let results = map(plan, set.jobs, |&(role, t, b, seed)| -> Result<Trial> {
             let start = Instant::now();
             let p = &prepared
                 .iter()

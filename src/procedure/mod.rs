@@ -2,6 +2,7 @@
 
 pub mod calibrate;
 pub mod creep;
+pub mod parallel;
 pub mod simulate;
 pub mod specimen;
 pub mod ucs;
