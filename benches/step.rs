@@ -1,8 +1,16 @@
 //! Criterion benches: one full time step (motion, contact detection, forces) on dense
 //! packings of 2k, 8k and 32k balls with linear contacts, and on 8k and 32k balls with
-//! every touching pair parallel-bonded; and one PSC outer step (corrosion increment plus
-//! re-equilibration) on a small bonded packing. Throughput is reported per ball, so
-//! criterion's "elements/s" is particle-steps per second.
+//! every touching pair parallel-bonded; one PSC outer step (corrosion increment plus
+//! re-equilibration) on a small bonded packing; the bonded step from 1k to 100k balls
+//! (`scaling`: the cost per particle-step should not grow with the size), with the
+//! resident memory each bonded world adds, per ball, printed; and `install_bonds` at
+//! about 10⁴ and 10⁵ bonds (`setup`: linear if the time per bond stays flat).
+//! Throughput is reported per ball (per bond for `setup`), so criterion's
+//! "elements/s" is particle-steps (bonds) per second.
+//!
+//! ```sh
+//! cargo bench --bench step -- scaling   # or setup, step, psc
+//! ```
 
 use backfill_creep::corrosion::{PscSettings, StepControl, run_psc};
 use backfill_creep::packing::dense_packing;
@@ -11,9 +19,9 @@ use backfill_creep::world::bond::{BondInstall, BondMaterial, LinearAtBonding, Ps
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use std::time::Duration;
 
-fn bonded(n: usize) -> World {
-    let mut w = dense_packing(n, 0.001, 42);
-    w.bond_materials.push(BondMaterial {
+/// The benches' bond material: strong (no bond breaks), corroding slowly.
+fn bond_material() -> BondMaterial {
+    BondMaterial {
         name: "b".into(),
         emod: 1e8,
         kratio: 1.5,
@@ -28,16 +36,21 @@ fn bonded(n: usize) -> World {
             beta2: 8.0,
             sigma_a_pa: 0.0,
         }),
-    });
-    w.install_bonds(
-        &BondInstall {
-            material: 0,
-            gap: 0.1e-3,
-            between: None,
-            linear: LinearAtBonding::Reset,
-        },
-        1,
-    );
+    }
+}
+
+/// The benches' bonding rule: every pair within 0.1 mm.
+const BONDING: BondInstall = BondInstall {
+    material: 0,
+    gap: 0.1e-3,
+    between: None,
+    linear: LinearAtBonding::Reset,
+};
+
+fn bonded(n: usize) -> World {
+    let mut w = dense_packing(n, 0.001, 42);
+    w.bond_materials.push(bond_material());
+    w.install_bonds(&BONDING, 1);
     w
 }
 
@@ -66,6 +79,61 @@ fn step(c: &mut Criterion) {
     g.finish();
 }
 
+/// Resident set size of this process, bytes (Linux `/proc/self/statm`; 0 elsewhere).
+fn rss_bytes() -> usize {
+    std::fs::read_to_string("/proc/self/statm")
+        .ok()
+        .and_then(|s| s.split_whitespace().nth(1)?.parse::<usize>().ok())
+        .map_or(0, |pages| pages * 4096)
+}
+
+fn scaling(c: &mut Criterion) {
+    let mut g = c.benchmark_group("scaling");
+    g.measurement_time(Duration::from_secs(5));
+    g.sample_size(10);
+    for n in [1_000usize, 4_000, 16_000, 64_000, 100_000] {
+        let before = rss_bytes();
+        let mut w = bonded(n);
+        w.prepare().unwrap();
+        w.run(20).unwrap();
+        let after = rss_bytes();
+        eprintln!(
+            "scaling: {} balls, {} bonds, {} contacts: {:.0} bytes of resident memory per ball",
+            w.balls.len(),
+            w.bonds.len(),
+            w.contacts.len(),
+            after.saturating_sub(before) as f64 / w.balls.len() as f64
+        );
+        g.throughput(Throughput::Elements(w.balls.len() as u64));
+        g.bench_function(format!("bonded/{}k", n / 1000), |b| {
+            b.iter(|| w.cycle().unwrap())
+        });
+    }
+    g.finish();
+}
+
+fn setup(c: &mut Criterion) {
+    let mut g = c.benchmark_group("setup");
+    g.sample_size(10);
+    for n in [12_000usize, 120_000] {
+        let w0 = dense_packing(n, 0.001, 42);
+        let bonds = bonded(n).bonds.len();
+        g.throughput(Throughput::Elements(bonds as u64));
+        g.bench_function(format!("install_bonds/{}k_bonds", bonds / 1000), |b| {
+            b.iter_batched(
+                || {
+                    let mut w = w0.clone();
+                    w.bond_materials.push(bond_material());
+                    w
+                },
+                |mut w| w.install_bonds(&BONDING, 1),
+                criterion::BatchSize::LargeInput,
+            )
+        });
+    }
+    g.finish();
+}
+
 fn psc_step(c: &mut Criterion) {
     let mut g = c.benchmark_group("psc");
     g.sample_size(10);
@@ -85,5 +153,5 @@ fn psc_step(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, step, psc_step);
+criterion_group!(benches, step, psc_step, scaling, setup);
 criterion_main!(benches);

@@ -79,6 +79,12 @@ pub struct PscSettings {
     pub check_interval: u64,
     /// Steps after which an equilibrium not reached means macroscopic failure.
     pub max_eq_steps: u64,
+    /// Cycles an equilibrium must run after a bond breaks before it can pass
+    /// ([`EquilibriumTest::settle_after_crack`]; 0: none). The creep experiment sets it
+    /// to a stress-wave crossing when `creep.eq_wave_floor = "after_crack"`; not a
+    /// scenario field.
+    #[serde(skip)]
+    pub settle_after_crack: u64,
     /// Step control.
     pub control: StepControl,
     /// PSC time limit, s.
@@ -99,6 +105,7 @@ impl PscSettings {
             min_steps: self.min_eq_steps,
             interval: self.check_interval,
             max_steps: self.max_eq_steps,
+            settle_after_crack: self.settle_after_crack,
         }
     }
 }
@@ -112,6 +119,7 @@ impl Default for PscSettings {
             min_eq_steps: 10,
             check_interval: 50,
             max_eq_steps: 50_000,
+            settle_after_crack: 0,
             control: StepControl::Accuracy { bound: 0.01 },
             time_limit: f64::INFINITY,
             max_psc_steps: 1_000_000,

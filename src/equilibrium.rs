@@ -63,6 +63,10 @@ pub struct EquilibriumTest {
     pub interval: u64,
     /// Cycles after which the equilibrium counts as not reached.
     pub max_steps: u64,
+    /// Cycles that must pass after a bond breaks during this equilibration (or in
+    /// the corrosion step just before it) before a check can pass: the released load's
+    /// stress-wave crossing of the specimen. 0: none.
+    pub settle_after_crack: u64,
 }
 
 impl EquilibriumTest {
@@ -148,12 +152,20 @@ impl World {
 
     /// Cycle until `test` passes (first checked after `min_steps` cycles, then every
     /// `interval`), or until `max_steps` cycles have passed.
+    ///
+    /// With `settle_after_crack > 0`, a check passes only once that many cycles have
+    /// passed since the last crack recorded at or after the start (a crack's `step` is
+    /// the cycle it broke at).
     pub fn equilibrate_by(&mut self, test: &EquilibriumTest) -> Result<Equilibration> {
         let start = self.step;
         self.run(test.min_steps)?;
         loop {
             let ratios = self.equilibrium_ratios();
-            if test.passes(&ratios) {
+            let settled = test.settle_after_crack == 0
+                || self.cracks.last().is_none_or(|c| {
+                    c.step < start || self.step - c.step >= test.settle_after_crack
+                });
+            if settled && test.passes(&ratios) {
                 return Ok(Equilibration {
                     reached: true,
                     cycles: self.step - start,
@@ -303,6 +315,7 @@ mod tests {
             min_steps: 10,
             interval: 50,
             max_steps: 100,
+            settle_after_crack: 0,
         };
         assert!(!t.passes(&r));
         assert!(
@@ -321,5 +334,66 @@ mod tests {
             }
             .passes(&r)
         );
+    }
+
+    /// Oracle: the settle rule by counting. A lone free ball in zero gravity is in
+    /// equilibrium from the start (both ratios 0), so without a crack the first check
+    /// (after `min_steps` = 10 cycles) passes. With a crack recorded at the start, the
+    /// checks at 10, 60 and 110 cycles are refused (fewer than 120 since the crack) and
+    /// the one at 160 passes; a crack from before the start does not count.
+    #[test]
+    fn equilibrium_waits_a_settle_time_after_a_crack() {
+        let mut w = World::new(Settings {
+            gravity: DVec3::ZERO,
+            ..Settings::default()
+        });
+        w.materials.push(crate::world::material::Material {
+            name: "m".into(),
+            density: 1000.0,
+            friction: 0.5,
+            stiffness: crate::world::material::Stiffness::EffectiveModulus {
+                emod_pa: 1e8,
+                kratio: 1.5,
+            },
+        });
+        w.balls.push(
+            1,
+            DVec3::ZERO,
+            DVec3::ZERO,
+            DVec3::ZERO,
+            0.1,
+            1000.0,
+            0,
+            Fixity(0),
+        );
+        let t = EquilibriumTest {
+            criterion: Criterion::Both,
+            average_limit: 1e-4,
+            maximum_limit: 1e-2,
+            min_steps: 10,
+            interval: 50,
+            max_steps: 1000,
+            settle_after_crack: 120,
+        };
+        let e = w.equilibrate_by(&t).unwrap();
+        assert!(e.reached && e.cycles == 10, "{e:?}");
+        let crack = |step| crate::world::Crack {
+            step,
+            time: 0.0,
+            psc_time: 0.0,
+            id_a: 1,
+            id_b: 2,
+            mode: crate::contact::parallel_bond::FailureMode::Tension,
+            position: DVec3::ZERO,
+            normal: DVec3::Z,
+            bond_radius: 0.0,
+            energy: 0.0,
+        };
+        w.cracks.push(crack(w.step));
+        let e = w.equilibrate_by(&t).unwrap();
+        assert!(e.reached && e.cycles == 160, "{e:?}");
+        w.cracks.push(crack(w.step - 1));
+        let e = w.equilibrate_by(&t).unwrap();
+        assert!(e.reached && e.cycles == 10, "{e:?}");
     }
 }

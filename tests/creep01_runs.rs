@@ -21,7 +21,7 @@
 
 mod measured;
 
-use backfill_creep::io::input::creep_scenario::{CreepScenario, Progress, StageSpec};
+use backfill_creep::io::input::creep_scenario::{CreepScenario, Progress, StageSpec, WaveFloor};
 use backfill_creep::io::input::ucs::UcsSettings;
 use backfill_creep::procedure::creep::{CreepRun, run_creep_with};
 use backfill_creep::procedure::ucs::{UcsResult, run_ucs};
@@ -274,6 +274,107 @@ fn halved_load_ramp_changes_ln_tf_within_the_ensemble_scatter() {
         "creep01_runs.default_bonds_broken_in_loading",
         def.summary.bonds_broken_in_loading as f64,
     );
+    assert!(
+        d.abs() <= 0.1 + 3.0 * sd,
+        "Δ ln t_f {d} beyond 0.1 + 3 × {sd}"
+    );
+}
+
+/// The `after_crack` floor, checked from a run's own records: every creep equilibrium
+/// (a history row) comes at least `min_cycles` after the one before, and one that
+/// follows a new crack comes at least the settle time (a wave crossing) after the
+/// latest crack (the cracks' own steps). Returns how many equilibria followed a crack.
+fn check_after_crack_floor(r: &CreepRun) -> usize {
+    let e = &r.summary.equilibrium;
+    assert_eq!(e.wave_floor, WaveFloor::AfterCrack);
+    assert!(e.settle_after_crack_cycles as f64 >= e.wave_crossing_cycles);
+    let creep: Vec<_> = r
+        .history
+        .iter()
+        .filter(|h| h.phase == backfill_creep::procedure::creep::Phase::Creep)
+        .collect();
+    let mut after_crack = 0;
+    // The last creep row is the lost equilibrium, not a reached one.
+    for w in creep[..creep.len() - 1].windows(2) {
+        let (a, b) = (w[0], w[1]);
+        assert!(b.step - a.step >= e.min_cycles, "{} -> {}", a.step, b.step);
+        if b.cracks_tension + b.cracks_shear > a.cracks_tension + a.cracks_shear {
+            let last = r
+                .world
+                .cracks
+                .iter()
+                .filter(|c| c.step <= b.step)
+                .map(|c| c.step)
+                .max()
+                .unwrap();
+            assert!(
+                b.step - last >= e.settle_after_crack_cycles,
+                "equilibrium at step {} only {} cycles after a crack",
+                b.step,
+                b.step - last
+            );
+            after_crack += 1;
+        }
+    }
+    assert!(after_crack > 0);
+    after_crack
+}
+
+/// DEM cycles of a run's creep phase (first to last creep row).
+fn creep_cycles(r: &CreepRun) -> u64 {
+    let mut c = r
+        .history
+        .iter()
+        .filter(|h| h.phase == backfill_creep::procedure::creep::Phase::Creep);
+    let first = c.next().unwrap().step;
+    c.next_back().map_or(0, |h| h.step - first)
+}
+
+/// The faster equilibrium option (`creep.eq_wave_floor = "after_crack"` with
+/// `psc.criterion = "both"`) on the Type-I seed-1 specimen: the floor rule holds on
+/// the run's own records (see [`check_after_crack_floor`]), the creep phase takes fewer
+/// cycles than the default's, and ln t_f moves from the default's by at most C14's 0.1
+/// plus three per-seed paired sd that the `after_crack` ensemble measured between the
+/// two floors (`validation/ignored.json`).
+#[test]
+fn after_crack_floor_waits_a_crossing_after_every_break() {
+    let (s, u) = prepared(SpecimenType::I);
+    let mut sc = scenario(SpecimenType::I, 0.8);
+    sc.creep.post_failure_strain = 0.0;
+    sc.creep.eq_wave_floor = WaveFloor::AfterCrack;
+    sc.creep.psc.criterion = backfill_creep::equilibrium::Criterion::Both;
+    let fast = run_creep_with(
+        &sc,
+        "after_crack",
+        &out_dir("after_crack"),
+        s.clone(),
+        u.clone(),
+    )
+    .unwrap();
+    let n = check_after_crack_floor(&fast);
+    let def = run_i();
+    let d = fast.summary.failure_time_s.expect("failed").ln()
+        - def.summary.failure_time_s.expect("failed").ln();
+    let sd = ignored_value("creep04_after_crack.I.eq_wave_every.ln_failure_time.paired_sd");
+    let (cf, cd) = (creep_cycles(&fast), creep_cycles(def));
+    eprintln!(
+        "after_crack: Δ ln t_f = {d:+.4} (bound 0.1 + 3 × {sd:.4}); creep cycles {cf} \
+         against {cd}; {n} of {} equilibria followed a crack",
+        fast.summary.equilibrium.count
+    );
+    measured::record("creep01_runs.after_crack_dln_tf", d);
+    measured::record("creep01_runs.after_crack_creep_cycles", cf as f64);
+    measured::record("creep01_runs.default_creep_cycles", cd as f64);
+    measured::record("creep01_runs.after_crack_eq_after_crack", n as f64);
+    measured::record(
+        "creep01_runs.after_crack_eq_count",
+        fast.summary.equilibrium.count as f64,
+    );
+    measured::record(
+        "creep01_runs.after_crack_eq_cycles_median",
+        fast.summary.equilibrium.cycles_median as f64,
+    );
+    assert!(cf < cd, "{cf} creep cycles against the default's {cd}");
     assert!(
         d.abs() <= 0.1 + 3.0 * sd,
         "Δ ln t_f {d} beyond 0.1 + 3 × {sd}"
@@ -702,7 +803,19 @@ fn post_failure_stage_reaches_its_strain_target() {
             s.load_strain_rate_per_s, s.bonds_broken_in_loading
         );
         assert!(e.count > 0 && e.cycles_min >= e.min_cycles && e.cycles_max <= e.max_cycles);
-        assert!(e.min_cycles as f64 >= e.wave_crossing_cycles);
+        // The floor. "every" (the default): every equilibrium ran at least a wave
+        // crossing. "after_crack": checked from the run itself, every creep equilibrium
+        // (a history row) that follows a new crack comes at least a crossing after the
+        // latest crack (the cracks' own steps).
+        match e.wave_floor {
+            WaveFloor::Every => {
+                assert!(e.min_cycles as f64 >= e.wave_crossing_cycles);
+                assert_eq!(e.settle_after_crack_cycles, 0);
+            }
+            WaveFloor::AfterCrack => {
+                check_after_crack_floor(r);
+            }
+        }
         assert!(s.load_strain_rate_per_s <= rate * (1.0 + 1e-12));
     }
 }

@@ -5,7 +5,14 @@
 //! scenario is compared with three changes, one at a time:
 //! * `eq_limit_x0.1`: the equilibrium limits tightened ten times (average and maximum);
 //! * `divisor_x2`: psc.fis's step divisor doubled (4 → 8);
-//! * `ramp_half`: the load stage's strain rate halved (0.1 → 0.05 /s).
+//! * `ramp_half`: the load stage's strain rate halved (0.1 → 0.05 /s);
+//! * `eq_wave_after_crack`: the faster equilibrium option, the stress-wave crossing run
+//!   only after a bond breaks and both ratios deciding (the default runs the crossing
+//!   in every equilibrium and asks the average ratio).
+//!
+//! `CREEP_CONV_BASE=after_crack` centres the ensemble on the faster option instead
+//! (its rows are keyed `creep04_after_crack.*`, and the other-floor row is then
+//! `eq_wave_every`).
 //!
 //! **Quantities** (per run): ln of the time to failure; the creep strain (axial strain
 //! beyond the end of loading) at 90 % of the life, interpolated linearly in PSC time
@@ -24,7 +31,7 @@
 //! given friction 0.3 (the specimen's default is 0); its changes, the slip and opening
 //! of the joint at the instability among them, are reported, never asserted.
 //!
-//! **Cost.** 2 types × (5 settings × 5 seeds + 5 noise seeds) = 60 creep runs on 20
+//! **Cost.** 2 types × (6 settings × 5 seeds + 5 noise seeds) = 70 creep runs on 20
 //! specimens (each seed's genesis and UCS built once and shared by its settings), in
 //! parallel over the cores (`CREEP_CONV_JOBS`, default all; every run is single-threaded
 //! and deterministic, so the results do not depend on it). Hence `#[ignore]`:
@@ -40,7 +47,8 @@
 
 mod measured;
 
-use backfill_creep::io::input::creep_scenario::{CreepScenario, Progress, StageSpec};
+use backfill_creep::equilibrium::Criterion;
+use backfill_creep::io::input::creep_scenario::{CreepScenario, Progress, StageSpec, WaveFloor};
 use backfill_creep::io::input::ucs::UcsSettings;
 use backfill_creep::procedure::creep::{CreepRun, Phase, run_creep_with};
 use backfill_creep::procedure::parallel::map;
@@ -63,18 +71,61 @@ const QUANTITIES: [&str; 6] = [
 const RULED: usize = 4;
 
 /// The settings: the default, the three convergence changes, the sensitivity row.
-const CHANGES: [&str; 5] = [
+/// `eq_wave_other` is the other equilibrium floor (see [`Base`]).
+const CHANGES: [&str; 6] = [
     "default",
     "eq_limit_x0.1",
     "divisor_x2",
     "ramp_half",
+    "eq_wave_other",
     "platen_friction_0.3",
 ];
-/// Settings `1..CONVERGENCE_END` are convergence changes; the rest sensitivity rows.
-const CONVERGENCE_END: usize = 4;
 
-fn scenario(t: SpecimenType, seed: u64, change: &str) -> CreepScenario {
+/// The settings the ensemble is centred on (`CREEP_CONV_BASE`).
+#[derive(Clone, Copy, PartialEq)]
+enum Base {
+    /// The default scenario (`every`): a wave crossing in every equilibrium, the
+    /// average ratio deciding.
+    Every,
+    /// The faster option (`after_crack`): the crossing only after a bond breaks,
+    /// both ratios deciding.
+    AfterCrack,
+}
+
+impl Base {
+    /// Key prefix of the recorded values.
+    fn prefix(self) -> &'static str {
+        match self {
+            Base::Every => "creep04",
+            Base::AfterCrack => "creep04_after_crack",
+        }
+    }
+    /// The name of the `eq_wave_other` change in the report and the keys.
+    fn other(self) -> &'static str {
+        match self {
+            Base::Every => "eq_wave_after_crack",
+            Base::AfterCrack => "eq_wave_every",
+        }
+    }
+    fn apply(self, sc: &mut CreepScenario) {
+        match self {
+            Base::Every => {
+                sc.creep.eq_wave_floor = WaveFloor::Every;
+                sc.creep.psc.criterion = Criterion::Average;
+            }
+            Base::AfterCrack => {
+                sc.creep.eq_wave_floor = WaveFloor::AfterCrack;
+                sc.creep.psc.criterion = Criterion::Both;
+            }
+        }
+    }
+}
+/// Settings `1..CONVERGENCE_END` are convergence changes; the rest sensitivity rows.
+const CONVERGENCE_END: usize = 5;
+
+fn scenario(base: Base, t: SpecimenType, seed: u64, change: &str) -> CreepScenario {
     let mut sc = CreepScenario::default_scenario();
+    base.apply(&mut sc);
     sc.specimen.specimen_type = t;
     sc.specimen.resolution = Resolution::Test;
     sc.specimen.seed = seed;
@@ -102,6 +153,10 @@ fn scenario(t: SpecimenType, seed: u64, change: &str) -> CreepScenario {
             }
         }
         "ramp_half" => sc.creep.load_strain_rate_per_s *= 0.5,
+        "eq_wave_other" => match base {
+            Base::Every => Base::AfterCrack.apply(&mut sc),
+            Base::AfterCrack => Base::Every.apply(&mut sc),
+        },
         "platen_friction_0.3" => sc.creep.platen_friction = Some(0.3),
         other => panic!("unknown change {other}"),
     }
@@ -156,17 +211,17 @@ fn specimen(t: SpecimenType, seed: u64) -> (Specimen, UcsResult) {
     (s, u)
 }
 
-/// A key's name: `creep04.<type>.<change>.<quantity>.<what>`, dots in names as `_`.
-fn key(t: &str, change: &str, q: &str, what: &str) -> String {
+/// A key's name: `<prefix>.<type>.<change>.<quantity>.<what>`, dots in names as `_`.
+fn key(prefix: &str, t: &str, change: &str, q: &str, what: &str) -> String {
     format!(
-        "creep04.{t}.{}.{}.{what}",
+        "{prefix}.{t}.{}.{}.{what}",
         change.replace('.', "_"),
         q.replace('.', "_")
     )
 }
 
 #[test]
-#[ignore = "heavy: 60 creep runs, about an hour on 2 cores; command and wall time in VALIDATION.md (C14)"]
+#[ignore = "heavy: 70 creep runs, about an hour on 2 cores; command and wall time in VALIDATION.md (C14)"]
 fn creep_ensemble_converges() {
     let t0 = std::time::Instant::now();
     let n: u64 = std::env::var("CREEP_CONV_SEEDS")
@@ -186,6 +241,12 @@ fn creep_ensemble_converges() {
             o => panic!("CREEP_CONV_TYPES: unknown type {o}"),
         })
         .collect();
+    let base = match std::env::var("CREEP_CONV_BASE").as_deref() {
+        Err(_) | Ok("every") => Base::Every,
+        Ok("after_crack") => Base::AfterCrack,
+        Ok(o) => panic!("CREEP_CONV_BASE: {o} is not every or after_crack"),
+    };
+    let prefix = base.prefix();
     let dir = std::env::temp_dir().join(format!("backfill-creep-conv-{}", std::process::id()));
     // Specimens: seeds 1..=n (main) and n+1..=2n (noise) of each type, built once.
     let keys: Vec<(SpecimenType, u64)> = types
@@ -214,7 +275,7 @@ fn creep_ensemble_converges() {
         let c = if change == "noise" { "default" } else { change };
         let name = format!("{}-{change}-{seed}", t.label());
         let r = run_creep_with(
-            &scenario(t, seed, c),
+            &scenario(base, t, seed, c),
             &name,
             &dir.join(&name),
             s.clone(),
@@ -245,8 +306,13 @@ fn creep_ensemble_converges() {
         };
         let default = set("default");
         let noise = set("noise");
-        for (ci, change) in CHANGES.iter().enumerate().skip(1) {
+        for (ci, &change) in CHANGES.iter().enumerate().skip(1) {
             let qs = set(change);
+            let change = if change == "eq_wave_other" {
+                base.other()
+            } else {
+                change
+            };
             for (qi, q) in QUANTITIES.iter().enumerate() {
                 let (m0, m1) = (mean(&default, qi), mean(&qs, qi));
                 let floor = (m0 - mean(&noise, qi)).abs();
@@ -288,21 +354,21 @@ fn creep_ensemble_converges() {
                     }
                 );
                 let l = t.label();
-                measured::record_ignored(&key(l, change, q, "default"), m0);
-                measured::record_ignored(&key(l, change, q, "change"), d);
-                measured::record_ignored(&key(l, change, q, "floor"), floor);
-                measured::record_ignored(&key(l, change, q, "paired_sd"), paired_sd);
+                measured::record_ignored(&key(prefix, l, change, q, "default"), m0);
+                measured::record_ignored(&key(prefix, l, change, q, "change"), d);
+                measured::record_ignored(&key(prefix, l, change, q, "floor"), floor);
+                measured::record_ignored(&key(prefix, l, change, q, "paired_sd"), paired_sd);
                 if ruled && !pass {
                     failures.push(format!("type {} {change} {q}", t.label()));
                 }
             }
         }
     }
-    measured::record_ignored("creep04.wall_time_s", t0.elapsed().as_secs_f64());
-    measured::record_ignored("creep04.runs", plan.len() as f64);
+    measured::record_ignored(&format!("{prefix}.wall_time_s"), t0.elapsed().as_secs_f64());
+    measured::record_ignored(&format!("{prefix}.runs"), plan.len() as f64);
     let out = measured::dir();
     std::fs::create_dir_all(&out).unwrap();
-    std::fs::File::create(out.join("creep04_convergence.csv"))
+    std::fs::File::create(out.join(format!("{prefix}_convergence.csv")))
         .unwrap()
         .write_all(csv.as_bytes())
         .unwrap();

@@ -92,6 +92,24 @@ pub struct StageSpec {
     pub duration_s: Option<f64>,
 }
 
+/// Which equilibria of the creep stage must run `eq_min_wave_crossings` stress-wave
+/// crossings.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum WaveFloor {
+    /// Every equilibrium runs the crossings before its first check. The default (C14
+    /// in VALIDATION.md).
+    #[default]
+    Every,
+    /// Only an equilibrium in which (or in whose corrosion step) a bond broke: it
+    /// cannot pass until the crossings have run since the last break. The others are
+    /// checked from `psc.min_eq_steps` on, and are left to the ratio test, so pair this
+    /// with `psc.criterion = "both"` (the maximum ratio sees a body left unbalanced).
+    /// About three times faster; its seed means agree with the default's, but single
+    /// seeds can take another branch (C14).
+    AfterCrack,
+}
+
 /// Loading and corrosion.
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields)]
@@ -113,6 +131,9 @@ pub struct CreepSettings {
     /// density scaling); never fewer than `psc.min_eq_steps`.
     #[serde(default = "default_crossings")]
     pub eq_min_wave_crossings: f64,
+    /// Which equilibria the wave-crossing minimum applies to ([`WaveFloor`]).
+    #[serde(default)]
+    pub eq_wave_floor: WaveFloor,
     /// The instantaneous load stage ends when the platen force is within this
     /// fraction of its target and the equilibrium ratio is below the PSC limit.
     #[serde(default = "default_load_tolerance")]
@@ -465,9 +486,41 @@ fn merge(base: &mut toml::Table, over: &toml::Table) {
 
 /// Parse a scenario; `file` names it in errors.
 pub fn parse(text: &str, file: &str) -> Result<CreepScenario> {
-    let sc: CreepScenario = deserialize_toml(text, file, "")?;
+    let mut sc: CreepScenario = deserialize_toml(text, file, "")?;
+    psc_defaults_from_creep(&mut sc, text, file)?;
     sc.validate(file)?;
     Ok(sc)
+}
+
+/// A `[creep.psc]` table that names only some fields: the others take the creep
+/// experiment's defaults ([`default_psc`], as for an absent table), not the generic
+/// [`PscSettings::default`] that serde fills them from (whose ratio limit, guards and
+/// density scaling belong to the single-bond PSC runs).
+fn psc_defaults_from_creep(sc: &mut CreepScenario, text: &str, file: &str) -> Result<()> {
+    let given: toml::Table = deserialize_toml(text, file, "")?;
+    let Some(keys) = given
+        .get("creep")
+        .and_then(|c| c.get("psc"))
+        .and_then(|p| p.as_table())
+    else {
+        return Ok(());
+    };
+    let bad = |e: String| Error::Scenario {
+        file: file.into(),
+        field: "creep.psc".into(),
+        message: e,
+    };
+    let mut merged = toml::Table::try_from(default_psc()).map_err(|e| bad(e.to_string()))?;
+    let mine = toml::Table::try_from(&sc.creep.psc).map_err(|e| bad(e.to_string()))?;
+    for k in keys.keys() {
+        if let Some(v) = mine.get(k) {
+            merged.insert(k.clone(), v.clone());
+        }
+    }
+    sc.creep.psc = merged
+        .try_into()
+        .map_err(|e: toml::de::Error| bad(e.to_string()))?;
+    Ok(())
 }
 
 /// Read a scenario file.
@@ -479,6 +532,24 @@ pub fn load(path: &Path) -> Result<CreepScenario> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Oracle: the built-in default scenario's `[creep.psc]`. A table that names one
+    /// field changes that field only.
+    #[test]
+    fn a_partial_psc_table_keeps_the_creep_defaults() {
+        let d = CreepScenario::default_scenario();
+        let (head, rest) = DEFAULT_SCENARIO.split_once("[creep.psc]").unwrap();
+        let tail = &rest[rest.find("\n[").unwrap()..];
+        let text =
+            format!("{head}[creep.psc]\ncontrol = {{ mode = \"accuracy\", bound = 0.02 }}\n{tail}");
+        let sc = parse(&text, "t.toml").unwrap();
+        let mut want = d.creep.psc.clone();
+        want.control = crate::corrosion::StepControl::Accuracy { bound: 0.02 };
+        assert_eq!(sc.creep.psc, want);
+        // An absent table is the default one.
+        let sc = parse(&format!("{head}{tail}"), "t.toml").unwrap();
+        assert_eq!(sc.creep.psc, d.creep.psc);
+    }
 
     #[test]
     fn graded_preset_is_the_default_but_for_its_rising_stages() {

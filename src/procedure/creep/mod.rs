@@ -51,7 +51,7 @@ pub use detect::{CreepStages, detect_stages};
 use crate::energy::EnergyReport;
 use crate::equilibrium::{Criterion, Ratios};
 use crate::error::{Error, Result};
-use crate::io::input::creep_scenario::CreepScenario;
+use crate::io::input::creep_scenario::{CreepScenario, WaveFloor};
 use crate::io::output::creep::write_outputs;
 use crate::io::output::simulate::Outputs;
 use crate::io::output::vtu::{PvdWriter, rock_id_per_ball, write_balls_vtu};
@@ -406,6 +406,7 @@ fn run_creep_on(
     let after_load = loaded.after_load;
     let mut wave_cycles = 0.0;
     let mut min_eq_steps = sc.creep.psc.min_eq_steps;
+    let mut settle = 0;
     let run = if loaded.status.is_empty() {
         let fail_strain = sc.creep.failure_strain_factor * ucs.strain_at_peak;
         if sc.creep.psc.density_scaling {
@@ -414,8 +415,14 @@ fn run_creep_on(
             w.apply_density_scaling()?;
         }
         wave_cycles = wave_crossing_cycles(&w, &specimen, ucs.youngs_modulus_pa);
-        min_eq_steps =
-            min_eq_steps.max(libm::ceil(sc.creep.eq_min_wave_crossings * wave_cycles) as u64);
+        let floor = libm::ceil(sc.creep.eq_min_wave_crossings * wave_cycles) as u64;
+        settle = match sc.creep.eq_wave_floor {
+            WaveFloor::Every => {
+                min_eq_steps = min_eq_steps.max(floor);
+                0
+            }
+            WaveFloor::AfterCrack => floor,
+        };
         stages::run_stages(
             sc,
             &mut w,
@@ -423,7 +430,7 @@ fn run_creep_on(
             area,
             after_load,
             fail_strain,
-            min_eq_steps,
+            (min_eq_steps, settle),
             &mut sinks,
         )?
     } else {
@@ -526,7 +533,12 @@ fn run_creep_on(
         kinematics_at_last_equilibrium: Kinematics::of(&mon.history[last_eq], "last equilibrium"),
         kinematics_at_end: Kinematics::of(mon.history.last().expect("rows"), "end of the run"),
         crack_classes: CrackSummary::of(&mon.crack_classes),
-        equilibrium: EquilibriumSummary::of(sc, &run.equilibria, min_eq_steps, wave_cycles),
+        equilibrium: EquilibriumSummary::of(
+            sc,
+            &run.equilibria,
+            (min_eq_steps, settle),
+            wave_cycles,
+        ),
         wall_time_s: t0.elapsed().as_secs_f64(),
         phase_wall_times_s: PhaseTimes {
             fits: phase.elapsed().as_secs_f64(),
@@ -562,6 +574,11 @@ pub struct EquilibriumSummary {
     pub min_cycles: u64,
     /// One stress-wave crossing of the specimen, in cycles.
     pub wave_crossing_cycles: f64,
+    /// Which equilibria run the wave-crossing minimum (`creep.eq_wave_floor`).
+    pub wave_floor: WaveFloor,
+    /// Cycles an equilibrium runs after a bond breaks before it can pass (0: none;
+    /// the wave-crossing minimum under `eq_wave_floor = "after_crack"`).
+    pub settle_after_crack_cycles: u64,
     /// Cap: no equilibrium within it is failure.
     pub max_cycles: u64,
     /// Equilibria reached.
@@ -585,7 +602,12 @@ pub struct EquilibriumSummary {
 }
 
 impl EquilibriumSummary {
-    fn of(sc: &CreepScenario, eq: &[(u64, Ratios)], min_cycles: u64, wave: f64) -> Self {
+    fn of(
+        sc: &CreepScenario,
+        eq: &[(u64, Ratios)],
+        (min_cycles, settle): (u64, u64),
+        wave: f64,
+    ) -> Self {
         let p = &sc.creep.psc;
         let mut s = EquilibriumSummary {
             criterion: p.criterion,
@@ -593,6 +615,8 @@ impl EquilibriumSummary {
             maximum_limit: p.max_ratio_limit,
             min_cycles,
             wave_crossing_cycles: wave,
+            wave_floor: sc.creep.eq_wave_floor,
+            settle_after_crack_cycles: settle,
             max_cycles: p.max_eq_steps,
             count: eq.len(),
             ..Default::default()

@@ -31,7 +31,8 @@ pub(super) struct StagesRun {
 
 /// Run the creep stages at `stresses` (Pa) over the platen area `area` (m²), from the
 /// axial strain `after_load`, with `fail_strain` the axial-strain guard and
-/// `min_eq_steps` the cycles before an equilibrium's first check.
+/// `(min_eq_steps, settle_after_crack)` the cycles before an equilibrium's first check
+/// and those it must run after a bond breaks ([`crate::corrosion::PscSettings`]).
 #[allow(clippy::too_many_arguments)]
 pub(super) fn run_stages(
     sc: &CreepScenario,
@@ -40,7 +41,7 @@ pub(super) fn run_stages(
     area: f64,
     after_load: f64,
     fail_strain: f64,
-    min_eq_steps: u64,
+    (min_eq_steps, settle_after_crack): (u64, u64),
     sinks: &mut Sinks,
 ) -> Result<StagesRun> {
     let mut stage_runs = Vec::new();
@@ -67,6 +68,7 @@ pub(super) fn run_stages(
         w.servos[0].target_force = stresses[k] * area;
         let mut psc = sc.creep.psc.clone();
         psc.min_eq_steps = min_eq_steps;
+        psc.settle_after_crack = settle_after_crack;
         psc.time_limit = stage_end.min(sc.creep.psc.time_limit);
         psc.max_psc_steps = sc
             .creep
