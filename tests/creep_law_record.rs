@@ -223,21 +223,7 @@ fn both_laws_fit_the_test_type_i_creep_curve() {
         env!("CARGO_MANIFEST_DIR"),
         "/tests/data/creep_type_I_test_history.csv"
     );
-    let mut rdr = csv::Reader::from_path(path).unwrap();
-    let (mut ts, mut ys) = (Vec::new(), Vec::new());
-    let rows: Vec<csv::StringRecord> = rdr.records().map(|r| r.unwrap()).collect();
-    // creep rows up to the last equilibrium (the last row is the lost one)
-    for r in &rows[..rows.len() - 1] {
-        if &r[1] == "0" {
-            continue;
-        }
-        let t: f64 = r[0].parse().unwrap();
-        if ts.last().is_some_and(|&l| t <= l) {
-            continue;
-        }
-        ts.push(t);
-        ys.push(r[3].parse::<f64>().unwrap());
-    }
+    let (ts, ys) = read_record(path);
     // The servo target of the run (0.8 x UCS 7.0906 MPa), as in its summary.json.
     let h = StressHistory::constant(5_672_494.671583038).unwrap();
     let rep = fit_creep_record(&ts, &ys, &h, &bounds(2_086_030_075.621_033_4));
@@ -262,6 +248,69 @@ fn both_laws_fit_the_test_type_i_creep_curve() {
             assert!(w.r2 > 0.9, "{key} whole r2 {}", w.r2);
             assert!(a.r2 > 0.9, "{key} accelerating r2 {}", a.r2);
         }
+    }
+    println!("{:?}", rep.accelerating_verdict);
+    assert!(rep.accelerating_verdict.is_some());
+}
+
+/// The creep rows of a history file (columns PSC time, stage, stress, axial strain), up
+/// to the last equilibrium (the last row is the lost one); a repeated time keeps its
+/// first row.
+fn read_record(path: &str) -> (Vec<f64>, Vec<f64>) {
+    let mut rdr = csv::Reader::from_path(path).unwrap();
+    let (mut ts, mut ys) = (Vec::new(), Vec::new());
+    let rows: Vec<csv::StringRecord> = rdr.records().map(|r| r.unwrap()).collect();
+    for r in &rows[..rows.len() - 1] {
+        if &r[1] == "0" {
+            continue;
+        }
+        let t: f64 = r[0].parse().unwrap();
+        if ts.last().is_some_and(|&l| t <= l) {
+            continue;
+        }
+        ts.push(t);
+        ys.push(r[3].parse::<f64>().unwrap());
+    }
+    (ts, ys)
+}
+
+/// A default-resolution creep curve (`tests/data/creep_type_I_default_history.csv`: the
+/// load and creep rows of `creep --type I` with `creep.eq_wave_floor = "after_crack"`,
+/// β₂ = 54.8; 4 353 equilibria over 1.14e6 s, its accelerating stage from 1.03e6 s as its
+/// stage detection found). Regression: at these times eq (7)'s accelerating-stage fit
+/// walked to where exp(k t) is finite but its derivative in k is not, and every start was
+/// lost ("the model is not finite at the start values"). Now every fit of both laws must
+/// succeed with finite parameters and statistics; its R² is recorded, not asserted.
+#[test]
+fn both_laws_fit_a_default_resolution_creep_curve() {
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/tests/data/creep_type_I_default_history.csv"
+    );
+    let (ts, ys) = read_record(path);
+    let h = StressHistory::constant(5_581_096.195_652_464).unwrap();
+    let rep = fit_creep_record(&ts, &ys, &h, &bounds(1_028_676.013_522_144_6));
+    assert!(rep.failures().is_empty(), "{:?}", rep.failures());
+    for law in &rep.laws {
+        for f in [
+            law.whole.as_ref().unwrap(),
+            law.accelerating.as_ref().unwrap(),
+        ] {
+            assert!(
+                f.params.0.iter().all(|(_, v)| v.is_finite()),
+                "{:?}",
+                f.params
+            );
+            assert!(f.r2.is_finite() && f.aic.is_finite() && f.rmse.is_finite());
+        }
+        let key = if law.model == Model::Eq2 {
+            "eq2"
+        } else {
+            "eq7"
+        };
+        let a = law.accelerating.as_ref().unwrap();
+        measured::record(&format!("creep_law_record.default_{key}_acc_r2"), a.r2);
+        measured::record(&format!("creep_law_record.default_{key}_acc_aic"), a.aic);
     }
     println!("{:?}", rep.accelerating_verdict);
     assert!(rep.accelerating_verdict.is_some());

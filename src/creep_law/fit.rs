@@ -575,6 +575,7 @@ impl<'a> Problem<'a> {
         let (n, p) = (self.points.len(), self.free.len());
         let mut theta = theta0.to_vec();
         let mut jac = Mat::<f64>::zeros(n, p);
+        let mut jac_trial = Mat::<f64>::zeros(n, p);
         let (mut r, mut chi2) = self.evaluate(&theta, Some(&mut jac))?;
         let mut mu = 1e-3;
         let mut iterations = 0;
@@ -600,9 +601,12 @@ impl<'a> Problem<'a> {
                 let delta = llt.solve(&g);
                 let trial: Vec<f64> = (0..p).map(|j| theta[j] + delta[(j, 0)]).collect();
                 let step = (0..p).map(|j| delta[(j, 0)].abs()).fold(0.0, f64::max);
-                match self.evaluate(&trial, None) {
-                    Some((_, c)) if c < chi2 => {
-                        accepted = Some((trial, c, step));
+                // A trial is taken only where the Jacobian is finite too: the next
+                // iteration needs it (an exp(k t) near overflow has a finite value and
+                // an infinite derivative in k).
+                match self.evaluate(&trial, Some(&mut jac_trial)) {
+                    Some((rt, c)) if c < chi2 => {
+                        accepted = Some((trial, rt, c, step));
                         break;
                     }
                     _ => {
@@ -613,13 +617,14 @@ impl<'a> Problem<'a> {
                     }
                 }
             }
-            let Some((trial, c, step)) = accepted else {
+            let Some((trial, rt, c, step)) = accepted else {
                 converged = true; // no step decreases chi2: at a (numerical) minimum
                 break;
             };
             let decrease = chi2 - c;
             theta = trial;
-            (r, chi2) = self.evaluate(&theta, Some(&mut jac))?;
+            (r, chi2) = (rt, c);
+            std::mem::swap(&mut jac, &mut jac_trial);
             mu = (mu / 3.0).max(1e-15);
             if step < 1e-12 || decrease <= 1e-15 * chi2 || chi2 == 0.0 {
                 converged = true;
@@ -939,12 +944,12 @@ fn start_values(
     let start_from = |i2: usize, i3: usize, i4: usize, c: [f64; 4]| -> Vec<f64> {
         let csum = c[0] + c[1] + c[2];
         let floor_c = if csum > 0.0 { 1e-3 * csum } else { 1.0 };
-        let cc = |x: f64| if x > 0.0 { x } else { floor_c };
-        let d = if c[3] > 0.0 {
-            c[3]
-        } else {
-            1e-3 * floor_c / t_hi
-        };
+        // A coefficient at (or rounding to) zero is an active constraint: below 1e-9 of
+        // its floor its reciprocal (a modulus or viscosity) could overflow to inf, which
+        // no start may hold.
+        let cc = |x: f64| if x > 1e-9 * floor_c { x } else { floor_c };
+        let d_floor = 1e-3 * floor_c / t_hi;
+        let d = if c[3] > 1e-9 * d_floor { c[3] } else { d_floor };
         let tau2 = tau2s[i2];
         let (_, alpha, tau3) = c3key[i3];
         let (k, sf) = c4key[i4];
