@@ -364,8 +364,14 @@ fn creep_ensemble_converges() {
             }
         }
     }
-    measured::record_ignored(&format!("{prefix}.wall_time_s"), t0.elapsed().as_secs_f64());
-    measured::record_ignored(&format!("{prefix}.runs"), plan.len() as f64);
+    // Run count and wall time: for both types under `<prefix>.`, for one under
+    // `<prefix>.<type>.` (the types may be run in separate sittings).
+    let scope = match types.as_slice() {
+        [t] => format!("{prefix}.{}", t.label()),
+        _ => prefix.to_string(),
+    };
+    measured::record_ignored(&format!("{scope}.wall_time_s"), t0.elapsed().as_secs_f64());
+    measured::record_ignored(&format!("{scope}.runs"), plan.len() as f64);
     let out = measured::dir();
     std::fs::create_dir_all(&out).unwrap();
     std::fs::File::create(out.join(format!("{prefix}_convergence.csv")))
