@@ -116,16 +116,13 @@ fn setup(c: &mut Criterion) {
     let mut g = c.benchmark_group("setup");
     g.sample_size(10);
     for n in [12_000usize, 120_000] {
-        let w0 = dense_packing(n, 0.001, 42);
-        let bonds = bonded(n).bonds.len();
+        let mut w0 = dense_packing(n, 0.001, 42);
+        w0.bond_materials.push(bond_material());
+        let bonds = w0.clone().install_bonds(&BONDING, 1);
         g.throughput(Throughput::Elements(bonds as u64));
         g.bench_function(format!("install_bonds/{}k_bonds", bonds / 1000), |b| {
             b.iter_batched(
-                || {
-                    let mut w = w0.clone();
-                    w.bond_materials.push(bond_material());
-                    w
-                },
+                || w0.clone(),
                 |mut w| w.install_bonds(&BONDING, 1),
                 criterion::BatchSize::LargeInput,
             )

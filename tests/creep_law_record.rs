@@ -219,14 +219,12 @@ fn failures_say_why_in_words() {
 /// numbers are recorded for VALIDATION.md.
 #[test]
 fn both_laws_fit_the_test_type_i_creep_curve() {
-    let path = concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/tests/data/creep_type_I_test_history.csv"
-    );
-    let (ts, ys) = read_record(path);
     // The servo target of the run (0.8 x UCS 7.0906 MPa), as in its summary.json.
-    let h = StressHistory::constant(5_672_494.671583038).unwrap();
-    let rep = fit_creep_record(&ts, &ys, &h, &bounds(2_086_030_075.621_033_4));
+    let rep = fit_record_file(
+        "creep_type_I_test_history.csv",
+        5_672_494.671583038,
+        2_086_030_075.621_033_4,
+    );
     println!("{}", serde_json::to_string_pretty(&rep).unwrap());
     assert!(rep.failures().is_empty(), "{:?}", rep.failures());
     for law in &rep.laws {
@@ -256,7 +254,7 @@ fn both_laws_fit_the_test_type_i_creep_curve() {
 /// The creep rows of a history file (columns PSC time, stage, stress, axial strain), up
 /// to the last equilibrium (the last row is the lost one); a repeated time keeps its
 /// first row.
-fn read_record(path: &str) -> (Vec<f64>, Vec<f64>) {
+fn read_record(path: &std::path::Path) -> (Vec<f64>, Vec<f64>) {
     let mut rdr = csv::Reader::from_path(path).unwrap();
     let (mut ts, mut ys) = (Vec::new(), Vec::new());
     let rows: Vec<csv::StringRecord> = rdr.records().map(|r| r.unwrap()).collect();
@@ -274,6 +272,21 @@ fn read_record(path: &str) -> (Vec<f64>, Vec<f64>) {
     (ts, ys)
 }
 
+/// `fit_creep_record` on the record `tests/data/<name>` at the constant `stress` (Pa),
+/// its accelerating stage from `tertiary` (s).
+fn fit_record_file(
+    name: &str,
+    stress: f64,
+    tertiary: f64,
+) -> backfill_creep::creep_law::CreepFitReport {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/data")
+        .join(name);
+    let (ts, ys) = read_record(&path);
+    let h = StressHistory::constant(stress).unwrap();
+    fit_creep_record(&ts, &ys, &h, &bounds(tertiary))
+}
+
 /// A default-resolution creep curve (`tests/data/creep_type_I_default_history.csv`: the
 /// load and creep rows of `creep --type I` with `creep.eq_wave_floor = "after_crack"`,
 /// β₂ = 54.8; 4 353 equilibria over 1.14e6 s, its accelerating stage from 1.03e6 s as its
@@ -283,13 +296,11 @@ fn read_record(path: &str) -> (Vec<f64>, Vec<f64>) {
 /// succeed with finite parameters and statistics; its R² is recorded, not asserted.
 #[test]
 fn both_laws_fit_a_default_resolution_creep_curve() {
-    let path = concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/tests/data/creep_type_I_default_history.csv"
+    let rep = fit_record_file(
+        "creep_type_I_default_history.csv",
+        5_581_096.195_652_464,
+        1_028_676.013_522_144_6,
     );
-    let (ts, ys) = read_record(path);
-    let h = StressHistory::constant(5_581_096.195_652_464).unwrap();
-    let rep = fit_creep_record(&ts, &ys, &h, &bounds(1_028_676.013_522_144_6));
     assert!(rep.failures().is_empty(), "{:?}", rep.failures());
     for law in &rep.laws {
         for f in [

@@ -405,8 +405,8 @@ fn run_creep_on(
     let phase = Instant::now();
     let after_load = loaded.after_load;
     let mut wave_cycles = 0.0;
-    let mut min_eq_steps = sc.creep.psc.min_eq_steps;
-    let mut settle = 0;
+    // (cycles before an equilibrium's first check, cycles it runs after a break)
+    let mut eq_floor = (sc.creep.psc.min_eq_steps, 0);
     let run = if loaded.status.is_empty() {
         let fail_strain = sc.creep.failure_strain_factor * ucs.strain_at_peak;
         if sc.creep.psc.density_scaling {
@@ -415,13 +415,10 @@ fn run_creep_on(
             w.apply_density_scaling()?;
         }
         wave_cycles = wave_crossing_cycles(&w, &specimen, ucs.youngs_modulus_pa);
-        let floor = libm::ceil(sc.creep.eq_min_wave_crossings * wave_cycles) as u64;
-        settle = match sc.creep.eq_wave_floor {
-            WaveFloor::Every => {
-                min_eq_steps = min_eq_steps.max(floor);
-                0
-            }
-            WaveFloor::AfterCrack => floor,
+        let crossing = libm::ceil(sc.creep.eq_min_wave_crossings * wave_cycles) as u64;
+        eq_floor = match sc.creep.eq_wave_floor {
+            WaveFloor::Every => (eq_floor.0.max(crossing), 0),
+            WaveFloor::AfterCrack => (eq_floor.0, crossing),
         };
         stages::run_stages(
             sc,
@@ -430,7 +427,7 @@ fn run_creep_on(
             area,
             after_load,
             fail_strain,
-            (min_eq_steps, settle),
+            eq_floor,
             &mut sinks,
         )?
     } else {
@@ -533,12 +530,7 @@ fn run_creep_on(
         kinematics_at_last_equilibrium: Kinematics::of(&mon.history[last_eq], "last equilibrium"),
         kinematics_at_end: Kinematics::of(mon.history.last().expect("rows"), "end of the run"),
         crack_classes: CrackSummary::of(&mon.crack_classes),
-        equilibrium: EquilibriumSummary::of(
-            sc,
-            &run.equilibria,
-            (min_eq_steps, settle),
-            wave_cycles,
-        ),
+        equilibrium: EquilibriumSummary::of(sc, &run.equilibria, eq_floor, wave_cycles),
         wall_time_s: t0.elapsed().as_secs_f64(),
         phase_wall_times_s: PhaseTimes {
             fits: phase.elapsed().as_secs_f64(),
@@ -569,8 +561,9 @@ pub struct EquilibriumSummary {
     pub average_limit: f64,
     /// Limit of the maximum ratio.
     pub maximum_limit: f64,
-    /// Cycles before the first check (the larger of `psc.min_eq_steps` and the
-    /// wave-crossing minimum).
+    /// Cycles before the first check: under `eq_wave_floor = "every"` the larger of
+    /// `psc.min_eq_steps` and the wave-crossing minimum, under `"after_crack"`
+    /// `psc.min_eq_steps`.
     pub min_cycles: u64,
     /// One stress-wave crossing of the specimen, in cycles.
     pub wave_crossing_cycles: f64,
