@@ -1,42 +1,76 @@
-//! The shipped β₂ is the one the shipped calibration found (issue 13, point 3).
+//! The shipped β₂ of each calibrated resolution is the one its shipped calibration found
+//! (issue 13, point 3).
 //!
-//! `validation/calibration/` holds the record of the run that set the default:
+//! `validation/calibration/` holds the record of the run that set the test resolution's
+//! β₂:
 //!
 //! ```sh
 //! backfill-creep calibrate-psc --type I --resolution test --stress-fraction 0.8 \
 //!     --target-time 1d --seeds 3 --other-type --out out/calibrate-psc-type-I-test
 //! ```
 //!
-//! (its trials.csv, calibration.json and calibration.svg copied there). This test reads
-//! the record, recomputes the fit from its trials.csv by the textbook least-squares
-//! formulas (1e-9 relative: round-off of ~15 sums), and checks that:
-//! * the Table 1 presets' β₂ ([`TABLE1_BETA2`]) is the verified value of the record;
+//! and `validation/calibration-default/` the default resolution's (its command is in
+//! VALIDATION.md, "PSC time scale"; its base scenario is `scenario.toml` there). Each has
+//! the run's trials.csv, calibration.json and calibration.svg. This test reads each
+//! record, recomputes the fit from its trials.csv by the textbook least-squares formulas
+//! (1e-9 relative: round-off of ~15 sums), and checks that:
+//! * the resolution preset's β₂ ([`Resolution::calibrated_beta2`]) is the verified value
+//!   of the record;
 //! * the calibration case (every seed at that β₂) has a geometric seed-mean t_f within
 //!   2× of the target (the issue's bar), and the arithmetic mean is reported;
-//! * every number VALIDATION.md quotes from the record is recorded for its check.
+//! * VALIDATION.md's trial table of the record is its trials.csv, and every number
+//!   VALIDATION.md quotes from the record is recorded for its check.
 
 mod measured;
 
-use backfill_creep::world::bond::TABLE1_BETA2;
+use backfill_creep::specimen::spec::Resolution;
 use std::path::PathBuf;
 
-fn record_dir() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("validation/calibration")
+fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
 }
 
 #[test]
 fn shipped_beta2_is_the_calibrated_one() {
+    check_record(
+        Resolution::Test,
+        "validation/calibration",
+        "calibrate02",
+        "calibration-trials",
+    );
+}
+
+#[test]
+fn default_resolution_beta2_is_its_calibrated_one() {
+    check_record(
+        Resolution::Default,
+        "validation/calibration-default",
+        "calibrate02.default",
+        "calibration-trials-default",
+    );
+}
+
+/// Check one resolution's record in `dir`: its numbers go to `keys.*`, its trial table
+/// in VALIDATION.md sits between `<!--marker-->` and `<!--/marker-->`.
+fn check_record(resolution: Resolution, dir: &str, keys: &str, marker: &str) {
+    let record_dir = || root().join(dir);
+    let shipped = resolution.calibrated_beta2();
     let j: serde_json::Value = serde_json::from_str(
         &std::fs::read_to_string(record_dir().join("calibration.json")).unwrap(),
     )
     .unwrap();
+    assert_eq!(
+        j["resolution"].as_str(),
+        Some(format!("{resolution:?}").to_lowercase().as_str()),
+        "the record of {dir} is not at the {resolution:?} resolution"
+    );
     let target = j["target_time_s"].as_f64().unwrap();
     let verified = j["beta2_verified"]
         .as_f64()
         .expect("the record found a beta2");
     assert_eq!(
-        TABLE1_BETA2, verified,
-        "the presets must ship the calibrated beta2"
+        shipped, verified,
+        "the {resolution:?} preset must ship the calibrated beta2"
     );
 
     // The fit, recomputed from trials.csv.
@@ -87,49 +121,50 @@ fn shipped_beta2_is_the_calibrated_one() {
         m / target
     );
     for (k, v) in [
-        ("calibrate02.beta2_star", star),
-        ("calibrate02.beta2_se", j["beta2_se"].as_f64().unwrap()),
+        (&format!("{keys}.beta2_star"), star),
+        (&format!("{keys}.beta2_se"), j["beta2_se"].as_f64().unwrap()),
         (
-            "calibrate02.beta2_scatter",
+            &format!("{keys}.beta2_scatter"),
             j["beta2_seed_scatter"].as_f64().unwrap(),
         ),
-        ("calibrate02.slope", b),
+        (&format!("{keys}.slope"), b),
         (
-            "calibrate02.slope_se",
+            &format!("{keys}.slope_se"),
             j["fit"]["slope_se"].as_f64().unwrap(),
         ),
-        ("calibrate02.residual_sd", sd),
-        ("calibrate02.r2", j["fit"]["r2"].as_f64().unwrap()),
-        ("calibrate02.verify_geo_over_target", g / target),
-        ("calibrate02.verify_mean_over_target", m / target),
+        (&format!("{keys}.residual_sd"), sd),
+        (&format!("{keys}.r2"), j["fit"]["r2"].as_f64().unwrap()),
+        (&format!("{keys}.verify_geo_over_target"), g / target),
+        (&format!("{keys}.verify_mean_over_target"), m / target),
         (
-            "calibrate02.verify_min_s",
+            &format!("{keys}.verify_min_s"),
             verify.iter().copied().fold(f64::INFINITY, f64::min),
         ),
         (
-            "calibrate02.verify_max_s",
+            &format!("{keys}.verify_max_s"),
             verify.iter().copied().fold(0.0, f64::max),
         ),
     ] {
         measured::record(k, v);
     }
     if !other.is_empty() {
-        measured::record("calibrate02.other_geo_over_target", geo(&other) / target);
-        measured::record("calibrate02.other_failed", other.len() as f64);
+        measured::record(
+            &format!("{keys}.other_geo_over_target"),
+            geo(&other) / target,
+        );
+        measured::record(&format!("{keys}.other_failed"), other.len() as f64);
     }
     measured::record(
-        "calibrate02.wall_time_s",
+        &format!("{keys}.wall_time_s"),
         j["wall_time_s"].as_f64().unwrap(),
     );
     // VALIDATION.md's trial table is the record's trials.csv (4 significant digits).
-    let doc =
-        std::fs::read_to_string(PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("VALIDATION.md"))
-            .unwrap();
+    let doc = std::fs::read_to_string(root().join("VALIDATION.md")).unwrap();
     let start = doc
-        .find("<!--calibration-trials-->")
+        .find(&format!("<!--{marker}-->"))
         .expect("table start marker");
     let end = doc
-        .find("<!--/calibration-trials-->")
+        .find(&format!("<!--/{marker}-->"))
         .expect("table end marker");
     let rows: Vec<Vec<String>> = doc[start..end]
         .lines()

@@ -50,7 +50,7 @@ fn the_default_scenario_and_a_valid_override_pass() {
     // The rest of the PSC table keeps the preset's values (the merge is per key).
     assert_eq!(
         spec.cement_bond.psc.unwrap().beta2,
-        backfill_creep::world::bond::TABLE1_BETA2
+        backfill_creep::specimen::spec::Resolution::Default.calibrated_beta2()
     );
 }
 

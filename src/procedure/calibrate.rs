@@ -584,7 +584,7 @@ pub fn calibrate(set: &CalibrationSettings, origin: &str, out: &Path) -> Result<
         .base
         .specimen_spec(origin)?
         .and_then(|s| s.cement_bond.psc.map(|p| p.beta2))
-        .unwrap_or(crate::world::bond::TABLE1_BETA2);
+        .unwrap_or(crate::world::bond::BETA2_DEFAULT_RESOLUTION);
     let ln_target = set.target_time_s.ln();
     let mut trials = Vec::new();
     let mut note = None;

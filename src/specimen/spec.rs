@@ -58,6 +58,22 @@ pub enum Resolution {
     Fine,
 }
 
+impl Resolution {
+    /// The PSC β₂ of this resolution's presets: calibrated per resolution against one
+    /// target, a Type-I specimen under 0.8 of its UCS failing in one day of PSC time
+    /// (VALIDATION.md, "PSC time scale"). At one β₂ the time to failure changes with the
+    /// resolution (the bonds' stress ratios do), so the presets keep the time scale by
+    /// each carrying its own calibrated β₂; β₁ is Table 1's at every resolution. The fine
+    /// preset is not calibrated (one fine trial takes about an hour): it takes the
+    /// default's value.
+    pub fn calibrated_beta2(self) -> f64 {
+        match self {
+            Resolution::Test => crate::world::bond::BETA2_TEST_RESOLUTION,
+            Resolution::Default | Resolution::Fine => crate::world::bond::BETA2_DEFAULT_RESOLUTION,
+        }
+    }
+}
+
 /// How waste rocks are modelled.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
 #[serde(rename_all = "snake_case")]
@@ -245,8 +261,10 @@ impl SpecimenSpec {
             linear_at_bonding: LinearAtBonding::Keep,
             phyllite: table1_phyllite_particles(),
             cement: table1_cement_particles(),
-            phyllite_bond: BondMaterial::table1_phyllite(),
-            cement_bond: BondMaterial::table1_cement_tailings(),
+            phyllite_bond: BondMaterial::table1_phyllite()
+                .with_beta2(resolution.calibrated_beta2()),
+            cement_bond: BondMaterial::table1_cement_tailings()
+                .with_beta2(resolution.calibrated_beta2()),
             platen_friction: 0.0,
             genesis: GenesisControls::default(),
         }
@@ -400,5 +418,27 @@ impl GenesisControls {
         v.count("floater_contacts", self.floater_contacts.into(), 0, 20)?;
         v.real("timestep_safety", self.timestep_safety, Range::UNIT)?;
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Each preset's bonds (matrix and rock) carry their resolution's calibrated β₂, the
+    /// constants `tests/calibrate02_shipped_beta2.rs` checks against the records.
+    #[test]
+    fn presets_carry_their_resolutions_calibrated_beta2() {
+        for (r, b) in [
+            (Resolution::Test, 54.8),
+            (Resolution::Default, 61.4),
+            (Resolution::Fine, 61.4),
+        ] {
+            for t in [SpecimenType::I, SpecimenType::II] {
+                let s = SpecimenSpec::preset(t, r);
+                assert_eq!(s.cement_bond.psc.unwrap().beta2, b, "{r:?} {t:?}");
+                assert_eq!(s.phyllite_bond.psc.unwrap().beta2, b, "{r:?} {t:?}");
+            }
+        }
     }
 }

@@ -280,19 +280,36 @@ impl crate::world::World {
     }
 }
 
-/// The PSC parameter β₂ used by the Table 1 presets (the paper does not give it), found
-/// by `backfill-creep calibrate-psc --type I --resolution test --stress-fraction 0.8
+/// The PSC parameter β₂ calibrated at the test resolution (the paper does not give β₂),
+/// found by `backfill-creep calibrate-psc --type I --resolution test --stress-fraction 0.8
 /// --target-time 1d --seeds 3`: with Table 1's β₁, a Type-I test-resolution specimen
 /// under 80 % of its UCS fails in about one day of PSC time (seed geometric mean), the
 /// scale of a laboratory creep stage (the paper's "short-time creep"). The record is
-/// `validation/calibration/`, and `tests/calibrate02_shipped_beta2.rs` checks that this
+/// `validation/calibration/`; `tests/calibrate02_shipped_beta2.rs` checks that this
 /// constant is its verified value (VALIDATION.md, "PSC time scale").
-pub const TABLE1_BETA2: f64 = 54.8;
+pub const BETA2_TEST_RESOLUTION: f64 = 54.8;
+
+/// β₂ calibrated the same way at the default resolution (the main job's): record
+/// `validation/calibration-default/`, checked by the same test. The time scale does not
+/// survive a change of resolution at one β₂ (the default specimen's bonds sit at a lower
+/// stress ratio), so each resolution preset carries its own calibrated β₂
+/// ([`crate::specimen::spec::Resolution::calibrated_beta2`]); β₁ stays Table 1's.
+pub const BETA2_DEFAULT_RESOLUTION: f64 = 61.4;
 
 impl BondMaterial {
+    /// The same material with PSC parameter β₂ set to `beta2` (no effect without PSC).
+    pub fn with_beta2(mut self, beta2: f64) -> Self {
+        if let Some(p) = self.psc.as_mut() {
+            p.beta2 = beta2;
+        }
+        self
+    }
+
     /// Table 1 of the paper, phyllite (waste rock) bonds: strengths read as MPa (the
     /// table prints KPa; see VALIDATION.md), material parameter = β₁ (m/s), crack
-    /// initiation stress = σ_a. Bond modulus and stiffness ratio as the particles'.
+    /// initiation stress = σ_a. Bond modulus and stiffness ratio as the particles'. β₂ is the
+    /// default resolution's calibrated value ([`BETA2_DEFAULT_RESOLUTION`]); the specimen
+    /// presets set each resolution's own ([`BondMaterial::with_beta2`]).
     pub fn table1_phyllite() -> Self {
         BondMaterial {
             name: "phyllite".into(),
@@ -306,7 +323,7 @@ impl BondMaterial {
             friction_angle_deg: 0.0,
             psc: Some(PscParams {
                 beta1_m_s: 6.5e-15,
-                beta2: TABLE1_BETA2,
+                beta2: BETA2_DEFAULT_RESOLUTION,
                 sigma_a_pa: 17.0e6,
             }),
         }
@@ -326,7 +343,7 @@ impl BondMaterial {
             friction_angle_deg: 0.0,
             psc: Some(PscParams {
                 beta1_m_s: 4.0e-16,
-                beta2: TABLE1_BETA2,
+                beta2: BETA2_DEFAULT_RESOLUTION,
                 sigma_a_pa: 0.9e6,
             }),
         }
