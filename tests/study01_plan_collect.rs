@@ -177,3 +177,41 @@ fn planned_cases_collected_equal_the_local_study() {
         roxmltree::Document::parse(&svg).unwrap();
     }
 }
+
+/// The shipped study presets are valid descriptions, and their matrices are what their
+/// headers say (counted by hand from the axes: the paper study's 10 Type-I cases, 10
+/// Type-II from the axis and 10 from the horizontal; the fine pair; the test study's
+/// 2 types × 3 seeds; the static-fatigue curve's 3 seeds × 6 stress fractions). Every
+/// case carries its resolution's calibrated β₂ (the constants of
+/// `calibrate02_shipped_beta2`), and the paper study runs the faster equilibrium option
+/// its header names. Nothing is run.
+#[test]
+fn shipped_study_presets_are_valid() {
+    use backfill_creep::equilibrium::Criterion;
+    use backfill_creep::io::input::creep_scenario::WaveFloor;
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples");
+    for (file, cases) in [
+        ("study_paper.toml", 30),
+        ("study_paper_fine.toml", 2),
+        ("study_test.toml", 6),
+        ("study_static_fatigue.toml", 18),
+    ] {
+        let s = study::spec::load(&root.join(file)).unwrap_or_else(|e| panic!("{file}: {e}"));
+        let cs = s.cases().unwrap();
+        assert_eq!(cs.len(), cases, "{file}");
+        for c in &cs {
+            let spec = c
+                .scenario
+                .specimen_spec(file)
+                .unwrap()
+                .expect("a preset case builds its specimen");
+            let beta2 = c.resolution.calibrated_beta2();
+            assert_eq!(spec.cement_bond.psc.unwrap().beta2, beta2, "{}", c.name);
+            assert_eq!(spec.phyllite_bond.psc.unwrap().beta2, beta2, "{}", c.name);
+            if file == "study_paper.toml" {
+                assert_eq!(c.scenario.creep.eq_wave_floor, WaveFloor::AfterCrack);
+                assert_eq!(c.scenario.creep.psc.criterion, Criterion::Both);
+            }
+        }
+    }
+}
