@@ -54,6 +54,30 @@ fn the_default_scenario_and_a_valid_override_pass() {
     );
 }
 
+/// A user's β₂ override wins over the resolution preset's calibrated value at every
+/// resolution (the calibration trials rely on it), and only on the bond it names.
+#[test]
+fn a_beta2_override_wins_over_the_resolution_preset() {
+    for (res, preset) in [("test", 54.8), ("default", 61.4), ("fine", 61.4)] {
+        let text = DEFAULT_SCENARIO
+            .replacen(
+                "resolution = \"default\"",
+                &format!("resolution = \"{res}\""),
+                1,
+            )
+            .replacen(
+                SPEC,
+                &with_overrides("cement_bond = { psc = { beta2 = 40.0 } }"),
+                1,
+            );
+        assert!(text.contains(&format!("resolution = \"{res}\"")));
+        let sc = creep_scenario::parse(&text, "good.toml").unwrap();
+        let spec = sc.specimen_spec("good.toml").unwrap().unwrap();
+        assert_eq!(spec.cement_bond.psc.unwrap().beta2, 40.0, "{res}");
+        assert_eq!(spec.phyllite_bond.psc.unwrap().beta2, preset, "{res}");
+    }
+}
+
 #[rstest]
 // --- [specimen.overrides]: unknown keys at every nesting level ---
 #[case::nested_bond_typo(

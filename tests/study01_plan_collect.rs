@@ -182,13 +182,14 @@ fn planned_cases_collected_equal_the_local_study() {
 /// headers say (counted by hand from the axes: the paper study's 10 Type-I cases, 10
 /// Type-II from the axis and 10 from the horizontal; the fine pair; the test study's
 /// 2 types × 3 seeds; the static-fatigue curve's 3 seeds × 6 stress fractions). Every
-/// case carries its resolution's calibrated β₂ (the constants of
-/// `calibrate02_shipped_beta2`), and the paper study runs the faster equilibrium option
+/// case carries its resolution's calibrated β₂ (the values of the records that
+/// `calibrate02_shipped_beta2` checks), and the paper study runs the faster equilibrium option
 /// its header names. Nothing is run.
 #[test]
 fn shipped_study_presets_are_valid() {
     use backfill_creep::equilibrium::Criterion;
     use backfill_creep::io::input::creep_scenario::WaveFloor;
+    use backfill_creep::specimen::spec::Resolution;
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples");
     for (file, cases) in [
         ("study_paper.toml", 30),
@@ -205,7 +206,11 @@ fn shipped_study_presets_are_valid() {
                 .specimen_spec(file)
                 .unwrap()
                 .expect("a preset case builds its specimen");
-            let beta2 = c.resolution.calibrated_beta2();
+            // The calibrated constants of VALIDATION.md's "PSC time scale".
+            let beta2 = match c.resolution {
+                Resolution::Test => 54.8,
+                Resolution::Default | Resolution::Fine => 61.4,
+            };
             assert_eq!(spec.cement_bond.psc.unwrap().beta2, beta2, "{}", c.name);
             assert_eq!(spec.phyllite_bond.psc.unwrap().beta2, beta2, "{}", c.name);
             if file == "study_paper.toml" {

@@ -580,11 +580,6 @@ pub fn calibrate(set: &CalibrationSettings, origin: &str, out: &Path) -> Result<
         t0: Instant::now(),
         prepared: Vec::new(),
     };
-    let base_beta2 = set
-        .base
-        .specimen_spec(origin)?
-        .and_then(|s| s.cement_bond.psc.map(|p| p.beta2))
-        .unwrap_or(crate::world::bond::BETA2_DEFAULT_RESOLUTION);
     let ln_target = set.target_time_s.ln();
     let mut trials = Vec::new();
     let mut note = None;
@@ -593,6 +588,18 @@ pub fn calibrate(set: &CalibrationSettings, origin: &str, out: &Path) -> Result<
     let grid = match &set.beta2_grid {
         Some(g) => g.clone(),
         None => {
+            // The pilot starts at the base's β₂: its preset's (per resolution) or the
+            // specimen file's, as built.
+            let spec = match set.base.specimen_spec(origin)? {
+                Some(s) => Some(s),
+                None => match &set.base.specimen.file {
+                    Some(f) => Some(crate::specimen::genesis::load(f)?.spec),
+                    None => None,
+                },
+            };
+            let base_beta2 = spec
+                .and_then(|s| s.cement_bond.psc.map(|p| p.beta2))
+                .unwrap_or(crate::world::bond::BETA2_DEFAULT_RESOLUTION);
             let s1 = set.seeds[0];
             let pilot = job.run(&[
                 ("pilot", t, base_beta2, s1),

@@ -50,9 +50,9 @@ impl SpecimenType {
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
 #[serde(rename_all = "snake_case")]
 pub enum Resolution {
-    /// About a thousand balls: a full creep run to failure in seconds (tests).
+    /// About a thousand balls: a full creep run to failure in one to three minutes (tests).
     Test,
-    /// About four thousand balls: the main job, minutes on 2 cores.
+    /// About four thousand balls: the main job, about 20 minutes on one core.
     Default,
     /// About twenty thousand balls, close to PFC practice.
     Fine,
