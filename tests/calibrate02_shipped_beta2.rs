@@ -53,12 +53,11 @@ fn default_resolution_beta2_is_its_calibrated_one() {
 /// Check one resolution's record in `dir`: its numbers go to `keys.*`, its trial table
 /// in VALIDATION.md sits between `<!--marker-->` and `<!--/marker-->`.
 fn check_record(resolution: Resolution, dir: &str, keys: &str, marker: &str) {
-    let record_dir = || root().join(dir);
+    let record = root().join(dir);
     let shipped = resolution.calibrated_beta2();
-    let j: serde_json::Value = serde_json::from_str(
-        &std::fs::read_to_string(record_dir().join("calibration.json")).unwrap(),
-    )
-    .unwrap();
+    let j: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(record.join("calibration.json")).unwrap())
+            .unwrap();
     assert_eq!(
         j["resolution"].as_str(),
         Some(format!("{resolution:?}").to_lowercase().as_str()),
@@ -74,7 +73,7 @@ fn check_record(resolution: Resolution, dir: &str, keys: &str, marker: &str) {
     );
 
     // The fit, recomputed from trials.csv.
-    let mut rd = csv::Reader::from_path(record_dir().join("trials.csv")).unwrap();
+    let mut rd = csv::Reader::from_path(record.join("trials.csv")).unwrap();
     let head: Vec<String> = rd.headers().unwrap().iter().map(String::from).collect();
     let col = |n: &str| head.iter().position(|h| h == n).unwrap();
     let mut grid = Vec::new();
@@ -176,7 +175,7 @@ fn check_record(resolution: Resolution, dir: &str, keys: &str, marker: &str) {
                 .collect()
         })
         .collect();
-    let mut rd = csv::Reader::from_path(record_dir().join("trials.csv")).unwrap();
+    let mut rd = csv::Reader::from_path(record.join("trials.csv")).unwrap();
     let recs: Vec<csv::StringRecord> = rd.records().map(|r| r.unwrap()).collect();
     assert_eq!(rows.len(), recs.len(), "one table row per trial");
     for (row, r) in rows.iter().zip(&recs) {

@@ -399,6 +399,18 @@ struct Job<'a> {
     prepared: Vec<((SpecimenType, u64), Prepared)>,
 }
 
+/// The prepared specimen of `key` (prepared before any trial runs on it).
+fn find_prepared(
+    prepared: &[((SpecimenType, u64), Prepared)],
+    key: (SpecimenType, u64),
+) -> &Prepared {
+    &prepared
+        .iter()
+        .find(|(k, _)| *k == key)
+        .expect("prepared")
+        .1
+}
+
 impl Job<'_> {
     fn log(&self, msg: &str) {
         eprintln!(
@@ -461,11 +473,7 @@ impl Job<'_> {
         let done = AtomicUsize::new(0);
         let results = map(plan, set.jobs, |&(role, t, b, seed)| -> Result<Trial> {
             let start = Instant::now();
-            let p = &prepared
-                .iter()
-                .find(|(k, _)| *k == (t, seed))
-                .expect("prepared")
-                .1;
+            let p = find_prepared(prepared, (t, seed));
             let mut specimen = p.specimen.clone();
             set_beta2(&mut specimen, b);
             let sc = trial_scenario(&set.base, t, seed, set.stress_fraction, Some(b));
@@ -588,19 +596,16 @@ pub fn calibrate(set: &CalibrationSettings, origin: &str, out: &Path) -> Result<
     let grid = match &set.beta2_grid {
         Some(g) => g.clone(),
         None => {
-            // The pilot starts at the base's β₂: its preset's (per resolution) or the
-            // specimen file's, as built.
-            let spec = match set.base.specimen_spec(origin)? {
-                Some(s) => Some(s),
-                None => match &set.base.specimen.file {
-                    Some(f) => Some(crate::specimen::genesis::load(f)?.spec),
-                    None => None,
-                },
-            };
-            let base_beta2 = spec
-                .and_then(|s| s.cement_bond.psc.map(|p| p.beta2))
-                .unwrap_or(crate::world::bond::BETA2_DEFAULT_RESOLUTION);
+            // The pilot starts at the first seed's specimen's own β₂: its resolution
+            // preset's, or a specimen file's as built.
             let s1 = set.seeds[0];
+            job.prepare(&[(t, s1)])?;
+            let base_beta2 = find_prepared(&job.prepared, (t, s1))
+                .specimen
+                .spec
+                .cement_bond
+                .psc
+                .map_or(crate::world::bond::BETA2_DEFAULT_RESOLUTION, |p| p.beta2);
             let pilot = job.run(&[
                 ("pilot", t, base_beta2, s1),
                 ("pilot", t, base_beta2 + PILOT_STEP, s1),
