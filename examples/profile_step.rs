@@ -1,24 +1,67 @@
 //! Run a dense packing for a while and report neighbour builds and time per step
-//! (a quick profiling aid: `cargo run --release --example profile_step -- 8000 500`).
+//! (a quick profiling aid: `cargo run --release --example profile_step -- 8000 500`;
+//! add `bonded` for the bonded packing of the `scaling` bench, every pair within 0.1 mm
+//! parallel-bonded with a bond that never breaks, and then `morton` to store the balls in
+//! Morton order instead of the lattice's x-fastest order:
+//! `... -- 100000 200 bonded morton`).
+use backfill_creep::world::bond::{BondInstall, BondMaterial, LinearAtBonding};
+
 fn main() {
-    let args: Vec<usize> = std::env::args()
-        .skip(1)
-        .map(|a| a.parse().unwrap())
-        .collect();
-    let (n, steps) = (
-        args.first().copied().unwrap_or(8000),
-        args.get(1).copied().unwrap_or(500),
-    );
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let num = |i: usize, d: usize| args.get(i).map_or(d, |a| a.parse().expect("a count"));
+    let (n, steps) = (num(0, 8000), num(1, 500));
+    let bonded = args.get(2).is_some_and(|a| a == "bonded");
     let mut w = backfill_creep::packing::dense_packing(n, 0.001, 42);
+    if args.get(3).is_some_and(|a| a == "morton") {
+        // Store the balls in Morton (Z-curve) order of their lattice cells (one ball
+        // diameter), so that neighbours in every direction sit near each other in memory.
+        let cell = |i: usize| (w.balls.pos[i] / 0.002).floor();
+        let key = |i: usize| {
+            let q = cell(i);
+            let (x, y, z) = (q.x as u64, q.y as u64, q.z as u64);
+            (0..21).fold(0u64, |k, bit| {
+                k | ((x >> bit) & 1) << (3 * bit)
+                    | ((y >> bit) & 1) << (3 * bit + 1)
+                    | ((z >> bit) & 1) << (3 * bit + 2)
+            })
+        };
+        let mut order: Vec<usize> = (0..w.balls.len()).collect();
+        order.sort_by_key(|&i| (key(i), i));
+        w.balls.permute(&order);
+    }
+    if bonded {
+        w.bond_materials.push(BondMaterial {
+            name: "b".into(),
+            emod: 1e8,
+            kratio: 1.5,
+            radius_multiplier: 1.0,
+            tensile_strength: 1e30,
+            tensile_strength_sd: 0.0,
+            cohesion: 1e30,
+            cohesion_sd: 0.0,
+            friction_angle_deg: 0.0,
+            psc: None,
+        });
+        let rule = BondInstall {
+            material: 0,
+            gap: 0.1e-3,
+            between: None,
+            linear: LinearAtBonding::Reset,
+        };
+        w.install_bonds(&rule, 1);
+    }
     w.prepare().unwrap();
+    w.run(20).unwrap();
+    let builds0 = w.neighbor.builds;
     let t = std::time::Instant::now();
     w.run(steps as u64).unwrap();
     let s = t.elapsed().as_secs_f64();
     println!(
-        "{} balls, {steps} steps: {:.1} ns per particle-step, {} neighbour builds, {} active contacts",
+        "{} balls, {} bonds, {steps} steps: {:.1} ns per particle-step, {} neighbour builds, {} active contacts",
         w.balls.len(),
+        w.bonds.len(),
         s * 1e9 / (steps as f64 * w.balls.len() as f64),
-        w.neighbor.builds,
+        w.neighbor.builds - builds0,
         w.contacts.active_count()
     );
 }

@@ -147,4 +147,133 @@ impl Balls {
     pub fn reset_displacements(&mut self) {
         self.disp.iter_mut().for_each(|d| *d = DVec3::ZERO);
     }
+
+    /// Reorder the ball table: ball `k` of the result is ball `order[k]` before (for a
+    /// spatial ordering of a packing's storage, such as the `morton` option of
+    /// `examples/profile_step.rs`). Every per-ball column moves together; the
+    /// destructuring below stops compiling when a column is added and not moved here.
+    /// Only this table moves: whatever refers to balls by index (bonds, contacts, clump
+    /// pebbles, loads, servos) must be built afterwards, so call it on a fresh packing,
+    /// before bonds are installed and before `World::prepare`. A reordered packing is a
+    /// different floating-point problem (the per-ball force sums run in another order), so
+    /// a run on it is deterministic but not bitwise the run on the original order.
+    ///
+    /// Panics unless `order` is a permutation of `0..len()`.
+    pub fn permute(&mut self, order: &[usize]) {
+        let n = self.len();
+        let mut seen = vec![false; n];
+        assert_eq!(order.len(), n, "an order of every ball");
+        for &i in order {
+            assert!(i < n && !seen[i], "a permutation of 0..{n}");
+            seen[i] = true;
+        }
+        fn take<T: Clone>(v: &mut Vec<T>, order: &[usize]) {
+            // `body` and `rock` may be absent in old files (serde default): left empty.
+            if !v.is_empty() {
+                *v = order.iter().map(|&i| v[i].clone()).collect();
+            }
+        }
+        let Balls {
+            id,
+            pos,
+            vel,
+            spin,
+            radius,
+            mass,
+            inertia,
+            material,
+            fixity,
+            force,
+            moment,
+            disp,
+            force_mag,
+            mass_scale,
+            body,
+            rock,
+        } = self;
+        take(id, order);
+        take(pos, order);
+        take(vel, order);
+        take(spin, order);
+        take(radius, order);
+        take(mass, order);
+        take(inertia, order);
+        take(material, order);
+        take(fixity, order);
+        take(force, order);
+        take(moment, order);
+        take(disp, order);
+        take(force_mag, order);
+        take(mass_scale, order);
+        take(body, order);
+        take(rock, order);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A permutation moves every column together, and its inverse restores the table
+    /// bit for bit.
+    #[test]
+    fn permute_moves_every_column_and_its_inverse_restores_them() {
+        let mut b = Balls::default();
+        for k in 0..5u64 {
+            let x = k as f64;
+            b.push(
+                10 + k,
+                DVec3::new(x, 2.0 * x, -x),
+                DVec3::splat(x + 0.5),
+                DVec3::new(0.0, x, 0.0),
+                1.0 + x,
+                2000.0 + x,
+                k as u32,
+                Fixity::default(),
+            );
+            b.force[k as usize] = DVec3::splat(3.0 * x);
+            b.moment[k as usize] = DVec3::splat(-x);
+            b.disp[k as usize] = DVec3::splat(0.1 * x);
+            b.force_mag[k as usize] = 7.0 * x;
+            b.mass_scale[k as usize] = 1.0 + 0.01 * x;
+            b.body[k as usize] = k as u32;
+            b.rock[k as usize] = 4 - k as u32;
+        }
+        let before = serde_json::to_string(&b).unwrap();
+        let order = [3usize, 0, 4, 1, 2];
+        b.permute(&order);
+        for (k, &i) in order.iter().enumerate() {
+            assert_eq!(b.id[k], 10 + i as u64);
+            assert_eq!(b.pos[k].x, i as f64);
+            assert_eq!(b.radius[k], 1.0 + i as f64);
+            assert_eq!(b.material[k], i as u32);
+            assert_eq!(b.force_mag[k], 7.0 * i as f64);
+            assert_eq!(b.rock[k], 4 - i as u32);
+        }
+        let mut inverse = [0usize; 5];
+        for (k, &i) in order.iter().enumerate() {
+            inverse[i] = k;
+        }
+        b.permute(&inverse);
+        assert_eq!(serde_json::to_string(&b).unwrap(), before);
+    }
+
+    #[test]
+    #[should_panic(expected = "a permutation")]
+    fn permute_refuses_a_repeated_index() {
+        let mut b = Balls::default();
+        for k in 0..3 {
+            b.push(
+                k,
+                DVec3::ZERO,
+                DVec3::ZERO,
+                DVec3::ZERO,
+                1.0,
+                1.0,
+                0,
+                Fixity::default(),
+            );
+        }
+        b.permute(&[0, 0, 1]);
+    }
 }
