@@ -183,8 +183,8 @@ fn planned_cases_collected_equal_the_local_study() {
 /// Type-II from the axis and 10 from the horizontal; the fine pair; the test study's
 /// 2 types × 3 seeds; the static-fatigue curve's 3 seeds × 6 stress fractions). Every
 /// case carries its resolution's calibrated β₂ (the values of the records that
-/// `calibrate02_shipped_beta2` checks), and the paper study runs the faster equilibrium option
-/// its header names. Nothing is run.
+/// `calibrate02_shipped_beta2` checks), and the default- and fine-resolution presets run the
+/// faster equilibrium option their headers name. Nothing is run.
 #[test]
 fn shipped_study_presets_are_valid() {
     use backfill_creep::equilibrium::Criterion;
@@ -213,7 +213,7 @@ fn shipped_study_presets_are_valid() {
             };
             assert_eq!(spec.cement_bond.psc.unwrap().beta2, beta2, "{}", c.name);
             assert_eq!(spec.phyllite_bond.psc.unwrap().beta2, beta2, "{}", c.name);
-            if file == "study_paper.toml" {
+            if file != "study_test.toml" {
                 assert_eq!(c.scenario.creep.eq_wave_floor, WaveFloor::AfterCrack);
                 assert_eq!(c.scenario.creep.psc.criterion, Criterion::Both);
             }

@@ -126,8 +126,18 @@ fn run_case(study: &Study, c: &Case, out: &Path, shared: &Shared) -> Result<Stri
         .get_or_init(|| {
             let dir = out.join("specimens").join(&c.specimen_key);
             std::fs::create_dir_all(&dir).map_err(|e| Error::io(&dir, e).to_string())?;
+            let t = Instant::now();
             let s = obtain_specimen(&c.scenario, &origin, &dir).map_err(|e| e.to_string())?;
+            let genesis_s = t.elapsed().as_secs_f64();
             let u = obtain_ucs(&c.scenario, &s, &dir).map_err(|e| e.to_string())?;
+            // The shared phases are not in any case's summary (their times there are 0).
+            eprintln!(
+                "study: specimen {} (first needed by {}): genesis {genesis_s:.1} s, UCS {:.1} s \
+                 (near 0 when taken from the cache)",
+                c.specimen_key,
+                c.name,
+                t.elapsed().as_secs_f64() - genesis_s
+            );
             Ok(Arc::new((s, u)))
         })
         .clone()
