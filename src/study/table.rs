@@ -4,12 +4,12 @@
 
 use super::spec::{Case, reading_label, resolution_label};
 use crate::error::{Error, Result};
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use serde_json::Value;
 use std::path::Path;
 
 /// One case's numbers (every numeric summary number the findings or a reader need).
-#[derive(Clone, Debug, Serialize, Default)]
+#[derive(Clone, Debug, Serialize, Deserialize, Default)]
 pub struct CaseRow {
     /// Case name.
     pub case: String,
@@ -483,6 +483,43 @@ pub fn cells(r: &CaseRow) -> Vec<(String, String)> {
     o.0.into_iter().map(|(k, v)| (k, cell(&v))).collect()
 }
 
+/// Read a `study.csv` written by [`write_csv`] back into rows (an empty numeric cell is
+/// NaN again), so that a committed case table can be re-evaluated without its case
+/// folders. Every column of [`CaseRow`] must be present.
+pub fn read_csv(path: &Path) -> Result<Vec<CaseRow>> {
+    let text_columns: Vec<String> = match serde_json::to_value(CaseRow::default()) {
+        Ok(Value::Object(m)) => m
+            .into_iter()
+            .filter(|(_, v)| v.is_string())
+            .map(|(k, _)| k)
+            .collect(),
+        _ => unreachable!("a row serialises to an object"),
+    };
+    let mut r = csv::Reader::from_path(path).map_err(|e| data(path, e))?;
+    let head = r.headers().map_err(|e| data(path, e))?.clone();
+    let mut rows = Vec::new();
+    for rec in r.records() {
+        let rec = rec.map_err(|e| data(path, e))?;
+        let fixed: csv::StringRecord = rec
+            .iter()
+            .zip(head.iter())
+            .map(|(v, h)| {
+                if v.is_empty() && !text_columns.iter().any(|t| t == h) {
+                    "NaN"
+                } else {
+                    v
+                }
+            })
+            .collect();
+        rows.push(
+            fixed
+                .deserialize::<CaseRow>(Some(&head))
+                .map_err(|e| data(path, e))?,
+        );
+    }
+    Ok(rows)
+}
+
 /// Write `rows` as `path` (CSV, one row per case, columns in [`CaseRow`]'s order).
 pub fn write_csv(path: &Path, rows: &[CaseRow]) -> Result<()> {
     let mut w = csv::Writer::from_path(path).map_err(|e| data(path, e))?;
@@ -496,4 +533,49 @@ pub fn write_csv(path: &Path, rows: &[CaseRow]) -> Result<()> {
         w.write_record(&rec).map_err(|e| data(path, e))?;
     }
     w.flush().map_err(|e| Error::io(path, e))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `read_csv` inverts `write_csv` cell for cell: numbers in their shortest
+    /// round-trip form come back bit for bit, NaN (an empty cell) comes back NaN, and
+    /// text cells, empty ones included, come back as they were.
+    #[test]
+    fn csv_round_trip_is_exact() {
+        let a = CaseRow {
+            case: "I-a45-s1-f0.8-test".into(),
+            specimen_type: "I".into(),
+            joint_angle_axis_deg: 45.0,
+            seed: 7,
+            failed: 1,
+            failure_time_s: 1.0 / 3.0,
+            ln_failure_time: -1.0986122886681098,
+            creep_strain: 1.234_567_890_123_456_7e-5,
+            mode_end: "slip".into(),
+            ..CaseRow::default()
+        };
+        let b = CaseRow {
+            case: "II-a65-s2-f0.8-test".into(),
+            failure_time_s: f64::NAN,
+            mode_end: String::new(),
+            tertiary_start_s: f64::NAN,
+            ..CaseRow::default()
+        };
+        let dir = std::env::temp_dir().join(format!("bc-table-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let p = dir.join("study.csv");
+        write_csv(&p, &[a.clone(), b.clone()]).unwrap();
+        let back = read_csv(&p).unwrap();
+        assert_eq!(back.len(), 2);
+        assert_eq!(back[0].failure_time_s.to_bits(), a.failure_time_s.to_bits());
+        assert_eq!(back[0].creep_strain.to_bits(), a.creep_strain.to_bits());
+        assert!(back[1].failure_time_s.is_nan() && back[1].tertiary_start_s.is_nan());
+        assert_eq!(back[1].mode_end, "");
+        for (x, y) in [(&a, &back[0]), (&b, &back[1])] {
+            assert_eq!(cells(x), cells(y));
+        }
+        let _ = std::fs::remove_dir_all(&dir);
+    }
 }

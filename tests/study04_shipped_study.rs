@@ -1,0 +1,173 @@
+//! The shipped reproduction study (issue 15, point 3): `examples/study_paper.toml` run on
+//! 2 cores (hours; not in `cargo test`), its case table committed as
+//! `validation/study-paper/` (`study.toml` and `base_scenario.toml` as resolved, the
+//! `study.csv` and `study.json` that `study` wrote) and its report as `REPRODUCTION.md`
+//! with `reproduction-figures/`.
+//!
+//! This test runs nothing. It checks that the record is the study as shipped and what the
+//! code as it stands makes of it:
+//! * the record's cases are the preset's, scenario hash for scenario hash (a change of
+//!   the preset, the built-in scenario or a specimen preset changes a hash and fails
+//!   here until the study is rerun);
+//! * every case finished;
+//! * the findings re-evaluated by `study::findings` from the committed `study.csv` equal
+//!   the committed `study.json`'s, every number bit for bit (a change of a measure, a
+//!   statistic or a verdict rule fails here until the record is regenerated with
+//!   `study collect`);
+//! * REPRODUCTION.md carries those verdicts and every case's hash.
+//!
+//! It is a consistency check of a record, not an oracle of truth: the report is what the
+//! model gives. The numbers VALIDATION.md quotes from the study are recorded here
+//! (`study04_shipped_study.<reading>.*`, the layout of `study02_paper_findings`).
+
+mod measured;
+
+use backfill_creep::study;
+use std::path::Path;
+
+fn root() -> &'static Path {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+}
+
+#[test]
+fn the_committed_study_is_the_shipped_preset_and_its_findings_recompute() {
+    let rec_dir = root().join("validation/study-paper");
+    let shipped = study::spec::load(&root().join("examples/study_paper.toml")).unwrap();
+    let recorded = study::load_folder(&rec_dir).unwrap();
+    let want: Vec<(String, String)> = shipped
+        .cases()
+        .unwrap()
+        .into_iter()
+        .map(|c| (c.name, c.scenario_hash))
+        .collect();
+    let have: Vec<(String, String)> = recorded
+        .cases()
+        .unwrap()
+        .into_iter()
+        .map(|c| (c.name, c.scenario_hash))
+        .collect();
+    assert_eq!(
+        have, want,
+        "validation/study-paper is not a record of examples/study_paper.toml as it stands: \
+         rerun the study (README, \"Reproduction studies\") and commit its record"
+    );
+
+    let rows = study::table::read_csv(&rec_dir.join("study.csv")).unwrap();
+    let mut names: Vec<&str> = rows.iter().map(|r| r.case.as_str()).collect();
+    names.sort();
+    let mut expected: Vec<&str> = want.iter().map(|c| c.0.as_str()).collect();
+    expected.sort();
+    assert_eq!(names, expected, "every case of the study has its row");
+    for (r, (_, hash)) in rows.iter().zip(&want) {
+        assert_eq!(&r.scenario_hash, hash, "{}", r.case);
+    }
+
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(rec_dir.join("study.json")).unwrap())
+            .unwrap();
+    assert_eq!(json["cases_total"], want.len());
+    assert_eq!(json["missing"], serde_json::json!([]));
+    let mut found = Vec::new();
+    for r in &recorded.spec.angle_from {
+        found.extend(study::findings::evaluate(
+            &rows,
+            study::spec::reading_label(*r),
+            &recorded.spec.findings,
+        ));
+    }
+    assert_eq!(
+        serde_json::to_value(&found).unwrap(),
+        json["findings"],
+        "the findings recomputed from study.csv differ from study.json's: regenerate the \
+         record (`backfill-creep study collect DIR` on the study folder) and the report"
+    );
+
+    let md = std::fs::read_to_string(root().join("REPRODUCTION.md")).unwrap();
+    for f in &found {
+        let line = format!("| {} | {} | {} | {} |", f.id, f.reading, f.claim, f.verdict);
+        assert!(
+            md.contains(&line),
+            "REPRODUCTION.md lacks the verdict row {line}"
+        );
+    }
+    for (_, hash) in &want {
+        assert!(
+            md.contains(hash.as_str()),
+            "REPRODUCTION.md lacks case hash {hash}"
+        );
+    }
+    for fig in ["fig5", "creep_curves", "slip_opening"] {
+        let p = root().join(format!("reproduction-figures/{fig}.svg"));
+        let svg = std::fs::read_to_string(&p).unwrap();
+        roxmltree::Document::parse(&svg).unwrap();
+    }
+
+    // The numbers VALIDATION.md quotes.
+    let rec = |k: &str, v: f64| measured::record(&format!("study04_shipped_study.{k}"), v);
+    let code = |v: &str| match v {
+        "reproduced" => 1.0,
+        "contradicted" => -1.0,
+        _ => 0.0,
+    };
+    rec("cases", rows.len() as f64);
+    rec(
+        "failed",
+        rows.iter().filter(|r| r.failed == 1).count() as f64,
+    );
+    rec(
+        "creep_wall_time_sum_s",
+        rows.iter().map(|r| r.wall_time_s).sum(),
+    );
+    for (label, pick) in [
+        ("tf_i40", "I-a40"),
+        ("tf_i50", "I-a50"),
+        ("tf_ii60", "II-a60"),
+        ("tf_ii70", "II-a70"),
+        ("tf_ii20", "II-a20"),
+        ("tf_ii30", "II-a30"),
+    ] {
+        let tf: Vec<f64> = rows
+            .iter()
+            .filter(|r| r.case.starts_with(&format!("{pick}-")) && r.failed == 1)
+            .map(|r| r.failure_time_s)
+            .collect();
+        let geo = (tf.iter().map(|t| t.ln()).sum::<f64>() / tf.len() as f64).exp();
+        rec(&format!("{label}_geo_mean"), geo);
+        rec(
+            &format!("{label}_min"),
+            tf.iter().copied().fold(f64::INFINITY, f64::min),
+        );
+        rec(
+            &format!("{label}_max"),
+            tf.iter().copied().fold(0.0, f64::max),
+        );
+    }
+    for f in &found {
+        let id = format!("{}.{}", f.reading, f.id.to_lowercase());
+        rec(&format!("{id}_verdict"), code(&f.verdict));
+        rec(&format!("{id}_n_i"), f.cases.0 as f64);
+        rec(&format!("{id}_n_ii"), f.cases.1 as f64);
+        for (k, m) in f.measures.iter().enumerate() {
+            rec(&format!("{id}_m{k}_i"), m.type_i.mean);
+            rec(&format!("{id}_m{k}_ii"), m.type_ii.mean);
+            rec(&format!("{id}_m{k}_sd_i"), m.type_i.sd);
+            rec(&format!("{id}_m{k}_sd_ii"), m.type_ii.sd);
+            rec(&format!("{id}_m{k}_verdict"), code(&m.verdict));
+            for (q, (_, t)) in m.tests.iter().enumerate() {
+                if let Some(t) = t {
+                    rec(&format!("{id}_m{k}_p{q}"), t.p_greater);
+                }
+            }
+            for (q, (_, b)) in m.bootstrap.iter().enumerate() {
+                if let Some((lo, hi)) = b {
+                    rec(&format!("{id}_m{k}_boot{q}_lo"), *lo);
+                    rec(&format!("{id}_m{k}_boot{q}_hi"), *hi);
+                }
+            }
+        }
+        for (k, (_, a, b)) in f.counts.iter().enumerate() {
+            rec(&format!("{id}_c{k}_i"), *a as f64);
+            rec(&format!("{id}_c{k}_ii"), *b as f64);
+        }
+    }
+}
