@@ -1,34 +1,58 @@
 //! Run a dense packing for a while and report neighbour builds and time per step
-//! (a quick profiling aid: `cargo run --release --example profile_step -- 8000 500`;
-//! add `bonded` for the bonded packing of the `scaling` bench, every pair within 0.1 mm
-//! parallel-bonded with a bond that never breaks, and then `morton` to store the balls in
-//! Morton order instead of the lattice's x-fastest order:
-//! `... -- 100000 200 bonded morton`).
+//! (a quick profiling aid): `cargo run --release --example profile_step -- N STEPS
+//! [bonded] [morton | shuffle]`, e.g. `... -- 100000 200 bonded morton`.
+//! * `bonded`: every pair within 0.1 mm parallel-bonded with a bond that never breaks
+//!   (the packing of the `scaling` bench; its bond has no PSC parameters, which a plain
+//!   cycle does not use);
+//! * the storage order of the balls: the lattice's x-fastest order by default, `morton`
+//!   (Z-curve order of one-diameter cells) or `shuffle` (a seeded random order, the
+//!   control: a specimen's order is unrelated to position).
+use backfill_creep::rng::Rng;
 use backfill_creep::world::bond::{BondInstall, BondMaterial, LinearAtBonding};
 
 fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
-    let num = |i: usize, d: usize| args.get(i).map_or(d, |a| a.parse().expect("a count"));
+    let num = |i: usize, d: usize| {
+        args.get(i).map_or(d, |a| {
+            a.parse()
+                .unwrap_or_else(|_| panic!("argument {}: a count, got {a}", i + 1))
+        })
+    };
     let (n, steps) = (num(0, 8000), num(1, 500));
-    let bonded = args.get(2).is_some_and(|a| a == "bonded");
-    let mut w = backfill_creep::packing::dense_packing(n, 0.001, 42);
-    if args.get(3).is_some_and(|a| a == "morton") {
-        // Store the balls in Morton (Z-curve) order of their lattice cells (one ball
-        // diameter), so that neighbours in every direction sit near each other in memory.
-        let cell = |i: usize| (w.balls.pos[i] / 0.002).floor();
-        let key = |i: usize| {
-            let q = cell(i);
-            let (x, y, z) = (q.x as u64, q.y as u64, q.z as u64);
-            (0..21).fold(0u64, |k, bit| {
-                k | ((x >> bit) & 1) << (3 * bit)
-                    | ((y >> bit) & 1) << (3 * bit + 1)
-                    | ((z >> bit) & 1) << (3 * bit + 2)
-            })
-        };
-        let mut order: Vec<usize> = (0..w.balls.len()).collect();
-        order.sort_by_key(|&i| (key(i), i));
-        w.balls.permute(&order);
+    let mut bonded = false;
+    let mut order_name = "lattice";
+    for a in args.iter().skip(2) {
+        match a.as_str() {
+            "bonded" => bonded = true,
+            "morton" | "shuffle" | "lattice" => order_name = a,
+            other => panic!("unknown option {other}: accepted bonded, lattice, morton, shuffle"),
+        }
     }
+    let mut w = backfill_creep::packing::dense_packing(n, 0.001, 42);
+    let mut order: Vec<usize> = (0..w.balls.len()).collect();
+    match order_name {
+        "morton" => {
+            let key = |i: usize| {
+                let q = (w.balls.pos[i] / 0.002).floor();
+                let (x, y, z) = (q.x as u64, q.y as u64, q.z as u64);
+                (0..21).fold(0u64, |k, bit| {
+                    k | ((x >> bit) & 1) << (3 * bit)
+                        | ((y >> bit) & 1) << (3 * bit + 1)
+                        | ((z >> bit) & 1) << (3 * bit + 2)
+                })
+            };
+            order.sort_by_key(|&i| (key(i), i));
+        }
+        "shuffle" => {
+            let mut rng = Rng::new(7);
+            for i in (1..order.len()).rev() {
+                let j = (rng.next_u64() % (i as u64 + 1)) as usize;
+                order.swap(i, j);
+            }
+        }
+        _ => {}
+    }
+    w.balls.permute(&order);
     if bonded {
         w.bond_materials.push(BondMaterial {
             name: "b".into(),
@@ -57,7 +81,7 @@ fn main() {
     w.run(steps as u64).unwrap();
     let s = t.elapsed().as_secs_f64();
     println!(
-        "{} balls, {} bonds, {steps} steps: {:.1} ns per particle-step, {} neighbour builds, {} active contacts",
+        "{} balls, {} bonds, {order_name} order, {steps} steps: {:.1} ns per particle-step, {} neighbour builds, {} active contacts",
         w.balls.len(),
         w.bonds.len(),
         s * 1e9 / (steps as f64 * w.balls.len() as f64),

@@ -13,7 +13,8 @@
 //! * the findings re-evaluated by `study::findings` from the committed `study.csv` equal
 //!   the committed `study.json`'s, every number bit for bit (a change of a measure, a
 //!   statistic or a verdict rule fails here until the record is regenerated with
-//!   `study collect`);
+//!   `study collect`); a negative control moves one cell by 1e-12 of itself and must
+//!   change them;
 //! * REPRODUCTION.md carries those verdicts and every case's hash.
 //!
 //! It is a consistency check of a record, not an oracle of truth: the report is what the
@@ -52,19 +53,29 @@ fn the_committed_study_is_the_shipped_preset_and_its_findings_recompute() {
          rerun the study (README, \"Reproduction studies\") and commit its record"
     );
 
+    // study.csv has one row per finished case, sorted by case name, with its hash.
     let rows = study::table::read_csv(&rec_dir.join("study.csv")).unwrap();
-    let mut names: Vec<&str> = rows.iter().map(|r| r.case.as_str()).collect();
-    names.sort();
-    let mut expected: Vec<&str> = want.iter().map(|c| c.0.as_str()).collect();
-    expected.sort();
-    assert_eq!(names, expected, "every case of the study has its row");
-    for (r, (_, hash)) in rows.iter().zip(&want) {
-        assert_eq!(&r.scenario_hash, hash, "{}", r.case);
-    }
+    let mut by_name = want.clone();
+    by_name.sort();
+    let have_rows: Vec<(String, String)> = rows
+        .iter()
+        .map(|r| (r.case.clone(), r.scenario_hash.clone()))
+        .collect();
+    assert_eq!(have_rows, by_name, "one row per case, with the case's hash");
 
     let json: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(rec_dir.join("study.json")).unwrap())
             .unwrap();
+    assert_eq!(
+        serde_json::to_value(&recorded.spec.findings).unwrap(),
+        serde_json::to_value(&shipped.spec.findings).unwrap(),
+        "the record's [findings] settings (not in any scenario hash) are the preset's"
+    );
+    assert_eq!(
+        serde_json::to_value(&rows).unwrap(),
+        json["rows"],
+        "study.json holds the rows of study.csv"
+    );
     assert_eq!(json["cases_total"], want.len());
     assert_eq!(json["missing"], serde_json::json!([]));
     let mut found = Vec::new();
@@ -80,6 +91,23 @@ fn the_committed_study_is_the_shipped_preset_and_its_findings_recompute() {
         json["findings"],
         "the findings recomputed from study.csv differ from study.json's: regenerate the \
          record (`backfill-creep study collect DIR` on the study folder) and the report"
+    );
+
+    // The comparison can fail: one case's onset displacement moved by 1e-12 of itself
+    // changes the recomputed findings.
+    let mut moved = rows.clone();
+    moved[0].monitored_lateral_onset_m *= 1.0 + 1e-12;
+    let mut found_moved = Vec::new();
+    for r in &recorded.spec.angle_from {
+        found_moved.extend(study::findings::evaluate(
+            &moved,
+            study::spec::reading_label(*r),
+            &recorded.spec.findings,
+        ));
+    }
+    assert_ne!(
+        serde_json::to_value(&found_moved).unwrap(),
+        json["findings"]
     );
 
     let md = std::fs::read_to_string(root().join("REPRODUCTION.md")).unwrap();

@@ -133,7 +133,7 @@ fn run_case(study: &Study, c: &Case, out: &Path, shared: &Shared) -> Result<Stri
             // The shared phases are not in any case's summary (their times there are 0).
             eprintln!(
                 "study: specimen {} (first needed by {}): genesis {genesis_s:.1} s, UCS {:.1} s \
-                 (near 0 when taken from the cache)",
+                 (each only the reading of its file when taken from the cache)",
                 c.specimen_key,
                 c.name,
                 t.elapsed().as_secs_f64() - genesis_s

@@ -85,7 +85,7 @@ pub struct CaseRow {
     pub opening_end_m: f64,
     /// Dilatancy angle at the end, degrees.
     pub dilatancy_end_deg: f64,
-    /// Mode at the end (slip or opening).
+    /// Mode at the end (slip, opening or closing).
     pub mode_end: String,
     /// Axial strain at the end of the run.
     pub axial_strain_end: f64,
@@ -484,8 +484,9 @@ pub fn cells(r: &CaseRow) -> Vec<(String, String)> {
 }
 
 /// Read a `study.csv` written by [`write_csv`] back into rows (an empty numeric cell is
-/// NaN again), so that a committed case table can be re-evaluated without its case
-/// folders. Every column of [`CaseRow`] must be present.
+/// NaN again; an infinity, which JSON and so the table cannot hold, was written empty
+/// and also comes back NaN), so that a committed case table can be re-evaluated without
+/// its case folders. The header must be [`write_csv`]'s, column for column.
 pub fn read_csv(path: &Path) -> Result<Vec<CaseRow>> {
     let text_columns: Vec<String> = match serde_json::to_value(CaseRow::default()) {
         Ok(Value::Object(m)) => m
@@ -497,6 +498,20 @@ pub fn read_csv(path: &Path) -> Result<Vec<CaseRow>> {
     };
     let mut r = csv::Reader::from_path(path).map_err(|e| data(path, e))?;
     let head = r.headers().map_err(|e| data(path, e))?.clone();
+    let want: Vec<String> = cells(&CaseRow::default())
+        .into_iter()
+        .map(|c| c.0)
+        .collect();
+    if head.iter().ne(want.iter().map(String::as_str)) {
+        return Err(data(
+            path,
+            format!(
+                "the header is not a study.csv's of this version (expected the {} columns {}, ...)",
+                want.len(),
+                want[..3].join(",")
+            ),
+        ));
+    }
     let mut rows = Vec::new();
     for rec in r.records() {
         let rec = rec.map_err(|e| data(path, e))?;
@@ -576,6 +591,13 @@ mod tests {
         for (x, y) in [(&a, &back[0]), (&b, &back[1])] {
             assert_eq!(cells(x), cells(y));
         }
+        // A header that is not write_csv's (two columns swapped) is refused.
+        let text = std::fs::read_to_string(&p).unwrap();
+        let swapped = text.replacen("case,specimen_type", "specimen_type,case", 1);
+        assert_ne!(swapped, text);
+        std::fs::write(&p, swapped).unwrap();
+        let e = read_csv(&p).unwrap_err().to_string();
+        assert!(e.contains("header"), "{e}");
         let _ = std::fs::remove_dir_all(&dir);
     }
 }

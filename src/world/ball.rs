@@ -45,8 +45,8 @@ impl Fixity {
 }
 
 /// All balls, struct-of-arrays. Index `i` is the ball's internal index; `id[i]` is the
-/// user's id. Internal order is the order of creation and never changes, which makes
-/// every loop over balls canonical.
+/// user's id. Internal order is the order of creation, which makes every loop over balls
+/// canonical; only [`Balls::permute`] reorders it, on a fresh table.
 #[derive(Clone, Debug, Default, Serialize, Deserialize)]
 pub struct Balls {
     /// User ids (unique).
@@ -155,8 +155,10 @@ impl Balls {
     /// Only this table moves: whatever refers to balls by index (bonds, contacts, clump
     /// pebbles, loads, servos) must be built afterwards, so call it on a fresh packing,
     /// before bonds are installed and before `World::prepare`. A reordered packing is a
-    /// different floating-point problem (the per-ball force sums run in another order), so
-    /// a run on it is deterministic but not bitwise the run on the original order.
+    /// different floating-point problem (the per-ball force sums run in another order, and
+    /// `install_bonds` draws bond strengths in pair order, so with a strength spread the
+    /// draw differs too): a run on it is deterministic but not bitwise the run on the
+    /// original order.
     ///
     /// Panics unless `order` is a permutation of `0..len()`.
     pub fn permute(&mut self, order: &[usize]) {
@@ -214,42 +216,48 @@ impl Balls {
 mod tests {
     use super::*;
 
-    /// A permutation moves every column together, and its inverse restores the table
-    /// bit for bit.
+    /// A permutation moves every column together: the permuted table equals, column for
+    /// column (compared as serialised JSON), the table built by pushing the same balls in
+    /// the permuted order; and the inverse permutation restores the original bit for bit.
     #[test]
     fn permute_moves_every_column_and_its_inverse_restores_them() {
-        let mut b = Balls::default();
-        for k in 0..5u64 {
+        // Ball k, with a distinct value in every column.
+        let ball = |b: &mut Balls, k: usize| {
             let x = k as f64;
             b.push(
-                10 + k,
+                10 + k as u64,
                 DVec3::new(x, 2.0 * x, -x),
                 DVec3::splat(x + 0.5),
                 DVec3::new(0.0, x, 0.0),
                 1.0 + x,
                 2000.0 + x,
                 k as u32,
-                Fixity::default(),
+                Fixity(k as u8),
             );
-            b.force[k as usize] = DVec3::splat(3.0 * x);
-            b.moment[k as usize] = DVec3::splat(-x);
-            b.disp[k as usize] = DVec3::splat(0.1 * x);
-            b.force_mag[k as usize] = 7.0 * x;
-            b.mass_scale[k as usize] = 1.0 + 0.01 * x;
-            b.body[k as usize] = k as u32;
-            b.rock[k as usize] = 4 - k as u32;
+            let i = b.len() - 1;
+            b.force[i] = DVec3::splat(3.0 * x);
+            b.moment[i] = DVec3::splat(-x);
+            b.disp[i] = DVec3::splat(0.1 * x);
+            b.force_mag[i] = 7.0 * x;
+            b.mass_scale[i] = 1.0 + 0.01 * x;
+            b.body[i] = k as u32;
+            b.rock[i] = 40 - k as u32;
+        };
+        let mut b = Balls::default();
+        for k in 0..5 {
+            ball(&mut b, k);
         }
         let before = serde_json::to_string(&b).unwrap();
         let order = [3usize, 0, 4, 1, 2];
-        b.permute(&order);
-        for (k, &i) in order.iter().enumerate() {
-            assert_eq!(b.id[k], 10 + i as u64);
-            assert_eq!(b.pos[k].x, i as f64);
-            assert_eq!(b.radius[k], 1.0 + i as f64);
-            assert_eq!(b.material[k], i as u32);
-            assert_eq!(b.force_mag[k], 7.0 * i as f64);
-            assert_eq!(b.rock[k], 4 - i as u32);
+        let mut expected = Balls::default();
+        for &k in &order {
+            ball(&mut expected, k);
         }
+        b.permute(&order);
+        assert_eq!(
+            serde_json::to_value(&b).unwrap(),
+            serde_json::to_value(&expected).unwrap()
+        );
         let mut inverse = [0usize; 5];
         for (k, &i) in order.iter().enumerate() {
             inverse[i] = k;
