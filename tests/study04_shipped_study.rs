@@ -30,10 +30,18 @@ fn root() -> &'static Path {
     Path::new(env!("CARGO_MANIFEST_DIR"))
 }
 
-#[test]
-fn the_committed_study_is_the_shipped_preset_and_its_findings_recompute() {
-    let rec_dir = root().join("validation/study-paper");
-    let shipped = study::spec::load(&root().join("examples/study_paper.toml")).unwrap();
+/// A committed study record (`rec`, relative to the repository) checked against its
+/// preset and its report (`report`, with its figures `figures` in the folder
+/// `reproduction-figures/` beside it): the checks of the module doc. Returns the rows and
+/// the recomputed findings.
+fn check_record(
+    preset: &str,
+    rec: &str,
+    report: &str,
+    figures: &[&str],
+) -> (Vec<study::table::CaseRow>, Vec<study::findings::Finding>) {
+    let rec_dir = root().join(rec);
+    let shipped = study::spec::load(&root().join(preset)).unwrap();
     let recorded = study::load_folder(&rec_dir).unwrap();
     let want: Vec<(String, String)> = shipped
         .cases()
@@ -49,8 +57,8 @@ fn the_committed_study_is_the_shipped_preset_and_its_findings_recompute() {
         .collect();
     assert_eq!(
         have, want,
-        "validation/study-paper is not a record of examples/study_paper.toml as it stands: \
-         rerun the study (README, \"Reproduction studies\") and commit its record"
+        "{rec} is not a record of {preset} as it stands: rerun the study (README, \
+         \"Reproduction studies\") and commit its record"
     );
 
     // study.csv has one row per finished case, sorted by case name, with its hash.
@@ -61,7 +69,10 @@ fn the_committed_study_is_the_shipped_preset_and_its_findings_recompute() {
         .iter()
         .map(|r| (r.case.clone(), r.scenario_hash.clone()))
         .collect();
-    assert_eq!(have_rows, by_name, "one row per case, with the case's hash");
+    assert_eq!(
+        have_rows, by_name,
+        "{rec}: one row per case, with the case's hash"
+    );
 
     let json: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(rec_dir.join("study.json")).unwrap())
@@ -69,66 +80,76 @@ fn the_committed_study_is_the_shipped_preset_and_its_findings_recompute() {
     assert_eq!(
         serde_json::to_value(&recorded.spec.findings).unwrap(),
         serde_json::to_value(&shipped.spec.findings).unwrap(),
-        "the record's [findings] settings (not in any scenario hash) are the preset's"
+        "{rec}: the record's [findings] settings (not in any scenario hash) are the preset's"
     );
     assert_eq!(
         serde_json::to_value(&rows).unwrap(),
         json["rows"],
-        "study.json holds the rows of study.csv"
+        "{rec}: study.json holds the rows of study.csv"
     );
     assert_eq!(json["cases_total"], want.len());
     assert_eq!(json["missing"], serde_json::json!([]));
-    let mut found = Vec::new();
-    for r in &recorded.spec.angle_from {
-        found.extend(study::findings::evaluate(
-            &rows,
-            study::spec::reading_label(*r),
-            &recorded.spec.findings,
-        ));
-    }
+    let evaluate = |rows: &[study::table::CaseRow]| {
+        let mut found = Vec::new();
+        for r in &recorded.spec.angle_from {
+            found.extend(study::findings::evaluate(
+                rows,
+                study::spec::reading_label(*r),
+                &recorded.spec.findings,
+            ));
+        }
+        found
+    };
+    let found = evaluate(&rows);
     assert_eq!(
         serde_json::to_value(&found).unwrap(),
         json["findings"],
-        "the findings recomputed from study.csv differ from study.json's: regenerate the \
-         record (`backfill-creep study collect DIR` on the study folder) and the report"
+        "{rec}: the findings recomputed from study.csv differ from study.json's: regenerate \
+         the record (`backfill-creep study collect DIR` on the study folder) and the report"
     );
 
-    // The comparison can fail: one case's onset displacement moved by 1e-12 of itself
-    // changes the recomputed findings.
+    // The comparison can fail: one case's onset lateral displacement (F1 reads it) and
+    // early-rate ratio (F4, which a one-type study evaluates too) moved by 1e-12 of
+    // themselves change the recomputed findings.
     let mut moved = rows.clone();
     moved[0].monitored_lateral_onset_m *= 1.0 + 1e-12;
-    let mut found_moved = Vec::new();
-    for r in &recorded.spec.angle_from {
-        found_moved.extend(study::findings::evaluate(
-            &moved,
-            study::spec::reading_label(*r),
-            &recorded.spec.findings,
-        ));
-    }
+    moved[0].early_over_min *= 1.0 + 1e-12;
     assert_ne!(
-        serde_json::to_value(&found_moved).unwrap(),
+        serde_json::to_value(evaluate(&moved)).unwrap(),
         json["findings"]
     );
 
-    let md = std::fs::read_to_string(root().join("REPRODUCTION.md")).unwrap();
+    let md = std::fs::read_to_string(root().join(report)).unwrap();
     for f in &found {
         let line = format!("| {} | {} | {} | {} |", f.id, f.reading, f.claim, f.verdict);
-        assert!(
-            md.contains(&line),
-            "REPRODUCTION.md lacks the verdict row {line}"
-        );
+        assert!(md.contains(&line), "{report} lacks the verdict row {line}");
     }
     for (_, hash) in &want {
         assert!(
             md.contains(hash.as_str()),
-            "REPRODUCTION.md lacks case hash {hash}"
+            "{report} lacks case hash {hash}"
         );
     }
-    for fig in ["fig5", "creep_curves", "slip_opening"] {
-        let p = root().join(format!("reproduction-figures/{fig}.svg"));
-        let svg = std::fs::read_to_string(&p).unwrap();
+    let figs = Path::new(report)
+        .parent()
+        .map_or_else(|| root().to_path_buf(), |p| root().join(p))
+        .join("reproduction-figures");
+    for fig in figures {
+        let p = figs.join(format!("{fig}.svg"));
+        let svg = std::fs::read_to_string(&p).unwrap_or_else(|e| panic!("{}: {e}", p.display()));
         roxmltree::Document::parse(&svg).unwrap();
     }
+    (rows, found)
+}
+
+#[test]
+fn the_committed_study_is_the_shipped_preset_and_its_findings_recompute() {
+    let (rows, found) = check_record(
+        "examples/study_paper.toml",
+        "validation/study-paper",
+        "REPRODUCTION.md",
+        &["fig5", "creep_curves", "slip_opening"],
+    );
 
     // The numbers VALIDATION.md quotes.
     let rec = |k: &str, v: f64| measured::record(&format!("study04_shipped_study.{k}"), v);
