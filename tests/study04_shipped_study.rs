@@ -220,3 +220,59 @@ fn the_committed_study_is_the_shipped_preset_and_its_findings_recompute() {
         }
     }
 }
+
+/// The static-fatigue preset's record (`validation/static-fatigue/`, report
+/// `reproduction/static-fatigue/REPRODUCTION.md`): the checks of [`check_record`], and the
+/// fitted line of ln t_f against σ/UCS recomputed from study.csv by `report::static_fatigue`
+/// as the report prints it.
+#[test]
+fn the_committed_static_fatigue_curve_recomputes() {
+    let report = "reproduction/static-fatigue/REPRODUCTION.md";
+    let (rows, _) = check_record(
+        "examples/study_static_fatigue.toml",
+        "validation/static-fatigue",
+        report,
+        &["creep_curves", "static_fatigue"],
+    );
+    let sf = study::report::static_fatigue(&rows, "I");
+    let (a, b, r2) = sf.line.expect("failed cases to fit");
+    let g = study::report::g;
+    let line = format!(
+        "| I | {} | {} | {} | {} | {} |",
+        sf.failed,
+        sf.censored,
+        g(b),
+        g(a),
+        g(r2)
+    );
+    let md = std::fs::read_to_string(root().join(report)).unwrap();
+    assert!(md.contains(&line), "{report} lacks the line {line}");
+    let rec = |k: &str, v: f64| measured::record(&format!("study04_shipped_study.sf.{k}"), v);
+    rec("cases", rows.len() as f64);
+    rec("failed", sf.failed as f64);
+    rec("censored", sf.censored as f64);
+    rec("slope", b);
+    rec("intercept", a);
+    rec("r2", r2);
+    rec("lowest_failing", sf.lowest_failing.unwrap_or(f64::NAN));
+    rec(
+        "creep_wall_time_sum_s",
+        rows.iter().map(|r| r.wall_time_s).sum(),
+    );
+    let mut fractions: Vec<f64> = rows.iter().map(|r| r.stress_fraction).collect();
+    fractions.sort_by(f64::total_cmp);
+    fractions.dedup();
+    for f in fractions {
+        let tf: Vec<f64> = rows
+            .iter()
+            .filter(|r| r.stress_fraction == f && r.failed == 1)
+            .map(|r| r.failure_time_s)
+            .collect();
+        let key = format!("{f}").replace('.', "_");
+        rec(
+            &format!("tf_{key}_geo_mean"),
+            (tf.iter().map(|t| t.ln()).sum::<f64>() / tf.len() as f64).exp(),
+        );
+        rec(&format!("tf_{key}_failed"), tf.len() as f64);
+    }
+}
