@@ -311,72 +311,110 @@ pub fn run_psc_until(
     settings: &PscSettings,
     mut observer: impl FnMut(&World) -> bool,
 ) -> Result<PscOutcome> {
+    run_psc_from(world, settings, None, |w, _, _| observer(w))
+}
+
+/// The PSC outer loop's own state between two equilibria: with the world, what a
+/// resumed loop needs to continue bit for bit ([`run_psc_from`]).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct PscState {
+    /// Corrosion steps taken in this loop.
+    pub steps: u64,
+    /// The psc.fis step Δt in force, s.
+    pub dt_fis: f64,
+    /// Corrosion steps since the last break (psc.fis's counter).
+    pub n_c: u32,
+    /// Cracks the step control has seen.
+    pub cracks_seen: usize,
+    /// DEM step at the loop's start.
+    pub dem_start: u64,
+    /// Every equilibrium reached so far: cycles and ratios.
+    pub equilibria: Vec<(u64, Ratios)>,
+}
+
+/// [`run_psc_until`], optionally resumed, with the loop state shown to the observer.
+///
+/// `observer(world, reached, state)` is called at every equilibrium (`reached`) and at
+/// the last, failed one; `state` is the loop's state at that point. Saving the world
+/// and a `state` seen with `reached` and a `false` return, and passing them back here
+/// as `resume`, continues the loop from just after that call: the corrosion step that
+/// follows, bit for bit the same as the loop that was not interrupted (the resumed
+/// loop does not call the observer for the equilibrium it resumes from).
+pub fn run_psc_from(
+    world: &mut World,
+    settings: &PscSettings,
+    resume: Option<PscState>,
+    mut observer: impl FnMut(&World, bool, &PscState) -> bool,
+) -> Result<PscOutcome> {
     if !world.initialized {
         world.prepare()?;
     }
-    if settings.density_scaling {
+    // A resumed loop keeps the scaling in force when it was saved: the scaling depends
+    // on the stiffnesses at the loop's start, which breaks have changed since.
+    if settings.density_scaling && resume.is_none() {
         world.apply_density_scaling()?;
     }
-    let dem_start = world.step;
     let mut active = Vec::new();
-    let mut steps = 0u64;
-    let mut dt_fis = 0.0f64;
-    let mut n_c = 0u32;
-    let mut cracks_seen = world.cracks.len();
+    let mut skip_equilibrium = resume.is_some();
+    let mut s = resume.unwrap_or_else(|| PscState {
+        steps: 0,
+        dt_fis: 0.0,
+        n_c: 0,
+        cracks_seen: world.cracks.len(),
+        dem_start: world.step,
+        equilibria: Vec::new(),
+    });
     let test = settings.equilibrium_test();
-    let mut equilibria = Vec::new();
-    let outcome = |world: &World, end, steps, equilibria: &mut Vec<(u64, Ratios)>| PscOutcome {
+    let outcome = |world: &World, end, s: &mut PscState| PscOutcome {
         end,
         psc_time: world.psc_time,
-        corrosion_steps: steps,
-        dem_steps: world.step - dem_start,
-        equilibria: std::mem::take(equilibria),
+        corrosion_steps: s.steps,
+        dem_steps: world.step - s.dem_start,
+        equilibria: std::mem::take(&mut s.equilibria),
     };
     loop {
-        let eq = world.equilibrate_by(&test)?;
-        let ok = eq.reached;
-        if ok {
-            equilibria.push((eq.cycles, eq.ratios));
+        if !skip_equilibrium {
+            let eq = world.equilibrate_by(&test)?;
+            let ok = eq.reached;
+            if ok {
+                s.equilibria.push((eq.cycles, eq.ratios));
+            }
+            let stop = observer(world, ok, &s);
+            if !ok {
+                return Ok(outcome(world, PscEnd::Failure, &mut s));
+            }
+            if stop {
+                return Ok(outcome(world, PscEnd::Stopped, &mut s));
+            }
         }
-        let stop = observer(world);
-        if !ok {
-            return Ok(outcome(world, PscEnd::Failure, steps, &mut equilibria));
-        }
-        if stop {
-            return Ok(outcome(world, PscEnd::Stopped, steps, &mut equilibria));
-        }
+        skip_equilibrium = false;
         if world.psc_time >= settings.time_limit {
-            return Ok(outcome(world, PscEnd::TimeLimit, steps, &mut equilibria));
+            return Ok(outcome(world, PscEnd::TimeLimit, &mut s));
         }
-        if steps >= settings.max_psc_steps {
-            return Ok(outcome(world, PscEnd::StepLimit, steps, &mut equilibria));
+        if s.steps >= settings.max_psc_steps {
+            return Ok(outcome(world, PscEnd::StepLimit, &mut s));
         }
         world.active_bonds(&mut active);
         if active.is_empty() {
-            return Ok(outcome(
-                world,
-                PscEnd::StaticFatigueLimit,
-                steps,
-                &mut equilibria,
-            ));
+            return Ok(outcome(world, PscEnd::StaticFatigueLimit, &mut s));
         }
-        if world.cracks.len() != cracks_seen {
-            n_c = 0;
-            cracks_seen = world.cracks.len();
+        if world.cracks.len() != s.cracks_seen {
+            s.n_c = 0;
+            s.cracks_seen = world.cracks.len();
         }
         let mut dt = match settings.control {
             StepControl::PscFis { divisor, growth } => {
-                if n_c == 0 {
+                if s.n_c == 0 {
                     let t_first = active
                         .iter()
                         .map(|a| world.bond_failure_time(a.bond, a.gamma))
                         .fold(f64::INFINITY, f64::min);
-                    dt_fis = t_first / divisor.max(1) as f64;
-                } else if n_c % divisor.max(1) == 0 {
-                    dt_fis *= growth;
+                    s.dt_fis = t_first / divisor.max(1) as f64;
+                } else if s.n_c % divisor.max(1) == 0 {
+                    s.dt_fis *= growth;
                 }
-                n_c += 1;
-                dt_fis
+                s.n_c += 1;
+                s.dt_fis
             }
             StepControl::Accuracy { bound } => world.accuracy_step(&active, bound),
         };
@@ -389,6 +427,6 @@ pub fn run_psc_until(
             });
         }
         world.corrode(&active, dt);
-        steps += 1;
+        s.steps += 1;
     }
 }

@@ -53,6 +53,32 @@ pub enum Error {
         /// What is wrong.
         message: String,
     },
+    /// A run stopped on request (`--stop-after`) after writing a checkpoint; running
+    /// the same command again resumes it.
+    #[error(
+        "stopped at PSC time {psc_time_s:e} s after {wall_s:.0} s of wall time; checkpoint \
+         written to {checkpoint}: run the same command again to resume"
+    )]
+    Interrupted {
+        /// The checkpoint file.
+        checkpoint: PathBuf,
+        /// PSC time reached, s.
+        psc_time_s: f64,
+        /// Wall time of the run so far (all sittings), s.
+        wall_s: f64,
+    },
+    /// A study stopped on request (`--stop-after`): its unfinished cases resume (each
+    /// from its checkpoint) when the same command runs again.
+    #[error(
+        "{count} case(s) not finished at --stop-after (paused with a checkpoint or not \
+         started): {names}; run the same command again to resume"
+    )]
+    StudyPaused {
+        /// How many cases.
+        count: usize,
+        /// Their names.
+        names: String,
+    },
 }
 
 impl Error {

@@ -114,6 +114,8 @@ enum Command {
         /// fitted jointly over the stages, identifying sigma_f.
         #[arg(long, conflicts_with = "scenario")]
         graded: bool,
+        #[command(flatten)]
+        sitting: SittingArgs,
     },
     /// PSC time-scale calibration: the β₂ at which the specimen fails at a stress in a
     /// target PSC time (pilot pair, a 5-value grid x seeds, a fit of ln t_f on β₂, and a
@@ -173,9 +175,40 @@ enum Command {
         /// Cases run at once (default: the number of cores).
         #[arg(long)]
         jobs: Option<usize>,
+        #[command(flatten)]
+        sitting: SittingArgs,
         #[command(subcommand)]
         action: Option<StudyCommand>,
     },
+}
+
+/// When a creep run checkpoints and stops (changes no result).
+#[derive(clap::Args, Clone, Copy, Debug)]
+struct SittingArgs {
+    /// Wall time between checkpoints of a creep run (written at a creep equilibrium to
+    /// checkpoint.json in the run's folder; the next run of the same scenario into the
+    /// same folder resumes from it bit for bit): seconds, or with a unit (s, min, h).
+    #[arg(long, default_value = "10min", value_parser = backfill_creep::procedure::calibrate::parse_duration)]
+    checkpoint_every: f64,
+    /// Stop at the first creep equilibrium after this much wall time, with a
+    /// checkpoint, and exit with status 75; run the same command again to resume
+    /// (e.g. a cluster job's time limit less a margin). Genesis, the UCS, loading and the
+    /// post-failure stage are not interrupted.
+    #[arg(long, value_parser = backfill_creep::procedure::calibrate::parse_duration)]
+    stop_after: Option<f64>,
+}
+
+impl SittingArgs {
+    fn control(&self) -> backfill_creep::procedure::creep::RunControl {
+        let now = std::time::Instant::now();
+        backfill_creep::procedure::creep::RunControl {
+            checkpoint_every: Some(std::time::Duration::from_secs_f64(self.checkpoint_every)),
+            deadline: self
+                .stop_after
+                .map(|s| now + std::time::Duration::from_secs_f64(s)),
+            stop_after_corrosion_steps: None,
+        }
+    }
 }
 
 #[derive(Subcommand)]
@@ -474,6 +507,7 @@ fn run(cli: Cli) -> Result<()> {
             out,
             print_default_scenario,
             graded,
+            sitting,
         } => {
             if print_default_scenario {
                 if graded {
@@ -493,7 +527,12 @@ fn run(cli: Cli) -> Result<()> {
                     format!("{:?}", sc.specimen.resolution).to_lowercase()
                 ))
             });
-            let run = backfill_creep::procedure::creep::run_creep(&sc, &origin, &out)?;
+            let run = backfill_creep::procedure::creep::run_creep_controlled(
+                &sc,
+                &origin,
+                &out,
+                &sitting.control(),
+            )?;
             let s = &run.summary;
             eprintln!(
                 "creep: {}; time to failure {} s (PSC time), stage {}, axial strain {:.4e}, \
@@ -546,8 +585,9 @@ fn run(cli: Cli) -> Result<()> {
             study: file,
             out,
             jobs,
+            sitting,
             action,
-        } => run_study_command(file, out, jobs, action),
+        } => run_study_command(file, out, jobs, sitting, action),
         Command::Export(ExportCommand::Lammps {
             source,
             out,
@@ -620,6 +660,7 @@ fn run_study_command(
     file: Option<PathBuf>,
     out: Option<PathBuf>,
     jobs: Option<usize>,
+    sitting: SittingArgs,
     action: Option<StudyCommand>,
 ) -> Result<()> {
     use backfill_creep::study;
@@ -637,7 +678,7 @@ fn run_study_command(
                     "0 is out of range; accepted: 1 or more",
                 ));
             }
-            let j = study::run_study(&file, &out, jobs)?;
+            let j = study::run_study_controlled(&file, &out, jobs, &sitting.control())?;
             print_verdicts(&j);
             eprintln!(
                 "study: {} of {} cases in {}/study.csv; `backfill-creep study report {}` \
@@ -689,8 +730,18 @@ fn run_study_command(
 
 fn main() {
     if let Err(e) = run(Cli::parse()) {
-        eprintln!("error: {e}");
-        std::process::exit(1);
+        match e {
+            // Stopped on request with a checkpoint: EX_TEMPFAIL, "try again".
+            backfill_creep::Error::Interrupted { .. }
+            | backfill_creep::Error::StudyPaused { .. } => {
+                eprintln!("stopped: {e}");
+                std::process::exit(75);
+            }
+            _ => {
+                eprintln!("error: {e}");
+                std::process::exit(1);
+            }
+        }
     }
 }
 

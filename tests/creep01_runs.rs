@@ -17,13 +17,18 @@
 //!   the first and of the last fifth both exceed twice the slowest bin, which is neither
 //!   the first nor the last bin;
 //! * a higher creep stress gives a shorter time to failure (0.75, 0.8, 0.85 of the UCS);
-//! * bad input gives errors that name the field.
+//! * bad input gives errors that name the field;
+//! * a run stopped twice with a checkpoint and resumed each time ends bit for bit as
+//!   the run that was not stopped (rows, cracks, snapshots index and summary; only
+//!   wall times differ), and a checkpoint of another scenario is not resumed.
 
 mod measured;
 
 use backfill_creep::io::input::creep_scenario::{CreepScenario, Progress, StageSpec, WaveFloor};
 use backfill_creep::io::input::ucs::UcsSettings;
-use backfill_creep::procedure::creep::{CreepRun, run_creep_with};
+use backfill_creep::procedure::creep::{
+    CreepRun, RunControl, run_creep_with, run_creep_with_controlled,
+};
 use backfill_creep::procedure::ucs::{UcsResult, run_ucs};
 use backfill_creep::specimen::genesis::{self, Specimen};
 use backfill_creep::specimen::spec::{Resolution, SpecimenSpec, SpecimenType};
@@ -510,6 +515,116 @@ fn col(head: &[String], name: &str) -> usize {
     head.iter()
         .position(|c| c == name)
         .unwrap_or_else(|| panic!("no column {name} in {head:?}"))
+}
+
+/// The summary without its wall times and sittings (the only fields a stop may change).
+fn summary_but_wall_times(r: &CreepRun) -> serde_json::Value {
+    let mut v = serde_json::to_value(&r.summary).unwrap();
+    let m = v.as_object_mut().unwrap();
+    for k in ["wall_time_s", "phase_wall_times_s", "sittings"] {
+        assert!(m.remove(k).is_some(), "summary field {k}");
+    }
+    v
+}
+
+#[test]
+fn a_run_stopped_and_resumed_twice_ends_as_the_run_not_stopped() {
+    // Oracle: the uninterrupted run (run_i). Bitwise continuity is the claim: the world
+    // is written exactly (dem07's checkpoint oracle) and so must be every loop state.
+    let whole = run_i();
+    let n = whole.summary.corrosion_steps;
+    assert!(n >= 30, "a run long enough to stop twice: {n} steps");
+    let (s, u) = prepared(SpecimenType::I);
+    let sc = scenario(SpecimenType::I, 0.8);
+    let dir = out_dir("type_i_0.8_resumed");
+    let ckpt = dir.join("checkpoint.json");
+    let stop_at = |k: u64| RunControl {
+        checkpoint_every: None,
+        deadline: None,
+        stop_after_corrosion_steps: Some(k),
+    };
+    let mut stopped_at = Vec::new();
+    for k in [n / 3, 2 * n / 3] {
+        let e = run_creep_with_controlled(&sc, "resumed", &dir, s.clone(), u.clone(), &stop_at(k))
+            .expect_err("stops before failure");
+        let backfill_creep::Error::Interrupted { psc_time_s, .. } = e else {
+            panic!("not an interruption: {e}");
+        };
+        assert!(ckpt.is_file(), "checkpoint written");
+        assert!(
+            !dir.join("summary.json").exists(),
+            "no summary of an unfinished run"
+        );
+        stopped_at.push(psc_time_s);
+    }
+    assert!(
+        0.0 < stopped_at[0] && stopped_at[0] < stopped_at[1],
+        "{stopped_at:?}"
+    );
+
+    // A checkpoint of another scenario (another stress) is not resumed: that run
+    // starts afresh and stops at its first creep equilibrium, PSC time 0.
+    let other = out_dir("type_i_0.85_from_foreign_checkpoint");
+    std::fs::create_dir_all(&other).unwrap();
+    std::fs::copy(&ckpt, other.join("checkpoint.json")).unwrap();
+    let e = run_creep_with_controlled(
+        &scenario(SpecimenType::I, 0.85),
+        "other",
+        &other,
+        s.clone(),
+        u.clone(),
+        &stop_at(0),
+    )
+    .expect_err("stops at once");
+    assert!(
+        matches!(e, backfill_creep::Error::Interrupted { psc_time_s, .. } if psc_time_s == 0.0),
+        "{e}"
+    );
+
+    let r = run_creep_with_controlled(
+        &sc,
+        "resumed",
+        &dir,
+        s.clone(),
+        u.clone(),
+        &stop_at(u64::MAX),
+    )
+    .unwrap();
+    assert_eq!(r.summary.sittings, 3);
+    assert!(!ckpt.exists(), "a finished run removes its checkpoint");
+    let common = r.history.len().min(whole.history.len());
+    if let Some(k) = (0..common).find(|&k| js(&r.history[k]) != js(&whole.history[k])) {
+        panic!(
+            "history row {k} differs (stopped at PSC times {stopped_at:?}):\n resumed {}\n whole   {}",
+            js(&r.history[k]),
+            js(&whole.history[k])
+        );
+    }
+    assert_eq!(r.history.len(), whole.history.len(), "history rows");
+    assert_eq!(js(&r.rocks), js(&whole.rocks), "rock displacements");
+    assert_eq!(r.crack_classes, whole.crack_classes, "crack classes");
+    assert_eq!(summary_but_wall_times(&r), summary_but_wall_times(whole));
+    let file = |d: &std::path::Path, f: &str| std::fs::read_to_string(d.join(f)).unwrap();
+    let whole_dir = out_dir_path("type_i_0.8");
+    for f in [
+        "history.csv",
+        "rocks.csv",
+        "cracks.csv",
+        "crack_classes.csv",
+    ] {
+        assert_eq!(file(&dir, f), file(&whole_dir, f), "{f}");
+    }
+    let pvd = |d: &std::path::Path| file(d, "creep.pvd").replace(&d.display().to_string(), "DIR");
+    assert_eq!(pvd(&dir), pvd(&whole_dir), "snapshot index");
+    eprintln!(
+        "resumed at PSC times {stopped_at:?} of {:.4e} s: identical",
+        whole.summary.failure_time_s.unwrap()
+    );
+}
+
+/// JSON text of a value (exact floats), for bitwise comparisons.
+fn js<T: serde::Serialize>(x: &T) -> String {
+    serde_json::to_string(x).unwrap()
 }
 
 #[test]

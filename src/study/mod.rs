@@ -25,6 +25,7 @@ pub mod stats;
 pub mod table;
 
 use crate::error::{Error, Result};
+use crate::procedure::creep::RunControl;
 use serde::Serialize;
 use spec::{Study, reading_label};
 use std::path::Path;
@@ -84,6 +85,18 @@ pub fn aggregate(study: &Study, dir: &Path) -> Result<StudyJson> {
 /// `backfill-creep study STUDY.toml --out DIR [--jobs N]`: run every unfinished case,
 /// then aggregate. Errors after aggregating if any case stopped with an error.
 pub fn run_study(path: &Path, out: &Path, jobs: Option<usize>) -> Result<StudyJson> {
+    run_study_controlled(path, out, jobs, &RunControl::default())
+}
+
+/// [`run_study`] with every case's checkpoints and stop set by `control`
+/// ([`crate::procedure::creep::checkpoint`]). Errors after aggregating with
+/// [`Error::StudyPaused`] if the deadline left cases unfinished.
+pub fn run_study_controlled(
+    path: &Path,
+    out: &Path,
+    jobs: Option<usize>,
+    control: &RunControl,
+) -> Result<StudyJson> {
     let study = spec::load(path)?;
     study.write_resolved(out)?;
     let cases = study.cases()?;
@@ -92,7 +105,7 @@ pub fn run_study(path: &Path, out: &Path, jobs: Option<usize>) -> Result<StudyJs
             .map(|n| n.get())
             .unwrap_or(1)
     });
-    let rep = run::run_cases(&study, &cases, out, jobs)?;
+    let rep = run::run_cases(&study, &cases, out, jobs, control)?;
     eprintln!(
         "study: {} cases run, {} skipped as done, {} errors; {:.1} s wall time",
         rep.ran,
@@ -114,6 +127,12 @@ pub fn run_study(path: &Path, out: &Path, jobs: Option<usize>) -> Result<StudyJs
                     .collect::<Vec<_>>()
                     .join("; ")
             ),
+        });
+    }
+    if !rep.paused.is_empty() {
+        return Err(Error::StudyPaused {
+            count: rep.paused.len(),
+            names: rep.paused.join(", "),
         });
     }
     Ok(j)

@@ -49,7 +49,10 @@ pub fn plan(study: &Study, out: &Path) -> Result<usize> {
 # Slurm array of a backfill-creep study ({n} cases): from this folder,
 #   sbatch --array=0-{last} slurm.sh
 # Each task runs one line of jobs.tsv (single-threaded); a finished case (done.json with
-# its scenario hash) is skipped, so resubmitting resumes. Then: backfill-creep study collect .
+# its scenario hash) is skipped, so resubmitting resumes. A case checkpoints every 10 min
+# (checkpoint.json in its folder) and a resubmitted task continues from there; set
+# BACKFILL_STOP_AFTER (e.g. 23h for a 24 h limit) to stop cleanly with a checkpoint
+# (exit 75) before the time limit. Then: backfill-creep study collect .
 #SBATCH --job-name=backfill-study
 #SBATCH --array=0-{last}
 #SBATCH --cpus-per-task=1
@@ -66,7 +69,7 @@ if [ -f "$out/done.json" ] && grep -q "\"$hash\"" "$out/done.json"; then
   exit 0
 fi
 rm -f "$out/done.json"
-"$BIN" creep --scenario "$scenario" --out "$out"
+"$BIN" creep --scenario "$scenario" --out "$out" ${{BACKFILL_STOP_AFTER:+--stop-after "$BACKFILL_STOP_AFTER"}}
 printf '{{"scenario_hash":"%s"}}\n' "$hash" > "$out/done.json"
 "#,
         last = n.saturating_sub(1)

@@ -15,7 +15,7 @@
 use super::spec::{Case, Study};
 use super::table;
 use crate::error::{Error, Result};
-use crate::procedure::creep::{obtain_specimen, obtain_ucs, run_creep_with};
+use crate::procedure::creep::{RunControl, obtain_specimen, obtain_ucs, run_creep_with_controlled};
 use crate::procedure::ucs::UcsResult;
 use crate::specimen::genesis::Specimen;
 use std::collections::BTreeMap;
@@ -37,6 +37,9 @@ pub struct RunReport {
     pub skipped: usize,
     /// Cases that stopped with an error: (name, message).
     pub errors: Vec<(String, String)>,
+    /// Cases stopped at the deadline with a checkpoint, or not started because it had
+    /// passed.
+    pub paused: Vec<String>,
     /// Wall time, s.
     pub wall_time_s: f64,
 }
@@ -47,8 +50,16 @@ pub fn write_done(dir: &Path, hash: &str) -> Result<()> {
     std::fs::write(&p, format!("{{\"scenario_hash\":\"{hash}\"}}\n")).map_err(|e| Error::io(&p, e))
 }
 
-/// Run every unfinished case of `study` into `out` with `jobs` threads.
-pub fn run_cases(study: &Study, cases: &[Case], out: &Path, jobs: usize) -> Result<RunReport> {
+/// Run every unfinished case of `study` into `out` with `jobs` threads, each under
+/// `control` (its checkpoints; past its deadline a running case stops with a
+/// checkpoint, to resume on the next run, and no case starts).
+pub fn run_cases(
+    study: &Study,
+    cases: &[Case],
+    out: &Path,
+    jobs: usize,
+    control: &RunControl,
+) -> Result<RunReport> {
     let t0 = Instant::now();
     let jobs = jobs.max(1);
     let todo: Vec<&Case> = cases
@@ -68,6 +79,8 @@ pub fn run_cases(study: &Study, cases: &[Case], out: &Path, jobs: usize) -> Resu
     let next = AtomicUsize::new(0);
     let done = AtomicUsize::new(skipped);
     let errors: Mutex<Vec<(String, String)>> = Mutex::new(Vec::new());
+    let paused: Mutex<Vec<String>> = Mutex::new(Vec::new());
+    let past_deadline = || control.deadline.is_some_and(|d| Instant::now() >= d);
     let line = |s: String| {
         eprintln!("[{:8.1} s] study: {s}", t0.elapsed().as_secs_f64());
     };
@@ -77,6 +90,13 @@ pub fn run_cases(study: &Study, cases: &[Case], out: &Path, jobs: usize) -> Resu
                 loop {
                     let k = next.fetch_add(1, Ordering::SeqCst);
                     let Some(c) = todo.get(k) else { break };
+                    if past_deadline() {
+                        paused
+                            .lock()
+                            .expect("no thread panics holding it")
+                            .push(c.name.clone());
+                        continue;
+                    }
                     line(format!(
                         "start  {} ({} of {} to run)",
                         c.name,
@@ -84,7 +104,15 @@ pub fn run_cases(study: &Study, cases: &[Case], out: &Path, jobs: usize) -> Resu
                         todo.len()
                     ));
                     let t = Instant::now();
-                    let r = run_case(study, c, out, &shared[c.specimen_key.as_str()]);
+                    let r = run_case(study, c, out, &shared[c.specimen_key.as_str()], control);
+                    if let Err(e @ Error::Interrupted { .. }) = &r {
+                        line(format!("paused {}: {e}", c.name));
+                        paused
+                            .lock()
+                            .expect("no thread panics holding it")
+                            .push(c.name.clone());
+                        continue;
+                    }
                     let d = done.fetch_add(1, Ordering::SeqCst) + 1;
                     match r {
                         Ok(msg) => line(format!(
@@ -109,18 +137,27 @@ pub fn run_cases(study: &Study, cases: &[Case], out: &Path, jobs: usize) -> Resu
     });
     let mut errors = errors.into_inner().expect("threads joined");
     errors.sort();
+    let mut paused = paused.into_inner().expect("threads joined");
+    paused.sort();
     Ok(RunReport {
         total,
-        ran: todo.len(),
+        ran: todo.len() - paused.len(),
         skipped,
         errors,
+        paused,
         wall_time_s: t0.elapsed().as_secs_f64(),
     })
 }
 
 /// One case: its specimen and UCS (shared), the creep run, `scenario.toml` and the
 /// done marker. Returns a short outcome.
-fn run_case(study: &Study, c: &Case, out: &Path, shared: &Shared) -> Result<String> {
+fn run_case(
+    study: &Study,
+    c: &Case,
+    out: &Path,
+    shared: &Shared,
+    control: &RunControl,
+) -> Result<String> {
     let origin = format!("{} (case {})", study.origin, c.name);
     let prepared = shared
         .get_or_init(|| {
@@ -154,12 +191,13 @@ fn run_case(study: &Study, c: &Case, out: &Path, shared: &Shared) -> Result<Stri
         toml::to_string(&c.scenario).expect("a scenario serialises"),
     )
     .map_err(|e| Error::io(&p, e))?;
-    let run = run_creep_with(
+    let run = run_creep_with_controlled(
         &c.scenario,
         &origin,
         &dir,
         prepared.0.clone(),
         prepared.1.clone(),
+        control,
     )?;
     write_done(&dir, &run.summary.scenario_hash)?;
     let _ = std::fs::remove_file(dir.join("error.txt"));

@@ -285,6 +285,17 @@ impl PvdWriter {
         Ok(w)
     }
 
+    /// Continue a collection at `path` with the `entries` written so far (a resumed
+    /// run), and rewrite the index now.
+    pub fn resume(path: impl Into<PathBuf>, entries: Vec<(f64, String)>) -> Result<Self> {
+        let w = PvdWriter {
+            path: path.into(),
+            entries,
+        };
+        w.write()?;
+        Ok(w)
+    }
+
     /// The index's path.
     pub fn path(&self) -> &Path {
         &self.path

@@ -10,8 +10,10 @@ use crate::error::Result;
 use crate::io::input::creep_scenario::CreepScenario;
 use crate::specimen::genesis::TOP;
 use crate::world::World;
+use serde::{Deserialize, Serialize};
 
 /// What the load stage leaves for the creep stages.
+#[derive(Clone, Debug, Serialize, Deserialize)]
 pub(super) struct Loaded {
     /// Empty, or why loading failed.
     pub status: String,

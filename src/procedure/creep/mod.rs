@@ -37,6 +37,7 @@
 //! Specimen and UCS reuse are in [`cache`], terminal progress in `progress`.
 
 pub mod cache;
+pub mod checkpoint;
 pub mod detect;
 pub mod fits;
 pub mod load;
@@ -46,6 +47,7 @@ mod progress;
 pub mod stages;
 
 pub use cache::{fnv1a, obtain_specimen, obtain_ucs};
+pub use checkpoint::RunControl;
 pub use detect::{CreepStages, detect_stages};
 
 use crate::energy::EnergyReport;
@@ -211,8 +213,12 @@ pub struct CreepSummary {
     pub post_failure: Option<post_failure::PostFailure>,
     /// The equilibria between corrosion steps: cycles and ratios reached.
     pub equilibrium: EquilibriumSummary,
-    /// Wall time of the whole command, s (up to summary.json; the files follow).
+    /// Wall time of the whole run, s (up to summary.json; the files follow), summed
+    /// over its sittings.
     pub wall_time_s: f64,
+    /// Command runs the creep run took: 1, or more when it was stopped and resumed
+    /// from a checkpoint ([`checkpoint`]).
+    pub sittings: u32,
     /// Wall time per phase, s.
     pub phase_wall_times_s: PhaseTimes,
     /// Eq (2) and eq (7) fitted to the creep curve
@@ -223,7 +229,7 @@ pub struct CreepSummary {
 
 /// Wall time per phase of a creep run, s (0 for a phase that did not run or was read
 /// from the cache: a cached specimen or UCS costs only its reading).
-#[derive(Clone, Copy, Debug, Default, Serialize)]
+#[derive(Clone, Copy, Debug, Default, Serialize, Deserialize)]
 pub struct PhaseTimes {
     /// Genesis (or reading the cached specimen).
     pub specimen: f64,
@@ -258,8 +264,19 @@ pub struct CreepRun {
     pub world: World,
 }
 
-/// Run the creep experiment of `sc` into folder `out`.
+/// Run the creep experiment of `sc` into folder `out` (checkpointing every 10 min of
+/// wall time, resuming from a checkpoint of the same scenario in `out`).
 pub fn run_creep(sc: &CreepScenario, origin: &str, out: &Path) -> Result<CreepRun> {
+    run_creep_controlled(sc, origin, out, &RunControl::default())
+}
+
+/// [`run_creep`] with its checkpoints and stop set by `control` ([`checkpoint`]).
+pub fn run_creep_controlled(
+    sc: &CreepScenario,
+    origin: &str,
+    out: &Path,
+    control: &RunControl,
+) -> Result<CreepRun> {
     let t0 = Instant::now();
     sc.validate(origin)?;
     std::fs::create_dir_all(out).map_err(|e| Error::io(out, e))?;
@@ -272,7 +289,7 @@ pub fn run_creep(sc: &CreepScenario, origin: &str, out: &Path) -> Result<CreepRu
     rep.line("creep: measuring the UCS (or reading it from the cache)");
     let ucs = obtain_ucs(sc, &specimen, out)?;
     times.ucs = t0.elapsed().as_secs_f64() - times.specimen;
-    run_creep_on(sc, origin, out, specimen, ucs, rep, t0, times)
+    run_creep_on(sc, origin, out, specimen, ucs, rep, t0, times, control)
 }
 
 /// Run the creep stages of `sc` on a given specimen and its UCS (for callers that
@@ -284,6 +301,18 @@ pub fn run_creep_with(
     out: &Path,
     specimen: Specimen,
     ucs: UcsResult,
+) -> Result<CreepRun> {
+    run_creep_with_controlled(sc, origin, out, specimen, ucs, &RunControl::default())
+}
+
+/// [`run_creep_with`] with its checkpoints and stop set by `control` ([`checkpoint`]).
+pub fn run_creep_with_controlled(
+    sc: &CreepScenario,
+    origin: &str,
+    out: &Path,
+    specimen: Specimen,
+    ucs: UcsResult,
+    control: &RunControl,
 ) -> Result<CreepRun> {
     sc.validate(origin)?;
     std::fs::create_dir_all(out).map_err(|e| Error::io(out, e))?;
@@ -297,6 +326,7 @@ pub fn run_creep_with(
         rep,
         Instant::now(),
         PhaseTimes::default(),
+        control,
     )
 }
 
@@ -359,6 +389,7 @@ fn run_creep_on(
     mut rep: Reporter,
     t0: Instant,
     mut times: PhaseTimes,
+    control: &RunControl,
 ) -> Result<CreepRun> {
     rep.line(&format!(
         "creep: UCS {:.3} MPa, E {:.2} GPa",
@@ -367,59 +398,123 @@ fn run_creep_on(
     ));
     let stresses = stage_stresses(sc, origin, &ucs)?;
 
-    let mut w = specimen.world.clone();
-    w.settings.damping = sc.creep.damping;
-    for wall in &mut w.walls {
-        wall.velocity = DVec3::ZERO;
+    let hash = cache::scenario_hash(sc, origin);
+    let ckpt_path = out.join(checkpoint::FILE);
+    let (saved, ignored) = checkpoint::read(&ckpt_path, &hash)?;
+    if let Some(why) = ignored {
+        rep.line(&format!(
+            "creep: ignoring {} ({why}); starting afresh",
+            ckpt_path.display()
+        ));
     }
-    let area = PI * specimen.spec.radius_m.powi(2);
-    if let Some(mu) = sc.creep.platen_friction {
-        // Sensitivity option: the platens' friction (shear stiffness on when > 0).
-        let m = &mut w.materials[crate::specimen::genesis::PLATEN as usize];
-        m.friction = mu;
-        if let crate::world::material::Stiffness::EffectiveModulus { kratio, .. } = &mut m.stiffness
-        {
-            *kratio = if mu > 0.0 { 1.0 } else { 0.0 };
-        }
-    }
-    w.servos.clear();
-    w.servos.push(Servo::new(
-        TOP as u32,
-        stresses[0] * area,
-        load::platen_speed(sc, specimen.height_ref_m),
-    ));
-    w.prepare()?;
     let vtu_dir = out.join("vtu");
     std::fs::create_dir_all(&vtu_dir).map_err(|e| Error::io(&vtu_dir, e))?;
-    let mut sinks = Sinks {
-        mon: monitoring::Monitor::new(&specimen, &w),
-        rep,
-        pvd: PvdWriter::create(out.join("creep.pvd"))?,
-        vtu_dir,
-        outputs: Outputs::create(out, false, false, false)?,
-    };
-
-    let phase = Instant::now();
-    let loaded = load::load_stage(sc, &mut w, stresses[0], area, &mut sinks)?;
-    times.load = phase.elapsed().as_secs_f64();
-    let phase = Instant::now();
-    let after_load = loaded.after_load;
-    let mut wave_cycles = 0.0;
-    // (cycles before an equilibrium's first check, cycles it runs after a break)
-    let mut eq_floor = (sc.creep.psc.min_eq_steps, 0);
-    let run = if loaded.status.is_empty() {
-        let fail_strain = sc.creep.failure_strain_factor * ucs.strain_at_peak;
-        if sc.creep.psc.density_scaling {
-            // As run_psc_until will (idempotent): the crossing time needs the
-            // inertial masses it cycles with.
-            w.apply_density_scaling()?;
+    let area = PI * specimen.spec.radius_m.powi(2);
+    let fail_strain = sc.creep.failure_strain_factor * ucs.strain_at_peak;
+    let (mut w, mut sinks, state, resume) = match saved {
+        Some(saved) => {
+            // Resume: the world, rows and loop states as the checkpoint left them.
+            let w = saved.world;
+            let mut mon = monitoring::Monitor::new(&specimen, &w);
+            mon.restore(saved.monitor);
+            let mut outputs = Outputs::create(out, false, false, false)?;
+            // cracks.csv again up to the checkpoint (the rows are the world's cracks).
+            outputs.write(&w, &w.energy())?;
+            let mut sinks = Sinks {
+                mon,
+                rep,
+                pvd: PvdWriter::resume(out.join("creep.pvd"), saved.pvd)?,
+                vtu_dir,
+                outputs,
+            };
+            let mut run = saved.run;
+            run.sittings += 1;
+            sinks.rep.line(&format!(
+                "creep: resuming from {} (sitting {}, PSC time {:.4e} s, {:.0} s of wall \
+                 time before)",
+                ckpt_path.display(),
+                run.sittings,
+                w.psc_time,
+                run.wall_s
+            ));
+            (w, sinks, run, Some((saved.stages, saved.psc)))
         }
-        wave_cycles = wave_crossing_cycles(&w, &specimen, ucs.youngs_modulus_pa);
-        let crossing = libm::ceil(sc.creep.eq_min_wave_crossings * wave_cycles) as u64;
-        eq_floor = match sc.creep.eq_wave_floor {
-            WaveFloor::Every => (eq_floor.0.max(crossing), 0),
-            WaveFloor::AfterCrack => (eq_floor.0, crossing),
-        };
+        None => {
+            let mut w = specimen.world.clone();
+            w.settings.damping = sc.creep.damping;
+            for wall in &mut w.walls {
+                wall.velocity = DVec3::ZERO;
+            }
+            if let Some(mu) = sc.creep.platen_friction {
+                // Sensitivity option: the platens' friction (shear stiffness on when > 0).
+                let m = &mut w.materials[crate::specimen::genesis::PLATEN as usize];
+                m.friction = mu;
+                if let crate::world::material::Stiffness::EffectiveModulus { kratio, .. } =
+                    &mut m.stiffness
+                {
+                    *kratio = if mu > 0.0 { 1.0 } else { 0.0 };
+                }
+            }
+            w.servos.clear();
+            w.servos.push(Servo::new(
+                TOP as u32,
+                stresses[0] * area,
+                load::platen_speed(sc, specimen.height_ref_m),
+            ));
+            w.prepare()?;
+            let mut sinks = Sinks {
+                mon: monitoring::Monitor::new(&specimen, &w),
+                rep,
+                pvd: PvdWriter::create(out.join("creep.pvd"))?,
+                vtu_dir,
+                outputs: Outputs::create(out, false, false, false)?,
+            };
+            let phase = Instant::now();
+            let loaded = load::load_stage(sc, &mut w, stresses[0], area, &mut sinks)?;
+            times.load = phase.elapsed().as_secs_f64();
+            let mut wave_cycles = 0.0;
+            // (cycles before an equilibrium's first check, cycles it runs after a break)
+            let mut eq_floor = (sc.creep.psc.min_eq_steps, 0);
+            if loaded.status.is_empty() {
+                if sc.creep.psc.density_scaling {
+                    // As run_psc_until will (idempotent): the crossing time needs the
+                    // inertial masses it cycles with.
+                    w.apply_density_scaling()?;
+                }
+                wave_cycles = wave_crossing_cycles(&w, &specimen, ucs.youngs_modulus_pa);
+                let crossing = libm::ceil(sc.creep.eq_min_wave_crossings * wave_cycles) as u64;
+                eq_floor = match sc.creep.eq_wave_floor {
+                    WaveFloor::Every => (eq_floor.0.max(crossing), 0),
+                    WaveFloor::AfterCrack => (eq_floor.0, crossing),
+                };
+            }
+            let state = checkpoint::RunState {
+                loaded,
+                eq_floor,
+                wave_cycles,
+                times,
+                wall_s: 0.0,
+                sittings: 1,
+            };
+            (w, sinks, state, None)
+        }
+    };
+    let (eq_floor, wave_cycles) = (state.eq_floor, state.wave_cycles);
+    let after_load = state.loaded.after_load;
+    let phase = Instant::now();
+    let mut ckpt = checkpoint::Checkpointer {
+        path: ckpt_path.clone(),
+        control: *control,
+        hash: hash.clone(),
+        last: Instant::now(),
+        run: state.clone(),
+        sitting_start: t0,
+        creep_start: phase,
+        stopped: false,
+    };
+    let loaded = state.loaded;
+    times = state.times;
+    let run = if loaded.status.is_empty() {
         stages::run_stages(
             sc,
             &mut w,
@@ -429,6 +524,8 @@ fn run_creep_on(
             fail_strain,
             eq_floor,
             &mut sinks,
+            resume,
+            &mut ckpt,
         )?
     } else {
         stages::StagesRun {
@@ -440,7 +537,8 @@ fn run_creep_on(
             equilibria: Vec::new(),
         }
     };
-    times.creep = phase.elapsed().as_secs_f64();
+    times.creep += phase.elapsed().as_secs_f64();
+    let sittings = state.sittings;
     let phase = Instant::now();
     // The last creep row: a failed run's last creep row is the lost equilibrium.
     let creep_rows_end = sinks.mon.history.len();
@@ -531,7 +629,8 @@ fn run_creep_on(
         kinematics_at_end: Kinematics::of(mon.history.last().expect("rows"), "end of the run"),
         crack_classes: CrackSummary::of(&mon.crack_classes),
         equilibrium: EquilibriumSummary::of(sc, &run.equilibria, eq_floor, wave_cycles),
-        wall_time_s: t0.elapsed().as_secs_f64(),
+        wall_time_s: state.wall_s + t0.elapsed().as_secs_f64(),
+        sittings,
         phase_wall_times_s: PhaseTimes {
             fits: phase.elapsed().as_secs_f64(),
             ..times
@@ -548,6 +647,13 @@ fn run_creep_on(
         world: w,
     };
     write_outputs(&run, sc, out)?;
+    // The run is complete: its checkpoint is spent.
+    match std::fs::remove_file(&ckpt_path) {
+        Err(e) if e.kind() != std::io::ErrorKind::NotFound => {
+            return Err(Error::io(&ckpt_path, e));
+        }
+        _ => {}
+    }
     Ok(run)
 }
 

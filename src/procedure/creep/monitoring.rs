@@ -13,10 +13,10 @@ use crate::specimen::rocks::JointGeometry;
 use crate::world::World;
 use crate::world::ball::NO_ROCK;
 use glam::DVec3;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// One classified crack (crack_classes.csv).
-#[derive(Clone, Copy, Debug, Serialize)]
+#[derive(Clone, Copy, Debug, Serialize, Deserialize, PartialEq)]
 pub struct CrackClass {
     /// DEM step of the break.
     pub step: u64,
@@ -44,6 +44,16 @@ pub fn specimen_joint(specimen: &Specimen) -> JointGeometry {
         sp.joint_thickness_m,
         sp.joint_penetration,
     )
+}
+
+/// The rows a [`Monitor`] has recorded and its crack counters (a checkpoint's part).
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+pub(super) struct MonitorState {
+    history: Vec<HistoryRow>,
+    rocks: Vec<Vec<RockDisplacement>>,
+    crack_classes: Vec<CrackClass>,
+    cracks_seen: usize,
+    crack_pairs: (usize, usize, usize, usize),
 }
 
 pub(super) struct Monitor<'a> {
@@ -104,6 +114,27 @@ impl<'a> Monitor<'a> {
             side_of_rock,
             lower_half,
         }
+    }
+
+    /// What the monitor has recorded so far (for a checkpoint).
+    pub(super) fn state(&self) -> MonitorState {
+        MonitorState {
+            history: self.history.clone(),
+            rocks: self.rocks.clone(),
+            crack_classes: self.crack_classes.clone(),
+            cracks_seen: self.cracks_seen,
+            crack_pairs: self.crack_pairs,
+        }
+    }
+
+    /// Continue from a saved [`Monitor::state`] (the monitor made by [`Monitor::new`]
+    /// for the same specimen).
+    pub(super) fn restore(&mut self, s: MonitorState) {
+        self.history = s.history;
+        self.rocks = s.rocks;
+        self.crack_classes = s.crack_classes;
+        self.cracks_seen = s.cracks_seen;
+        self.crack_pairs = s.crack_pairs;
     }
 
     /// Classify the cracks since the last call by place (the rock membership of their

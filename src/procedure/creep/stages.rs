@@ -6,8 +6,9 @@
 //! recorded at every equilibrium; VTU snapshots are taken at 1/(n+1), 2/(n+1), ... of
 //! the creep strain to that guard.
 
+use super::checkpoint::{Checkpointer, StagesState};
 use super::{Phase, Sinks, StageRun};
-use crate::corrosion::{PscEnd, run_psc_until};
+use crate::corrosion::{PscEnd, PscState, run_psc_from};
 use crate::equilibrium::Ratios;
 use crate::error::Result;
 use crate::io::input::creep_scenario::CreepScenario;
@@ -33,6 +34,9 @@ pub(super) struct StagesRun {
 /// axial strain `after_load`, with `fail_strain` the axial-strain guard and
 /// `(min_eq_steps, settle_after_crack)` the cycles before an equilibrium's first check
 /// and those it must run after a bond breaks ([`crate::corrosion::PscSettings`]).
+/// `resume` continues from a checkpoint's stage and PSC loop states; `ckpt` writes
+/// checkpoints at creep equilibria and stops the run when told to
+/// ([`super::checkpoint`]).
 #[allow(clippy::too_many_arguments)]
 pub(super) fn run_stages(
     sc: &CreepScenario,
@@ -43,13 +47,23 @@ pub(super) fn run_stages(
     fail_strain: f64,
     (min_eq_steps, settle_after_crack): (u64, u64),
     sinks: &mut Sinks,
+    resume: Option<(StagesState, PscState)>,
+    ckpt: &mut Checkpointer,
 ) -> Result<StagesRun> {
-    let mut stage_runs = Vec::new();
     let mut failure_time = None;
     let mut stage_reached = 0;
-    let mut corrosion_steps = 0u64;
     let mut status = String::new();
-    let mut equilibria = Vec::new();
+    let (first, mut resume_psc, mut stage_runs, mut corrosion_steps, mut equilibria) = match &resume
+    {
+        Some((st, _)) => (
+            st.stage,
+            resume.as_ref().map(|r| r.1.clone()),
+            st.stage_runs.clone(),
+            st.corrosion_steps,
+            st.equilibria.clone(),
+        ),
+        None => (0, None, Vec::new(), 0u64, Vec::new()),
+    };
     let total_time: Option<f64> = sc
         .creep
         .stages
@@ -58,13 +72,17 @@ pub(super) fn run_stages(
         .sum::<Option<f64>>();
     let mut next_snap = 1usize;
     let mut stage_end = 0.0f64;
-    for (k, st) in sc.creep.stages.iter().enumerate() {
+    for (k, st) in sc.creep.stages.iter().enumerate().skip(first) {
         stage_reached = k + 1;
-        let start = w.psc_time;
+        let mut start = w.psc_time;
         stage_end = match st.duration_s {
             Some(d) => stage_end + d,
             None => f64::INFINITY,
         };
+        if let Some((r, _)) = resume.as_ref().filter(|_| k == first) {
+            (start, stage_end, next_snap) =
+                (r.start_s, r.end_s.unwrap_or(f64::INFINITY), r.next_snap);
+        }
         w.servos[0].target_force = stresses[k] * area;
         let mut psc = sc.creep.psc.clone();
         psc.min_eq_steps = min_eq_steps;
@@ -76,19 +94,30 @@ pub(super) fn run_stages(
             .max_psc_steps
             .saturating_sub(corrosion_steps)
             .max(1);
-        sinks.rep.line(&format!(
-            "creep: stage {} at {:.3} MPa from PSC time {:.4e} s",
-            k + 1,
-            stresses[k] / 1e6,
-            start
-        ));
+        let resumed = resume_psc.take();
+        sinks.rep.line(&match resumed {
+            None => format!(
+                "creep: stage {} at {:.3} MPa from PSC time {:.4e} s",
+                k + 1,
+                stresses[k] / 1e6,
+                start
+            ),
+            Some(_) => format!(
+                "creep: stage {} at {:.3} MPa resumed from a checkpoint at PSC time {:.4e} s",
+                k + 1,
+                stresses[k] / 1e6,
+                w.psc_time
+            ),
+        });
         let mut snap_err = None;
         let outcome = {
             let sinks = &mut *sinks;
             let snap_err = &mut snap_err;
             let next_snap = &mut next_snap;
             let n_snap = sc.output.vtu_snapshots;
-            run_psc_until(w, &psc, move |w| {
+            let ckpt = &mut *ckpt;
+            let (stage_runs, equilibria) = (&stage_runs, &equilibria);
+            run_psc_from(w, &psc, resumed, move |w, reached, state| {
                 let row = sinks.mon.record(w, k + 1, Phase::Creep).clone();
                 let frac = total_time.map(|t| w.psc_time / t);
                 sinks.rep.update(&row, frac);
@@ -109,11 +138,40 @@ pub(super) fn run_stages(
                     }
                     *next_snap += 1;
                 }
-                row.axial_strain >= fail_strain
+                let stop = row.axial_strain >= fail_strain;
+                if reached && !stop {
+                    let (save, halt) = ckpt.due(corrosion_steps + state.steps);
+                    if save {
+                        let st = StagesState {
+                            stage: k,
+                            start_s: start,
+                            end_s: stage_end.is_finite().then_some(stage_end),
+                            next_snap: *next_snap,
+                            stage_runs: stage_runs.clone(),
+                            corrosion_steps,
+                            equilibria: equilibria.clone(),
+                        };
+                        let saved =
+                            ckpt.save(w, &st, state, &sinks.mon.state(), sinks.pvd.entries());
+                        if let Err(e) = saved {
+                            *snap_err = Some(e);
+                            return true;
+                        }
+                        if halt {
+                            ckpt.stopped = true;
+                            return true;
+                        }
+                    }
+                }
+                stop
             })?
         };
         if let Some(e) = snap_err {
             return Err(e);
+        }
+        if ckpt.stopped {
+            sinks.outputs.flush()?;
+            return Err(ckpt.interrupted(w));
         }
         corrosion_steps += outcome.corrosion_steps;
         equilibria.extend_from_slice(&outcome.equilibria);
