@@ -13,39 +13,20 @@
 //! ```
 
 use backfill_creep::corrosion::{PscSettings, StepControl, run_psc};
-use backfill_creep::packing::dense_packing;
+use backfill_creep::packing::{BENCH_BONDING as BONDING, dense_packing, unbreakable_bond_material};
 use backfill_creep::world::World;
-use backfill_creep::world::bond::{BondInstall, BondMaterial, LinearAtBonding, PscParams};
+use backfill_creep::world::bond::{BondMaterial, PscParams};
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use std::time::Duration;
 
 /// The benches' bond material: strong (no bond breaks), corroding slowly.
 fn bond_material() -> BondMaterial {
-    BondMaterial {
-        name: "b".into(),
-        emod: 1e8,
-        kratio: 1.5,
-        radius_multiplier: 1.0,
-        tensile_strength: 1e30,
-        tensile_strength_sd: 0.0,
-        cohesion: 1e30,
-        cohesion_sd: 0.0,
-        friction_angle_deg: 0.0,
-        psc: Some(PscParams {
-            beta1_m_s: 1e-12,
-            beta2: 8.0,
-            sigma_a_pa: 0.0,
-        }),
-    }
+    unbreakable_bond_material(Some(PscParams {
+        beta1_m_s: 1e-12,
+        beta2: 8.0,
+        sigma_a_pa: 0.0,
+    }))
 }
-
-/// The benches' bonding rule: every pair within 0.1 mm.
-const BONDING: BondInstall = BondInstall {
-    material: 0,
-    gap: 0.1e-3,
-    between: None,
-    linear: LinearAtBonding::Reset,
-};
 
 fn bonded(n: usize) -> World {
     let mut w = dense_packing(n, 0.001, 42);

@@ -8,7 +8,6 @@
 //!   (Z-curve order of one-diameter cells) or `shuffle` (a seeded random order, the
 //!   control: a specimen's order is unrelated to position).
 use backfill_creep::rng::Rng;
-use backfill_creep::world::bond::{BondInstall, BondMaterial, LinearAtBonding};
 
 fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
@@ -54,25 +53,9 @@ fn main() {
     }
     w.balls.permute(&order);
     if bonded {
-        w.bond_materials.push(BondMaterial {
-            name: "b".into(),
-            emod: 1e8,
-            kratio: 1.5,
-            radius_multiplier: 1.0,
-            tensile_strength: 1e30,
-            tensile_strength_sd: 0.0,
-            cohesion: 1e30,
-            cohesion_sd: 0.0,
-            friction_angle_deg: 0.0,
-            psc: None,
-        });
-        let rule = BondInstall {
-            material: 0,
-            gap: 0.1e-3,
-            between: None,
-            linear: LinearAtBonding::Reset,
-        };
-        w.install_bonds(&rule, 1);
+        w.bond_materials
+            .push(backfill_creep::packing::unbreakable_bond_material(None));
+        w.install_bonds(&backfill_creep::packing::BENCH_BONDING, 1);
     }
     w.prepare().unwrap();
     w.run(20).unwrap();

@@ -9,6 +9,7 @@
 
 use crate::rng::Rng;
 use crate::world::ball::Fixity;
+use crate::world::bond::{BondInstall, BondMaterial, LinearAtBonding, PscParams};
 use crate::world::material::{Material, Stiffness};
 use crate::world::wall::Wall;
 use crate::world::{Settings, TimeStep, World};
@@ -79,3 +80,28 @@ pub fn dense_packing(n: usize, radius: f64, seed: u64) -> World {
     }
     w
 }
+
+/// The benches' bond material: bonds that never break (strengths 1e30 Pa), effective
+/// modulus 1e8 Pa, kratio 1.5; `psc` makes them corrode.
+pub fn unbreakable_bond_material(psc: Option<PscParams>) -> BondMaterial {
+    BondMaterial {
+        name: "b".into(),
+        emod: 1e8,
+        kratio: 1.5,
+        radius_multiplier: 1.0,
+        tensile_strength: 1e30,
+        tensile_strength_sd: 0.0,
+        cohesion: 1e30,
+        cohesion_sd: 0.0,
+        friction_angle_deg: 0.0,
+        psc,
+    }
+}
+
+/// The benches' bonding rule: bond material 0 between every pair within 0.1 mm.
+pub const BENCH_BONDING: BondInstall = BondInstall {
+    material: 0,
+    gap: 0.1e-3,
+    between: None,
+    linear: LinearAtBonding::Reset,
+};
