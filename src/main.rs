@@ -188,14 +188,33 @@ struct SittingArgs {
     /// Wall time between checkpoints of a creep run (written at a creep equilibrium to
     /// checkpoint.json in the run's folder; the next run of the same scenario into the
     /// same folder resumes from it bit for bit): seconds, or with a unit (s, min, h).
-    #[arg(long, default_value = "10min", value_parser = backfill_creep::procedure::calibrate::parse_duration)]
+    #[arg(long, default_value = "10min", value_parser = parse_wall_time)]
     checkpoint_every: f64,
     /// Stop at the first creep equilibrium after this much wall time, with a
     /// checkpoint, and exit with status 75; run the same command again to resume
     /// (e.g. a cluster job's time limit less a margin). Genesis, the UCS, loading and the
     /// post-failure stage are not interrupted.
-    #[arg(long, value_parser = backfill_creep::procedure::calibrate::parse_duration)]
+    #[arg(long, value_parser = parse_wall_time)]
     stop_after: Option<f64>,
+    /// Resume a checkpoint written by another build of backfill-creep (by default it is
+    /// ignored and the run starts afresh: a run continued by other code matches neither
+    /// build's uninterrupted run). Use it only when the physics is unchanged;
+    /// summary.json's `builds` then lists both.
+    #[arg(long)]
+    resume_other_build: bool,
+}
+
+/// A wall time: a duration ([`backfill_creep::procedure::calibrate::parse_duration`])
+/// of at most 1e9 s (about 32 years; a std `Duration` past an `Instant` overflows long
+/// before f64 does).
+fn parse_wall_time(text: &str) -> std::result::Result<f64, String> {
+    let s = backfill_creep::procedure::calibrate::parse_duration(text)?;
+    if s > 1e9 {
+        return Err(format!(
+            "`{text}` is out of range; accepted: a wall time in (0, 1e9 s]"
+        ));
+    }
+    Ok(s)
 }
 
 impl SittingArgs {
@@ -207,6 +226,7 @@ impl SittingArgs {
                 .stop_after
                 .map(|s| now + std::time::Duration::from_secs_f64(s)),
             stop_after_corrosion_steps: None,
+            accept_other_build: self.resume_other_build,
         }
     }
 }

@@ -27,7 +27,7 @@ mod measured;
 use backfill_creep::io::input::creep_scenario::{CreepScenario, Progress, StageSpec, WaveFloor};
 use backfill_creep::io::input::ucs::UcsSettings;
 use backfill_creep::procedure::creep::{
-    CreepRun, RunControl, run_creep_with, run_creep_with_controlled,
+    CreepRun, RunControl, checkpoint, run_creep_with, run_creep_with_controlled,
 };
 use backfill_creep::procedure::ucs::{UcsResult, run_ucs};
 use backfill_creep::specimen::genesis::{self, Specimen};
@@ -542,6 +542,7 @@ fn a_run_stopped_and_resumed_twice_ends_as_the_run_not_stopped() {
         checkpoint_every: None,
         deadline: None,
         stop_after_corrosion_steps: Some(k),
+        accept_other_build: false,
     };
     let mut stopped_at = Vec::new();
     for k in [n / 3, 2 * n / 3] {
@@ -581,6 +582,32 @@ fn a_run_stopped_and_resumed_twice_ends_as_the_run_not_stopped() {
         "{e}"
     );
 
+    // A checkpoint of another build (its source hash altered here) is ignored by
+    // default, and resumed when accepted (the run then goes on from where it stood).
+    let foreign = out_dir("type_i_0.8_other_build");
+    std::fs::create_dir_all(&foreign).unwrap();
+    let own = format!("\"source_hash\":\"{}\"", checkpoint::source_hash());
+    let text = std::fs::read_to_string(&ckpt).unwrap();
+    assert!(text.contains(&own));
+    let text = text.replace(&own, "\"source_hash\":\"0000000000000000\"");
+    for accept in [false, true] {
+        std::fs::write(foreign.join("checkpoint.json"), &text).unwrap();
+        let control = RunControl {
+            accept_other_build: accept,
+            ..stop_at(0)
+        };
+        let e = run_creep_with_controlled(&sc, "resumed", &foreign, s.clone(), u.clone(), &control)
+            .expect_err("stops at once");
+        let backfill_creep::Error::Interrupted { psc_time_s, .. } = e else {
+            panic!("not an interruption: {e}");
+        };
+        if accept {
+            assert!(psc_time_s > stopped_at[1], "resumed: {psc_time_s}");
+        } else {
+            assert_eq!(psc_time_s, 0.0, "started afresh");
+        }
+    }
+
     let r = run_creep_with_controlled(
         &sc,
         "resumed",
@@ -614,8 +641,12 @@ fn a_run_stopped_and_resumed_twice_ends_as_the_run_not_stopped() {
     ] {
         assert_eq!(file(&dir, f), file(&whole_dir, f), "{f}");
     }
-    let pvd = |d: &std::path::Path| file(d, "creep.pvd").replace(&d.display().to_string(), "DIR");
-    assert_eq!(pvd(&dir), pvd(&whole_dir), "snapshot index");
+    // Entries are relative to the .pvd's folder, so the two folders' indexes are equal.
+    assert_eq!(
+        file(&dir, "creep.pvd"),
+        file(&whole_dir, "creep.pvd"),
+        "snapshot index"
+    );
     eprintln!(
         "resumed at PSC times {stopped_at:?} of {:.4e} s: identical",
         whole.summary.failure_time_s.unwrap()

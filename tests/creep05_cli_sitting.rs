@@ -45,6 +45,8 @@ fn stopped(mut c: Command, out: &std::path::Path, says: &str) -> String {
 #[case("creep", &["--checkpoint-every=-5min"], "--checkpoint-every", "accepted: a finite duration > 0")]
 #[case("study", &["--stop-after", "inf"], "--stop-after", "accepted: a finite duration > 0")]
 #[case("study", &["--checkpoint-every", "0s"], "--checkpoint-every", "accepted: a finite duration > 0")]
+#[case("creep", &["--stop-after", "1e20"], "--stop-after", "accepted: a wall time in (0, 1e9 s]")]
+#[case("study", &["--checkpoint-every", "40yr"], "--checkpoint-every", "accepted: a wall time in (0, 1e9 s]")]
 fn bad_values_are_refused_naming_the_argument(
     #[case] command: &str,
     #[case] args: &[&str],

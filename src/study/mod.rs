@@ -126,7 +126,16 @@ pub fn run_study_controlled(
                     .map(|e| format!("{}: {}", e.0, e.1))
                     .collect::<Vec<_>>()
                     .join("; ")
-            ),
+            ) + &if rep.paused.is_empty() {
+                String::new()
+            } else {
+                format!(
+                    "; and {} case(s) not finished at --stop-after, to resume by running the \
+                     same command again: {}",
+                    rep.paused.len(),
+                    rep.paused.join(", ")
+                )
+            },
         });
     }
     if !rep.paused.is_empty() {

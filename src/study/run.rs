@@ -184,6 +184,8 @@ fn run_case(
         })?;
     let dir = out.join("cases").join(&c.name);
     let _ = std::fs::remove_file(dir.join("done.json"));
+    // An error of an earlier sitting no longer stands (this one writes its own).
+    let _ = std::fs::remove_file(dir.join("error.txt"));
     std::fs::create_dir_all(&dir).map_err(|e| Error::io(&dir, e))?;
     let p = dir.join("scenario.toml");
     std::fs::write(

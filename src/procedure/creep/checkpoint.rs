@@ -9,11 +9,15 @@
 //! leaves the previous one), every [`RunControl::checkpoint_every`] of wall time and
 //! when the run is told to stop ([`RunControl::deadline`]). A creep run into a folder
 //! that holds a checkpoint of the same scenario (its hash, [`super::cache::scenario_hash`])
-//! and crate version continues from it instead of loading the specimen again; a
-//! checkpoint of another scenario or version is ignored (and replaced). Resumed, the run's
-//! rows, cracks, snapshots and summary are those of the run that was not stopped (only
-//! wall times differ; summary.json counts the `sittings`). The checkpoint is removed
-//! when the run has written its outputs.
+//! written by the same build (crate version and source hash) continues from it instead
+//! of loading again; a checkpoint of another scenario or build is ignored (and
+//! replaced). Resumed, the run's rows, cracks, snapshots and summary are those of the
+//! run that was not stopped; only wall times differ: summary.json's `wall_time_s` sums
+//! each sitting's wall time up to the checkpoint the next one resumed from, plus the
+//! last sitting's, its phase times are those of the sittings that ran each phase
+//! (creep summed), and `sittings` counts the sittings that left a checkpoint, plus the
+//! last (a sitting killed before its first checkpoint leaves no trace). The checkpoint
+//! is removed when the run has written its outputs.
 //!
 //! Genesis, the UCS, the load stage and the post-failure stage are not checkpointed:
 //! they run to their end (genesis and the UCS are cached on their own).
@@ -33,6 +37,10 @@ use std::time::{Duration, Instant};
 pub const FILE: &str = "checkpoint.json";
 const FORMAT: &str = "backfill-creep-creep-checkpoint";
 const VERSION: u32 = 1;
+/// Hash of the source this binary was built from (build.rs): a checkpoint is resumed
+/// only by the same build, since a run continued by other code would match neither
+/// build's uninterrupted run.
+const SOURCE_HASH: &str = env!("BACKFILL_CREEP_SOURCE_HASH");
 
 /// When a creep run checkpoints and when it stops. None of it changes a result.
 #[derive(Clone, Copy, Debug)]
@@ -45,6 +53,11 @@ pub struct RunControl {
     /// Stop, with a checkpoint, at the first creep equilibrium after this many
     /// corrosion steps in all (for tests and scripted sittings).
     pub stop_after_corrosion_steps: Option<u64>,
+    /// Resume a checkpoint written by another build (another source hash). Off: such a
+    /// checkpoint is ignored and the run starts afresh, since a run continued by other
+    /// code matches neither build's uninterrupted run. On (when the physics is known to
+    /// be unchanged): resumed, and summary.json's `builds` lists every build's hash.
+    pub accept_other_build: bool,
 }
 
 impl Default for RunControl {
@@ -53,6 +66,7 @@ impl Default for RunControl {
             checkpoint_every: Some(Duration::from_secs(600)),
             deadline: None,
             stop_after_corrosion_steps: None,
+            accept_other_build: false,
         }
     }
 }
@@ -92,6 +106,9 @@ pub(super) struct RunState {
     pub wall_s: f64,
     /// Sittings up to the checkpoint (the one that wrote it included).
     pub sittings: u32,
+    /// Source hashes of the builds that ran the sittings, in order, without repeats.
+    #[serde(default)]
+    pub builds: Vec<String>,
 }
 
 #[derive(Serialize)]
@@ -99,6 +116,7 @@ struct Saving<'a> {
     format: &'a str,
     version: u32,
     crate_version: &'a str,
+    source_hash: &'a str,
     scenario_hash: &'a str,
     run: &'a RunState,
     stages: &'a StagesState,
@@ -114,6 +132,8 @@ pub(super) struct Saved {
     format: String,
     version: u32,
     crate_version: String,
+    #[serde(default)]
+    source_hash: String,
     scenario_hash: String,
     pub run: RunState,
     pub stages: StagesState,
@@ -176,6 +196,7 @@ impl Checkpointer {
             format: FORMAT,
             version: VERSION,
             crate_version: env!("CARGO_PKG_VERSION"),
+            source_hash: SOURCE_HASH,
             scenario_hash: &self.hash,
             run: &run,
             stages,
@@ -206,7 +227,11 @@ impl Checkpointer {
 /// version. `Ok(None)` with a reason when there is a file that does not fit (another
 /// scenario, version or format, or unreadable): the run then starts afresh and
 /// replaces it.
-pub(super) fn read(path: &Path, hash: &str) -> Result<(Option<Saved>, Option<String>)> {
+pub(super) fn read(
+    path: &Path,
+    hash: &str,
+    accept_other_build: bool,
+) -> Result<(Option<Saved>, Option<String>)> {
     let text = match std::fs::read_to_string(path) {
         Ok(t) => t,
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok((None, None)),
@@ -218,8 +243,16 @@ pub(super) fn read(path: &Path, hash: &str) -> Result<(Option<Saved>, Option<Str
     };
     let why = if s.format != FORMAT || s.version != VERSION {
         Some(format!("format `{}` version {}", s.format, s.version))
-    } else if s.crate_version != env!("CARGO_PKG_VERSION") {
-        Some(format!("written by version {}", s.crate_version))
+    } else if !accept_other_build
+        && (s.crate_version != env!("CARGO_PKG_VERSION") || s.source_hash != SOURCE_HASH)
+    {
+        Some(format!(
+            "written by another build (version {}, source {:?}; this is {}, source \
+             {SOURCE_HASH}; --resume-other-build resumes it)",
+            s.crate_version,
+            s.source_hash,
+            env!("CARGO_PKG_VERSION")
+        ))
     } else if s.scenario_hash != hash {
         Some(format!(
             "of scenario {} (this one is {hash})",
@@ -232,4 +265,9 @@ pub(super) fn read(path: &Path, hash: &str) -> Result<(Option<Saved>, Option<Str
         Some(w) => (None, Some(w)),
         None => (Some(s), None),
     })
+}
+
+/// This build's source hash (build.rs).
+pub fn source_hash() -> &'static str {
+    SOURCE_HASH
 }

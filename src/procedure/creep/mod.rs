@@ -219,6 +219,9 @@ pub struct CreepSummary {
     /// Command runs the creep run took: 1, or more when it was stopped and resumed
     /// from a checkpoint ([`checkpoint`]).
     pub sittings: u32,
+    /// Source hashes of the builds that ran it (build.rs): one, unless a checkpoint
+    /// was resumed by another build (`--resume-other-build`).
+    pub builds: Vec<String>,
     /// Wall time per phase, s.
     pub phase_wall_times_s: PhaseTimes,
     /// Eq (2) and eq (7) fitted to the creep curve
@@ -347,9 +350,11 @@ struct Sinks<'a> {
 impl Sinks<'_> {
     /// Write a VTU snapshot `name` and index it at the current PSC time.
     pub fn snap(&mut self, w: &World, name: &str) -> Result<()> {
-        let p = self.vtu_dir.join(format!("{name}.vtu"));
-        write_balls_vtu(&p, w, Some(&rock_id_per_ball(w)))?;
-        self.pvd.add(w.psc_time, &p)
+        let file = format!("{name}.vtu");
+        write_balls_vtu(&self.vtu_dir.join(&file), w, Some(&rock_id_per_ball(w)))?;
+        // Indexed relative to the .pvd's folder (ParaView resolves it there), so the
+        // folder can move and a resumed run's index stays one index.
+        self.pvd.add(w.psc_time, &Path::new("vtu").join(file))
     }
 }
 
@@ -400,7 +405,7 @@ fn run_creep_on(
 
     let hash = cache::scenario_hash(sc, origin);
     let ckpt_path = out.join(checkpoint::FILE);
-    let (saved, ignored) = checkpoint::read(&ckpt_path, &hash)?;
+    let (saved, ignored) = checkpoint::read(&ckpt_path, &hash, control.accept_other_build)?;
     if let Some(why) = ignored {
         rep.line(&format!(
             "creep: ignoring {} ({why}); starting afresh",
@@ -429,6 +434,9 @@ fn run_creep_on(
             };
             let mut run = saved.run;
             run.sittings += 1;
+            if run.builds.last().map(String::as_str) != Some(checkpoint::source_hash()) {
+                run.builds.push(checkpoint::source_hash().into());
+            }
             sinks.rep.line(&format!(
                 "creep: resuming from {} (sitting {}, PSC time {:.4e} s, {:.0} s of wall \
                  time before)",
@@ -495,6 +503,7 @@ fn run_creep_on(
                 times,
                 wall_s: 0.0,
                 sittings: 1,
+                builds: vec![checkpoint::source_hash().into()],
             };
             (w, sinks, state, None)
         }
@@ -539,6 +548,7 @@ fn run_creep_on(
     };
     times.creep += phase.elapsed().as_secs_f64();
     let sittings = state.sittings;
+    let builds = state.builds.clone();
     let phase = Instant::now();
     // The last creep row: a failed run's last creep row is the lost equilibrium.
     let creep_rows_end = sinks.mon.history.len();
@@ -631,6 +641,7 @@ fn run_creep_on(
         equilibrium: EquilibriumSummary::of(sc, &run.equilibria, eq_floor, wave_cycles),
         wall_time_s: state.wall_s + t0.elapsed().as_secs_f64(),
         sittings,
+        builds,
         phase_wall_times_s: PhaseTimes {
             fits: phase.elapsed().as_secs_f64(),
             ..times

@@ -153,9 +153,17 @@ pub(super) fn run_stages(
                         };
                         let saved =
                             ckpt.save(w, &st, state, &sinks.mon.state(), sinks.pvd.entries());
-                        if let Err(e) = saved {
-                            *snap_err = Some(e);
-                            return true;
+                        match saved {
+                            // The stop checkpoint must be written; a periodic one that
+                            // fails (disk full) is reported and the run goes on.
+                            Err(e) if halt => {
+                                *snap_err = Some(e);
+                                return true;
+                            }
+                            Err(e) => sinks
+                                .rep
+                                .line(&format!("creep: warning: checkpoint not written: {e}")),
+                            Ok(()) => {}
                         }
                         if halt {
                             ckpt.stopped = true;
