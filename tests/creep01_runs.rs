@@ -20,7 +20,9 @@
 //! * bad input gives errors that name the field;
 //! * a run stopped twice with a checkpoint and resumed each time ends bit for bit as
 //!   the run that was not stopped (rows, cracks, snapshots index and summary; only
-//!   wall times differ), and a checkpoint of another scenario is not resumed.
+//!   wall times differ), and a checkpoint of another scenario, or of another build
+//!   unless accepted, is not resumed; a graded run stopped once in each stage and
+//!   resumed ends as the graded run not stopped.
 
 mod measured;
 
@@ -404,12 +406,9 @@ fn higher_creep_stress_fails_sooner() {
     assert!(t(&hi) < t(mid) && t(mid) < t(&lo));
 }
 
-#[test]
-fn graded_creep_runs_its_stages_in_order() {
-    // Two stages: 0.6 of the UCS for a tenth of the constant-load failure time, then
-    // 0.85 until failure. The first stage ends exactly at its duration (corrosion steps
-    // are clipped there); the servo holds each stage's stress.
-    let (s, u) = prepared(SpecimenType::I);
+/// The graded scenario: 0.6 of the UCS for a tenth of the constant-load failure time,
+/// then 0.85 until failure (no post-failure stage).
+fn graded_scenario() -> CreepScenario {
     let d = 0.1 * run_i().summary.failure_time_s.unwrap();
     let mut sc = scenario(SpecimenType::I, 0.8);
     sc.creep.post_failure_strain = 0.0;
@@ -425,7 +424,33 @@ fn graded_creep_runs_its_stages_in_order() {
             duration_s: None,
         },
     ];
-    let r = run_creep_with(&sc, "graded", &out_dir("graded"), s.clone(), u.clone()).unwrap();
+    sc
+}
+
+/// The graded run (shared by the tests that use it).
+fn graded_run() -> &'static CreepRun {
+    static R: OnceLock<CreepRun> = OnceLock::new();
+    R.get_or_init(|| {
+        let (s, u) = prepared(SpecimenType::I);
+        run_creep_with(
+            &graded_scenario(),
+            "graded",
+            &out_dir("graded"),
+            s.clone(),
+            u.clone(),
+        )
+        .unwrap()
+    })
+}
+
+#[test]
+fn graded_creep_runs_its_stages_in_order() {
+    // Two stages: 0.6 of the UCS for a tenth of the constant-load failure time, then
+    // 0.85 until failure. The first stage ends exactly at its duration (corrosion steps
+    // are clipped there); the servo holds each stage's stress.
+    let u = &prepared(SpecimenType::I).1;
+    let d = 0.1 * run_i().summary.failure_time_s.unwrap();
+    let r = graded_run();
     let st = &r.summary.stages;
     eprintln!("graded: {st:?}");
     assert_eq!(st.len(), 2, "{}", r.summary.status);
@@ -651,6 +676,49 @@ fn a_run_stopped_and_resumed_twice_ends_as_the_run_not_stopped() {
         "resumed at PSC times {stopped_at:?} of {:.4e} s: identical",
         whole.summary.failure_time_s.unwrap()
     );
+}
+
+#[test]
+fn a_graded_run_stopped_in_each_stage_and_resumed_ends_as_the_run_not_stopped() {
+    // Oracle: the graded run not stopped. One stop in stage 1, one in stage 2, so that
+    // a resume restores the stage index, its start and accumulated end, and the
+    // finished stages' steps and equilibria.
+    let whole = graded_run();
+    let rows_in = |k: usize| {
+        whole
+            .history
+            .iter()
+            .filter(|h| h.stage == k && h.phase == backfill_creep::procedure::creep::Phase::Creep)
+            .count() as u64
+    };
+    let (n1, n2) = (rows_in(1), rows_in(2));
+    assert!(n1 >= 4 && n2 >= 4, "steps per stage: {n1}, {n2}");
+    let (s, u) = prepared(SpecimenType::I);
+    let sc = graded_scenario();
+    let dir = out_dir("graded_resumed");
+    let mut stages_stopped = Vec::new();
+    for k in [n1 / 2, n1 + n2 / 2] {
+        let control = RunControl {
+            checkpoint_every: None,
+            deadline: None,
+            stop_after_corrosion_steps: Some(k),
+            accept_other_build: false,
+        };
+        let e = run_creep_with_controlled(&sc, "graded", &dir, s.clone(), u.clone(), &control)
+            .expect_err("stops before failure");
+        let backfill_creep::Error::Interrupted { psc_time_s, .. } = e else {
+            panic!("not an interruption: {e}");
+        };
+        stages_stopped.push(1 + usize::from(psc_time_s >= whole.summary.stages[0].end_s));
+    }
+    assert_eq!(stages_stopped, [1, 2], "one stop in each stage");
+    let r = run_creep_with(&sc, "graded", &dir, s.clone(), u.clone()).unwrap();
+    assert_eq!(r.summary.sittings, 3);
+    assert!(
+        js(&r.history) == js(&whole.history),
+        "history rows differ (stops in stages {stages_stopped:?})"
+    );
+    assert_eq!(summary_but_wall_times(&r), summary_but_wall_times(whole));
 }
 
 /// JSON text of a value (exact floats), for bitwise comparisons.
