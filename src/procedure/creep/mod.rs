@@ -613,7 +613,7 @@ fn run_creep_on(
         status: run.status,
         specimen_type: specimen.spec.specimen_type.label().into(),
         seed: specimen.spec.seed,
-        scenario_hash: cache::scenario_hash(sc, origin),
+        scenario_hash: hash,
         failure_time_s: failure_time,
         stage_reached: run.stage_reached,
         stages: run.stage_runs,

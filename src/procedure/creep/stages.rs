@@ -53,14 +53,20 @@ pub(super) fn run_stages(
     let mut failure_time = None;
     let mut stage_reached = 0;
     let mut status = String::new();
-    let (first, mut resume_psc, mut stage_runs, mut corrosion_steps, mut equilibria) = match &resume
-    {
-        Some((st, _)) => (
+    // From a checkpoint: the stage it stood in, that stage's (start, end, next snapshot)
+    // and PSC loop state, and the finished stages' runs, steps and equilibria.
+    let (first, mut resume_at, mut stage_runs, mut corrosion_steps, mut equilibria) = match resume {
+        Some((st, psc)) => (
             st.stage,
-            resume.as_ref().map(|r| r.1.clone()),
-            st.stage_runs.clone(),
+            Some((
+                st.start_s,
+                st.end_s.unwrap_or(f64::INFINITY),
+                st.next_snap,
+                psc,
+            )),
+            st.stage_runs,
             st.corrosion_steps,
-            st.equilibria.clone(),
+            st.equilibria,
         ),
         None => (0, None, Vec::new(), 0u64, Vec::new()),
     };
@@ -79,9 +85,9 @@ pub(super) fn run_stages(
             Some(d) => stage_end + d,
             None => f64::INFINITY,
         };
-        if let Some((r, _)) = resume.as_ref().filter(|_| k == first) {
-            (start, stage_end, next_snap) =
-                (r.start_s, r.end_s.unwrap_or(f64::INFINITY), r.next_snap);
+        let mut resumed = None;
+        if let Some((s0, e0, n0, psc)) = resume_at.take() {
+            (start, stage_end, next_snap, resumed) = (s0, e0, n0, Some(psc));
         }
         w.servos[0].target_force = stresses[k] * area;
         let mut psc = sc.creep.psc.clone();
@@ -94,7 +100,6 @@ pub(super) fn run_stages(
             .max_psc_steps
             .saturating_sub(corrosion_steps)
             .max(1);
-        let resumed = resume_psc.take();
         sinks.rep.line(&match resumed {
             None => format!(
                 "creep: stage {} at {:.3} MPa from PSC time {:.4e} s",
