@@ -3,7 +3,10 @@
 //! every touching pair parallel-bonded; one PSC outer step (corrosion increment plus
 //! re-equilibration) on a small bonded packing; the bonded step from 1k to 100k balls
 //! (`scaling`: the cost per particle-step should not grow with the size), with the
-//! resident memory each bonded world adds, per ball, printed; and `install_bonds` at
+//! packing stored in the two orders a specimen can have: `random` (a seeded shuffle: the
+//! order of creation of a genesis, which places balls at random) and `spatial` (the
+//! Z-curve order of `world::order`, the fine preset's), and the resident memory each
+//! bonded world adds, per ball, printed; and `install_bonds` at
 //! about 10⁴ and 10⁵ bonds (`setup`: linear if the time per bond stays flat).
 //! Throughput is reported per ball (per bond for `setup`), so criterion's
 //! "elements/s" is particle-steps (bonds) per second.
@@ -16,6 +19,7 @@ use backfill_creep::corrosion::{PscSettings, StepControl, run_psc};
 use backfill_creep::packing::{BENCH_BONDING as BONDING, dense_packing, unbreakable_bond_material};
 use backfill_creep::world::World;
 use backfill_creep::world::bond::{BondMaterial, PscParams};
+use backfill_creep::world::order::{shuffled_order, spatial_order};
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use std::time::Duration;
 
@@ -30,6 +34,21 @@ fn bond_material() -> BondMaterial {
 
 fn bonded(n: usize) -> World {
     let mut w = dense_packing(n, 0.001, 42);
+    w.bond_materials.push(bond_material());
+    w.install_bonds(&BONDING, 1);
+    w
+}
+
+/// The bonded packing stored in a random or the spatial order (before the bonds are made,
+/// as genesis does).
+fn bonded_in(n: usize, spatial: bool) -> World {
+    let mut w = dense_packing(n, 0.001, 42);
+    let order = if spatial {
+        spatial_order(&w.balls.pos, 0.002)
+    } else {
+        shuffled_order(w.balls.len(), 7)
+    };
+    w.balls.permute(&order);
     w.bond_materials.push(bond_material());
     w.install_bonds(&BONDING, 1);
     w
@@ -73,22 +92,25 @@ fn scaling(c: &mut Criterion) {
     g.measurement_time(Duration::from_secs(5));
     g.sample_size(10);
     for n in [1_000usize, 4_000, 16_000, 64_000, 100_000] {
-        let before = rss_bytes();
-        let mut w = bonded(n);
-        w.prepare().unwrap();
-        w.run(20).unwrap();
-        let after = rss_bytes();
-        eprintln!(
-            "scaling: {} balls, {} bonds, {} contacts: {:.0} bytes of resident memory per ball",
-            w.balls.len(),
-            w.bonds.len(),
-            w.contacts.len(),
-            after.saturating_sub(before) as f64 / w.balls.len() as f64
-        );
-        g.throughput(Throughput::Elements(w.balls.len() as u64));
-        g.bench_function(format!("bonded/{}k", n / 1000), |b| {
-            b.iter(|| w.cycle().unwrap())
-        });
+        for (order, spatial) in [("random", false), ("spatial", true)] {
+            let before = rss_bytes();
+            let mut w = bonded_in(n, spatial);
+            w.prepare().unwrap();
+            w.run(20).unwrap();
+            let after = rss_bytes();
+            eprintln!(
+                "scaling: {} balls, {} bonds, {} contacts, {order} order: {:.0} bytes of \
+                 resident memory per ball",
+                w.balls.len(),
+                w.bonds.len(),
+                w.contacts.len(),
+                after.saturating_sub(before) as f64 / w.balls.len() as f64
+            );
+            g.throughput(Throughput::Elements(w.balls.len() as u64));
+            g.bench_function(format!("{order}/{}k", n / 1000), |b| {
+                b.iter(|| w.cycle().unwrap())
+            });
+        }
     }
     g.finish();
 }

@@ -5,9 +5,8 @@
 //!   (the packing of the `scaling` bench; its bond has no PSC parameters, which a plain
 //!   cycle does not use);
 //! * the storage order of the balls: the lattice's x-fastest order by default, `morton`
-//!   (Z-curve order of one-diameter cells) or `shuffle` (a seeded random order, the
+//!   (`world::order`'s Z-curve order of one-diameter cells) or `shuffle` (a seeded random order, the
 //!   control: a specimen's order is unrelated to position).
-use backfill_creep::rng::Rng;
 
 fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
@@ -30,25 +29,8 @@ fn main() {
     let mut w = backfill_creep::packing::dense_packing(n, 0.001, 42);
     let mut order: Vec<usize> = (0..w.balls.len()).collect();
     match order_name {
-        "morton" => {
-            let key = |i: usize| {
-                let q = (w.balls.pos[i] / 0.002).floor();
-                let (x, y, z) = (q.x as u64, q.y as u64, q.z as u64);
-                (0..21).fold(0u64, |k, bit| {
-                    k | ((x >> bit) & 1) << (3 * bit)
-                        | ((y >> bit) & 1) << (3 * bit + 1)
-                        | ((z >> bit) & 1) << (3 * bit + 2)
-                })
-            };
-            order.sort_by_key(|&i| (key(i), i));
-        }
-        "shuffle" => {
-            let mut rng = Rng::new(7);
-            for i in (1..order.len()).rev() {
-                let j = (rng.next_u64() % (i as u64 + 1)) as usize;
-                order.swap(i, j);
-            }
-        }
+        "morton" => order = backfill_creep::world::order::spatial_order(&w.balls.pos, 0.002),
+        "shuffle" => order = backfill_creep::world::order::shuffled_order(w.balls.len(), 7),
         _ => {}
     }
     w.balls.permute(&order);

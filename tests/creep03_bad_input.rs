@@ -78,6 +78,45 @@ fn a_beta2_override_wins_over_the_resolution_preset() {
     }
 }
 
+/// The ball storage order: the order of creation at the test and default resolutions,
+/// spatial at the fine one (specimen::spec::BallOrder's documented presets), and an
+/// override of it, or of another genesis control, keeps the rest of the preset's
+/// (the merge is per key).
+#[test]
+fn the_ball_order_is_the_presets_and_an_override_changes_only_it() {
+    use backfill_creep::specimen::spec::BallOrder;
+    for (res, order) in [
+        ("test", BallOrder::Generation),
+        ("default", BallOrder::Generation),
+        ("fine", BallOrder::Spatial),
+    ] {
+        let at = |over: &str| {
+            let mut text = DEFAULT_SCENARIO.replacen(
+                "resolution = \"default\"",
+                &format!("resolution = \"{res}\""),
+                1,
+            );
+            if !over.is_empty() {
+                text = text.replacen(SPEC, &with_overrides(over), 1);
+            }
+            let sc = creep_scenario::parse(&text, "good.toml").unwrap();
+            sc.specimen_spec("good.toml").unwrap().unwrap()
+        };
+        assert_eq!(at("").genesis.ball_order, order, "{res}");
+        let other = at("genesis = { max_equilibrium_steps = 5000 }");
+        assert_eq!(other.genesis.ball_order, order, "{res}");
+        assert_eq!(other.genesis.max_equilibrium_steps, 5000);
+        for (name, want) in [
+            ("spatial", BallOrder::Spatial),
+            ("generation", BallOrder::Generation),
+        ] {
+            let s = at(&format!("genesis = {{ ball_order = \"{name}\" }}"));
+            assert_eq!(s.genesis.ball_order, want, "{res} {name}");
+            assert_eq!(s.genesis.steps_per_stage, at("").genesis.steps_per_stage);
+        }
+    }
+}
+
 #[rstest]
 // --- [specimen.overrides]: unknown keys at every nesting level ---
 #[case::nested_bond_typo(
@@ -115,6 +154,12 @@ fn a_beta2_override_wins_over_the_resolution_preset() {
     &with_overrides("genesis = { expansion_stage = 4 }"),
     "specimen.overrides.genesis.expansion_stage",
     "unknown field"
+)]
+#[case::ball_order_unknown(
+    SPEC,
+    &with_overrides("genesis = { ball_order = \"morton\" }"),
+    "specimen.overrides.genesis.ball_order",
+    "expected `generation` or `spatial`"
 )]
 #[case::override_wrong_type(
     SPEC,

@@ -24,6 +24,9 @@
 //!    ([`crate::world::clump`]) or a bonded cluster; every other ball is
 //!    cement-tailings. The joint band and the gaps between rocks are therefore filled
 //!    with cement-tailings balls, and no particle gap is narrower than the polyhedra's.
+//!    With `genesis.ball_order = "spatial"` (the fine preset's) the ball table is then
+//!    stored in Z-curve order ([`crate::world::order`]): the same balls, cheaper to
+//!    cycle at 20 000 balls.
 //! 6. **Bonds** at gap `≤ install_gap_ratio · R_min`: phyllite bonds inside a cluster
 //!    rock, cement-tailings bonds everywhere else (matrix, rock-matrix interface);
 //!    pebbles of one clump are not bonded.
@@ -42,7 +45,7 @@ use crate::specimen::report::{self, GenesisStats, SpecimenReport};
 use crate::specimen::rocks::{
     JointGeometry, RockLayout, RockLayoutSpec, assign, layout_rocks_measured, trim_to_gaps,
 };
-use crate::specimen::spec::{RockModel, SpecimenSpec};
+use crate::specimen::spec::{BallOrder, RockModel, SpecimenSpec};
 use crate::world::ball::{Fixity, NO_ROCK};
 use crate::world::material::{Material, Stiffness};
 use crate::world::wall::Wall;
@@ -377,6 +380,11 @@ pub fn build(spec: &SpecimenSpec) -> Result<Specimen> {
         }
         stats.floaters_deleted += deleted;
         retain_balls(&mut w, &keep);
+    }
+    // The storage order from here on (nothing refers to balls by index yet).
+    if spec.genesis.ball_order == BallOrder::Spatial {
+        let order = crate::world::order::spatial_order(&w.balls.pos, 2.0 * rmax);
+        w.balls.permute(&order);
     }
     // New materials: contact parameters are taken afresh at the next build.
     w.contacts = Default::default();

@@ -122,6 +122,36 @@ pub struct GenesisControls {
     pub floater_contacts: u32,
     /// Time-step safety factor during genesis.
     pub timestep_safety: f64,
+    /// Storage order of the balls from bonding on (not written when `generation`, so
+    /// descriptions and hashes made before the field existed are unchanged).
+    #[serde(skip_serializing_if = "BallOrder::is_generation")]
+    pub ball_order: BallOrder,
+}
+
+/// Storage order of a specimen's ball table ([`crate::world::order`]). It changes no
+/// physics: the same balls, bonds and strengths (drawn by ball id), stored in another
+/// order. It changes the order of the floating-point sums of the force loop, so runs in
+/// the two orders agree to rounding at first and, like any two runs of a chaotic system,
+/// part later (VALIDATION.md, row S6).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum BallOrder {
+    /// The order of creation (random with respect to position): the test and default
+    /// presets', whose records were made in it; at their 1 000-4 000 balls the working
+    /// set fits the caches and the order costs nothing.
+    #[default]
+    Generation,
+    /// Z-curve order of cells one largest ball diameter wide, set when the floaters are
+    /// gone and before bonds and clumps are made: the fine preset's (20 000 balls, where
+    /// the order of creation doubles the cost per cycle).
+    Spatial,
+}
+
+impl BallOrder {
+    /// Is this the order of creation (the default)?
+    pub fn is_generation(&self) -> bool {
+        *self == BallOrder::Generation
+    }
 }
 
 impl Default for GenesisControls {
@@ -134,6 +164,7 @@ impl Default for GenesisControls {
             max_equilibrium_steps: 10_000,
             floater_contacts: 3,
             timestep_safety: 0.5,
+            ball_order: BallOrder::Generation,
         }
     }
 }
@@ -266,7 +297,13 @@ impl SpecimenSpec {
             cement_bond: BondMaterial::table1_cement_tailings()
                 .with_beta2(resolution.calibrated_beta2()),
             platen_friction: 0.0,
-            genesis: GenesisControls::default(),
+            genesis: GenesisControls {
+                ball_order: match resolution {
+                    Resolution::Fine => BallOrder::Spatial,
+                    Resolution::Test | Resolution::Default => BallOrder::Generation,
+                },
+                ..GenesisControls::default()
+            },
         }
     }
 

@@ -149,16 +149,15 @@ impl Balls {
     }
 
     /// Reorder the ball table: ball `k` of the result is ball `order[k]` before (for a
-    /// spatial ordering of a packing's storage, such as the `morton` option of
-    /// `examples/profile_step.rs`). Every per-ball column moves together; the
-    /// destructuring below stops compiling when a column is added and not moved here.
-    /// Only this table moves: whatever refers to balls by index (bonds, contacts, clump
-    /// pebbles, loads, servos) must be built afterwards, so call it on a fresh packing,
-    /// before bonds are installed and before `World::prepare`. A reordered packing is a
-    /// different floating-point problem (the per-ball force sums run in another order, and
-    /// `install_bonds` draws bond strengths in pair order, so with a strength spread the
-    /// draw differs too): a run on it is deterministic but not bitwise the run on the
-    /// original order.
+    /// spatial ordering of a packing's storage, [`crate::world::order`]). Every per-ball
+    /// column moves together; the destructuring below stops compiling when a column is
+    /// added and not moved here. Only this table moves: whatever refers to balls by index
+    /// (bonds, contacts, clump pebbles, loads, servos) must be built afterwards, so call it
+    /// on a fresh packing, before bonds are installed and before `World::prepare`. A
+    /// reordered packing is the same problem in another floating-point order (bond
+    /// strengths are drawn by ball id, so each pair gets the same ones; the per-ball force
+    /// sums run in another order): a run on it is deterministic, agrees with the run on
+    /// the original order to rounding at first, and is not bitwise that run.
     ///
     /// Panics unless `order` is a permutation of `0..len()`.
     pub fn permute(&mut self, order: &[usize]) {

@@ -177,8 +177,38 @@ impl crate::world::World {
         linear: LinearAtBonding,
         rng: &mut crate::rng::Rng,
     ) -> bool {
+        if self.bonded_or_same(i, j) {
+            return false;
+        }
+        let strengths = self.draw_strengths(material, rng);
+        self.add_bond_with_strengths(i, j, material, linear, strengths)
+    }
+
+    /// Are `i` and `j` one ball, or already bonded?
+    fn bonded_or_same(&self, i: usize, j: usize) -> bool {
+        i == j || self.bonds.find(i.min(j) as u32, i.max(j) as u32).is_some()
+    }
+
+    /// A bond's tensile strength and cohesion drawn from `material`'s distributions
+    /// (truncated at 0, FishTank's rule), in that order.
+    fn draw_strengths(&self, material: u32, rng: &mut crate::rng::Rng) -> (f64, f64) {
+        let m = &self.bond_materials[material as usize];
+        let sigma_c = rng.truncated_normal(m.tensile_strength, m.tensile_strength_sd, 0.0);
+        let cohesion = rng.truncated_normal(m.cohesion, m.cohesion_sd, 0.0);
+        (sigma_c, cohesion)
+    }
+
+    /// [`World::add_bond`](crate::world::World::add_bond) with the strengths given.
+    fn add_bond_with_strengths(
+        &mut self,
+        i: usize,
+        j: usize,
+        material: u32,
+        linear: LinearAtBonding,
+        (sigma_c, cohesion): (f64, f64),
+    ) -> bool {
         let (a, b) = if i < j { (i, j) } else { (j, i) };
-        if self.bonds.find(a as u32, b as u32).is_some() || a == b {
+        if self.bonded_or_same(a, b) {
             return false;
         }
         let m = &self.bond_materials[material as usize];
@@ -186,8 +216,6 @@ impl crate::world::World {
         let rmin = ra.min(rb);
         let kn = m.emod / (ra + rb);
         let ks = if m.kratio == 0.0 { 0.0 } else { kn / m.kratio };
-        let sigma_c = rng.truncated_normal(m.tensile_strength, m.tensile_strength_sd, 0.0);
-        let cohesion = rng.truncated_normal(m.cohesion, m.cohesion_sd, 0.0);
         let d = self.balls.pos[b] - self.balls.pos[a];
         let overlap = ra + rb - d.length();
         let linear_ref = match linear {
@@ -228,7 +256,8 @@ impl crate::world::World {
         true
     }
 
-    /// Apply an installation rule; strengths drawn in pair order from `seed`.
+    /// Apply an installation rule; strengths drawn from `seed` as in
+    /// [`World::install_bonds_with`](crate::world::World::install_bonds_with).
     /// Returns the number of bonds made.
     pub fn install_bonds(&mut self, rule: &BondInstall, seed: u64) -> usize {
         let between = rule.between;
@@ -245,7 +274,8 @@ impl crate::world::World {
     }
 
     /// Bond every pair (in key order) with gap `≤ gap` for which `choose(world, a, b)`
-    /// names a bond material; strengths drawn in pair order from `seed`. Pebbles of
+    /// names a bond material; strengths drawn from `seed` in the order of the pairs' ball
+    /// ids (so independent of the balls' storage order). Pebbles of
     /// one clump are never bonded to each other. Returns the number of bonds made.
     pub fn install_bonds_with(
         &mut self,
@@ -269,10 +299,32 @@ impl crate::world::World {
                 pairs.push((a, b, m));
             }
         }
+        // Strengths are drawn in the order of the pairs' ball ids, and the bonds added
+        // in index order: the same pair gets the same strengths whatever the storage
+        // order of the balls (genesis's spatial order, `world::order`). Balls made in
+        // order carry increasing ids, so there the two orders are one.
+        let id = &self.balls.id;
+        let id_pair = |&(a, b, _): &(usize, usize, u32)| {
+            let (x, y) = (id[a], id[b]);
+            (x.min(y), x.max(y))
+        };
+        let mut draw: Vec<usize> = (0..pairs.len()).collect();
+        if !pairs.windows(2).all(|w| id_pair(&w[0]) < id_pair(&w[1])) {
+            draw.sort_by_key(|&k| id_pair(&pairs[k]));
+        }
         let mut rng = crate::rng::Rng::new(seed);
+        let mut strengths = vec![None; pairs.len()];
+        for k in draw {
+            let (a, b, m) = pairs[k];
+            if !self.bonded_or_same(a, b) {
+                strengths[k] = Some(self.draw_strengths(m, &mut rng));
+            }
+        }
         let mut made = 0;
-        for (a, b, m) in pairs {
-            if self.add_bond(a, b, m, linear, &mut rng) {
+        for ((a, b, m), s) in pairs.into_iter().zip(strengths) {
+            if let Some(s) = s
+                && self.add_bond_with_strengths(a, b, m, linear, s)
+            {
                 made += 1;
             }
         }

@@ -6,6 +6,7 @@ pub mod bond;
 pub mod clump;
 pub mod mass;
 pub mod material;
+pub mod order;
 pub mod servo;
 pub mod wall;
 
