@@ -14,8 +14,13 @@ use std::path::Path;
 
 /// 64-bit FNV-1a of `s`, hex.
 pub fn fnv1a(s: &str) -> String {
+    fnv1a_bytes(s.as_bytes())
+}
+
+/// 64-bit FNV-1a of `bytes`, hex.
+pub fn fnv1a_bytes(bytes: &[u8]) -> String {
     let mut h: u64 = 0xcbf2_9ce4_8422_2325;
-    for b in s.bytes() {
+    for &b in bytes {
         h ^= b as u64;
         h = h.wrapping_mul(0x0000_0100_0000_01b3);
     }
@@ -25,14 +30,22 @@ pub fn fnv1a(s: &str) -> String {
 /// The identity of a creep run: FNV-1a of the scenario's canonical TOML and of the
 /// specimen description it resolves to (preset and overrides), so that a change of a
 /// preset's default (β₂, say) changes the hash even where the scenario file does not
-/// (a study's resume key). A scenario naming a specimen file hashes the file's path.
+/// (a study's resume key). A scenario naming a specimen file hashes the file's content
+/// with its path, so that a file rebuilt in place is another run (an unreadable file
+/// hashes as such; the run then fails on reading it).
 pub fn scenario_hash(sc: &CreepScenario, origin: &str) -> String {
-    let spec = sc
-        .specimen_spec(origin)
-        .ok()
-        .flatten()
-        .map(|s| serde_json::to_string(&s).expect("spec serialises"))
-        .unwrap_or_default();
+    let spec = match &sc.specimen.file {
+        Some(f) => match std::fs::read(f) {
+            Ok(bytes) => format!("file:{}", fnv1a_bytes(&bytes)),
+            Err(_) => "file:unreadable".to_string(),
+        },
+        None => sc
+            .specimen_spec(origin)
+            .ok()
+            .flatten()
+            .map(|s| serde_json::to_string(&s).expect("spec serialises"))
+            .unwrap_or_default(),
+    };
     fnv1a(&format!(
         "{}{spec}",
         toml::to_string(sc).expect("scenario serialises")
@@ -92,4 +105,46 @@ pub fn obtain_ucs(sc: &CreepScenario, specimen: &Specimen, out: &Path) -> Result
     .expect("serialises");
     std::fs::write(&cache, text).map_err(|e| Error::io(&cache, e))?;
     Ok(r)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::io::input::creep_scenario::{DEFAULT_SCENARIO, parse};
+
+    /// A scenario naming a specimen file is keyed by the file's content: a file rebuilt
+    /// in place is another run (a study's resume and a checkpoint's check rely on the
+    /// key), the same content at the same path the same run.
+    #[test]
+    fn a_specimen_file_is_hashed_by_its_content() {
+        let dir = std::env::temp_dir().join(format!("bc-hash-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let f = dir.join("specimen.json");
+        let from = "# file = \"out/specimen/specimen.json\"";
+        assert!(DEFAULT_SCENARIO.contains(from));
+        let text = DEFAULT_SCENARIO.replacen(from, &format!("file = {:?}", f.to_str().unwrap()), 1);
+        let sc = parse(&text, "t.toml").unwrap();
+        let unreadable = scenario_hash(&sc, "t.toml");
+        std::fs::write(&f, "one").unwrap();
+        let one = scenario_hash(&sc, "t.toml");
+        assert_eq!(one, scenario_hash(&sc, "t.toml"));
+        std::fs::write(&f, "two").unwrap();
+        let two = scenario_hash(&sc, "t.toml");
+        std::fs::write(&f, "one").unwrap();
+        assert_eq!(one, scenario_hash(&sc, "t.toml"));
+        assert_ne!(one, two);
+        assert_ne!(one, unreadable);
+        // The preset scenario's key is unchanged by the file branch.
+        let preset = parse(DEFAULT_SCENARIO, "t.toml").unwrap();
+        assert_ne!(scenario_hash(&preset, "t.toml"), one);
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    /// FNV-1a's published test vectors (64-bit): "" and "a".
+    #[test]
+    fn fnv1a_matches_the_reference_vectors() {
+        assert_eq!(fnv1a(""), "cbf29ce484222325");
+        assert_eq!(fnv1a("a"), "af63dc4c8601ec8c");
+        assert_eq!(fnv1a_bytes(b"foobar"), "85944171f73967e8");
+    }
 }
