@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # Speed against LAMMPS serial on the specimens users run: the Type-I specimen at the
-# default and the fine resolution (seed 1), built once by `backfill-creep specimen` and
-# cached under target/bench-specimens/, exported with `export lammps --specimen` (rock
+# default and the fine resolution (seed 1), built once per build of the source by
+# `backfill-creep specimen` and cached under target/bench-specimens/<source hash>/ (a
+# preset change, such as the fine preset's spatial ball order, is then benched on the
+# specimen it gives), exported with `export lammps --specimen` (rock
 # clumps as fix rigid, bonds as bpm/rotational, both platens closing at the UCS rate),
 # and the same STEPS loading steps timed natively (examples/specimen_speed.rs: same
 # platens, no local damping, since LAMMPS has none) and in LAMMPS (one rank,
@@ -27,7 +29,7 @@ LIB="$(pwd)/$VENV/lib"
 cargo build --release -q --bin backfill-creep --example specimen_speed
 CLI=./target/release/backfill-creep
 BIN=./target/release/examples/specimen_speed
-CACHE=target/bench-specimens
+CACHE=target/bench-specimens/$("$CLI" --version | sed -n 's/.*(source \([0-9a-f]*\)).*/\1/p')
 DIR=$(mktemp -d)
 trap 'rm -rf "$DIR"' EXIT
 echo "machine: $(nproc) cores, $(sed -n 's/^model name\s*: //p' /proc/cpuinfo | head -1)"

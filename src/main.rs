@@ -17,7 +17,16 @@ use clap::{Parser, Subcommand};
 use std::path::PathBuf;
 
 #[derive(Parser)]
-#[command(name = "backfill-creep", version, about)]
+#[command(
+    name = "backfill-creep",
+    version = concat!(
+        env!("CARGO_PKG_VERSION"),
+        " (source ",
+        env!("BACKFILL_CREEP_SOURCE_HASH"),
+        ")"
+    ),
+    about
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,

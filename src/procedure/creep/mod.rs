@@ -417,96 +417,10 @@ fn run_creep_on(
     let area = PI * specimen.spec.radius_m.powi(2);
     let fail_strain = sc.creep.failure_strain_factor * ucs.strain_at_peak;
     let (mut w, mut sinks, state, resume) = match saved {
-        Some(saved) => {
-            // Resume: the world, rows and loop states as the checkpoint left them.
-            let w = saved.world;
-            let mut mon = monitoring::Monitor::new(&specimen, &w);
-            mon.restore(saved.monitor);
-            let mut outputs = Outputs::create(out, false, false, false)?;
-            // cracks.csv again up to the checkpoint (the rows are the world's cracks).
-            outputs.write(&w, &w.energy())?;
-            let mut sinks = Sinks {
-                mon,
-                rep,
-                pvd: PvdWriter::resume(out.join("creep.pvd"), saved.pvd)?,
-                vtu_dir,
-                outputs,
-            };
-            let mut run = saved.run;
-            run.sittings += 1;
-            if run.builds.last().map(String::as_str) != Some(checkpoint::source_hash()) {
-                run.builds.push(checkpoint::source_hash().into());
-            }
-            sinks.rep.line(&format!(
-                "creep: resuming from {} (sitting {}, PSC time {:.4e} s, {:.0} s of wall \
-                 time before)",
-                ckpt_path.display(),
-                run.sittings,
-                w.psc_time,
-                run.wall_s
-            ));
-            (w, sinks, run, Some((saved.stages, saved.psc)))
-        }
-        None => {
-            let mut w = specimen.world.clone();
-            w.settings.damping = sc.creep.damping;
-            for wall in &mut w.walls {
-                wall.velocity = DVec3::ZERO;
-            }
-            if let Some(mu) = sc.creep.platen_friction {
-                // Sensitivity option: the platens' friction (shear stiffness on when > 0).
-                let m = &mut w.materials[crate::specimen::genesis::PLATEN as usize];
-                m.friction = mu;
-                if let crate::world::material::Stiffness::EffectiveModulus { kratio, .. } =
-                    &mut m.stiffness
-                {
-                    *kratio = if mu > 0.0 { 1.0 } else { 0.0 };
-                }
-            }
-            w.servos.clear();
-            w.servos.push(Servo::new(
-                TOP as u32,
-                stresses[0] * area,
-                load::platen_speed(sc, specimen.height_ref_m),
-            ));
-            w.prepare()?;
-            let mut sinks = Sinks {
-                mon: monitoring::Monitor::new(&specimen, &w),
-                rep,
-                pvd: PvdWriter::create(out.join("creep.pvd"))?,
-                vtu_dir,
-                outputs: Outputs::create(out, false, false, false)?,
-            };
-            let phase = Instant::now();
-            let loaded = load::load_stage(sc, &mut w, stresses[0], area, &mut sinks)?;
-            times.load = phase.elapsed().as_secs_f64();
-            let mut wave_cycles = 0.0;
-            // (cycles before an equilibrium's first check, cycles it runs after a break)
-            let mut eq_floor = (sc.creep.psc.min_eq_steps, 0);
-            if loaded.status.is_empty() {
-                if sc.creep.psc.density_scaling {
-                    // As run_psc_until will (idempotent): the crossing time needs the
-                    // inertial masses it cycles with.
-                    w.apply_density_scaling()?;
-                }
-                wave_cycles = wave_crossing_cycles(&w, &specimen, ucs.youngs_modulus_pa);
-                let crossing = libm::ceil(sc.creep.eq_min_wave_crossings * wave_cycles) as u64;
-                eq_floor = match sc.creep.eq_wave_floor {
-                    WaveFloor::Every => (eq_floor.0.max(crossing), 0),
-                    WaveFloor::AfterCrack => (eq_floor.0, crossing),
-                };
-            }
-            let state = checkpoint::RunState {
-                loaded,
-                eq_floor,
-                wave_cycles,
-                times,
-                wall_s: 0.0,
-                sittings: 1,
-                builds: vec![checkpoint::source_hash().into()],
-            };
-            (w, sinks, state, None)
-        }
+        Some(saved) => resume_from(saved, &specimen, out, rep, vtu_dir, &ckpt_path)?,
+        None => start_fresh(
+            sc, &specimen, &ucs, &stresses, area, out, rep, vtu_dir, times,
+        )?,
     };
     let (eq_floor, wave_cycles) = (state.eq_floor, state.wave_cycles);
     let after_load = state.loaded.after_load;
@@ -666,6 +580,125 @@ fn run_creep_on(
         _ => {}
     }
     Ok(run)
+}
+
+/// A run's world, sinks, run state and, when resumed, the stage and PSC loops' states.
+type Started<'a> = (
+    World,
+    Sinks<'a>,
+    checkpoint::RunState,
+    Option<(checkpoint::StagesState, crate::corrosion::PscState)>,
+);
+
+/// Resume: the world, rows and loop states as the checkpoint `saved` left them.
+fn resume_from<'a>(
+    saved: checkpoint::Saved,
+    specimen: &'a Specimen,
+    out: &Path,
+    rep: Reporter,
+    vtu_dir: PathBuf,
+    ckpt_path: &Path,
+) -> Result<Started<'a>> {
+    let w = saved.world;
+    let mut mon = monitoring::Monitor::new(specimen, &w);
+    mon.restore(saved.monitor);
+    let mut outputs = Outputs::create(out, false, false, false)?;
+    // cracks.csv again up to the checkpoint (the rows are the world's cracks).
+    outputs.write(&w, &w.energy())?;
+    let mut sinks = Sinks {
+        mon,
+        rep,
+        pvd: PvdWriter::resume(out.join("creep.pvd"), saved.pvd)?,
+        vtu_dir,
+        outputs,
+    };
+    let mut run = saved.run;
+    run.sittings += 1;
+    if run.builds.last().map(String::as_str) != Some(checkpoint::source_hash()) {
+        run.builds.push(checkpoint::source_hash().into());
+    }
+    sinks.rep.line(&format!(
+        "creep: resuming from {} (sitting {}, PSC time {:.4e} s, {:.0} s of wall \
+         time before)",
+        ckpt_path.display(),
+        run.sittings,
+        w.psc_time,
+        run.wall_s
+    ));
+    Ok((w, sinks, run, Some((saved.stages, saved.psc))))
+}
+
+/// A fresh start: the creep world from the specimen, then the instantaneous load stage
+/// and the equilibrium floor the stage loop will use.
+#[allow(clippy::too_many_arguments)]
+fn start_fresh<'a>(
+    sc: &CreepScenario,
+    specimen: &'a Specimen,
+    ucs: &UcsResult,
+    stresses: &[f64],
+    area: f64,
+    out: &Path,
+    rep: Reporter,
+    vtu_dir: PathBuf,
+    mut times: PhaseTimes,
+) -> Result<Started<'a>> {
+    let mut w = specimen.world.clone();
+    w.settings.damping = sc.creep.damping;
+    for wall in &mut w.walls {
+        wall.velocity = DVec3::ZERO;
+    }
+    if let Some(mu) = sc.creep.platen_friction {
+        // Sensitivity option: the platens' friction (shear stiffness on when > 0).
+        let m = &mut w.materials[crate::specimen::genesis::PLATEN as usize];
+        m.friction = mu;
+        if let crate::world::material::Stiffness::EffectiveModulus { kratio, .. } = &mut m.stiffness
+        {
+            *kratio = if mu > 0.0 { 1.0 } else { 0.0 };
+        }
+    }
+    w.servos.clear();
+    w.servos.push(Servo::new(
+        TOP as u32,
+        stresses[0] * area,
+        load::platen_speed(sc, specimen.height_ref_m),
+    ));
+    w.prepare()?;
+    let mut sinks = Sinks {
+        mon: monitoring::Monitor::new(specimen, &w),
+        rep,
+        pvd: PvdWriter::create(out.join("creep.pvd"))?,
+        vtu_dir,
+        outputs: Outputs::create(out, false, false, false)?,
+    };
+    let phase = Instant::now();
+    let loaded = load::load_stage(sc, &mut w, stresses[0], area, &mut sinks)?;
+    times.load = phase.elapsed().as_secs_f64();
+    let mut wave_cycles = 0.0;
+    // (cycles before an equilibrium's first check, cycles it runs after a break)
+    let mut eq_floor = (sc.creep.psc.min_eq_steps, 0);
+    if loaded.status.is_empty() {
+        if sc.creep.psc.density_scaling {
+            // As run_psc_until will (idempotent): the crossing time needs the
+            // inertial masses it cycles with.
+            w.apply_density_scaling()?;
+        }
+        wave_cycles = wave_crossing_cycles(&w, specimen, ucs.youngs_modulus_pa);
+        let crossing = libm::ceil(sc.creep.eq_min_wave_crossings * wave_cycles) as u64;
+        eq_floor = match sc.creep.eq_wave_floor {
+            WaveFloor::Every => (eq_floor.0.max(crossing), 0),
+            WaveFloor::AfterCrack => (eq_floor.0, crossing),
+        };
+    }
+    let state = checkpoint::RunState {
+        loaded,
+        eq_floor,
+        wave_cycles,
+        times,
+        wall_s: 0.0,
+        sittings: 1,
+        builds: vec![checkpoint::source_hash().into()],
+    };
+    Ok((w, sinks, state, None))
 }
 
 /// The equilibria of a run (summary.json): criterion, cycles per equilibrium and the
