@@ -48,7 +48,7 @@ fn bonded_in(n: usize, spatial: bool) -> World {
     } else {
         shuffled_order(w.balls.len(), 7)
     };
-    w.balls.permute(&order);
+    w.reorder_balls(&order);
     w.bond_materials.push(bond_material());
     w.install_bonds(&BONDING, 1);
     w
@@ -92,15 +92,18 @@ fn scaling(c: &mut Criterion) {
     g.measurement_time(Duration::from_secs(5));
     g.sample_size(10);
     for n in [1_000usize, 4_000, 16_000, 64_000, 100_000] {
-        for (order, spatial) in [("random", false), ("spatial", true)] {
+        for (order, spatial) in [("spatial", true), ("random", false)] {
             let before = rss_bytes();
             let mut w = bonded_in(n, spatial);
             w.prepare().unwrap();
             w.run(20).unwrap();
             let after = rss_bytes();
+            // The growth of the resident set: a lower bound (a world reuses the pages
+            // the allocator kept from the worlds before it); VALIDATION's memory per
+            // ball is the peak of a process of its own (`examples/profile_step`).
             eprintln!(
                 "scaling: {} balls, {} bonds, {} contacts, {order} order: {:.0} bytes of \
-                 resident memory per ball",
+                 resident memory per ball added",
                 w.balls.len(),
                 w.bonds.len(),
                 w.contacts.len(),

@@ -33,7 +33,7 @@ fn main() {
         "shuffle" => order = backfill_creep::world::order::shuffled_order(w.balls.len(), 7),
         _ => {}
     }
-    w.balls.permute(&order);
+    w.reorder_balls(&order);
     if bonded {
         w.bond_materials
             .push(backfill_creep::packing::unbreakable_bond_material(None));

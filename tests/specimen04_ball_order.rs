@@ -1,10 +1,14 @@
-//! Row S6: the spatial storage order (`genesis.ball_order = "spatial"`, the fine preset's)
+//! Row S9: the spatial storage order (`genesis.ball_order = "spatial"`, the fine preset's)
 //! stores the same specimen as the order of creation (`src/world/order.rs`).
 //!
 //! The oracle is the specimen built in the order of creation from the same description:
 //! the order is applied after the floaters are deleted and before bonds and clumps exist,
-//! so up to that point the two geneses are one computation, and from there on they differ
-//! only in the order of the floating-point sums of the force loop. Checks and tolerances:
+//! so up to that point the two geneses are one computation; from there on they differ by
+//! rounding only: the order of the floating-point sums of the force loop, and of a rock
+//! clump's mass properties over its pebbles, whose placement moves the pebbles by
+//! rounding before the bonding (so a pair within an ulp of the installation gap could be
+//! bonded in one order only; none is here, which the bond check below would show).
+//! Checks and tolerances:
 //! * ball ids, radii, materials and rock ids by ball id: equal bit for bit (fixed before
 //!   the order is applied);
 //! * the bonds: the same ball-id pairs, and each pair's strengths, stiffnesses and

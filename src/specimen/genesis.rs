@@ -381,10 +381,10 @@ pub fn build(spec: &SpecimenSpec) -> Result<Specimen> {
         stats.floaters_deleted += deleted;
         retain_balls(&mut w, &keep);
     }
-    // The storage order from here on (nothing refers to balls by index yet).
+    // The storage order from here on (no bond, clump, load or servo exists yet).
     if spec.genesis.ball_order == BallOrder::Spatial {
         let order = crate::world::order::spatial_order(&w.balls.pos, 2.0 * rmax);
-        w.balls.permute(&order);
+        w.reorder_balls(&order);
     }
     // New materials: contact parameters are taken afresh at the next build.
     w.contacts = Default::default();

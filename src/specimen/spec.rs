@@ -130,9 +130,9 @@ pub struct GenesisControls {
 
 /// Storage order of a specimen's ball table ([`crate::world::order`]). It changes no
 /// physics: the same balls, bonds and strengths (drawn by ball id), stored in another
-/// order. It changes the order of the floating-point sums of the force loop, so runs in
-/// the two orders agree to rounding at first and, like any two runs of a chaotic system,
-/// part later (VALIDATION.md, row S6).
+/// order. It changes the order of floating-point sums (the force loop's, a clump's mass
+/// properties), so the two orders agree to rounding at first and, like any two runs of
+/// a chaotic system, part later (VALIDATION.md, row S9).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum BallOrder {

@@ -152,12 +152,13 @@ impl Balls {
     /// spatial ordering of a packing's storage, [`crate::world::order`]). Every per-ball
     /// column moves together; the destructuring below stops compiling when a column is
     /// added and not moved here. Only this table moves: whatever refers to balls by index
-    /// (bonds, contacts, clump pebbles, loads, servos) must be built afterwards, so call it
-    /// on a fresh packing, before bonds are installed and before `World::prepare`. A
-    /// reordered packing is the same problem in another floating-point order (bond
+    /// (bonds, contacts, clump pebbles, loads, servos) must be built afterwards; in a
+    /// world, call [`crate::world::World::reorder_balls`], which checks that and drops
+    /// the contact lists. A reordered packing is the same problem in another floating-point order (bond
     /// strengths are drawn by ball id, so each pair gets the same ones; the per-ball force
-    /// sums run in another order): a run on it is deterministic, agrees with the run on
-    /// the original order to rounding at first, and is not bitwise that run.
+    /// sums, and a clump's mass properties summed over its pebbles, run in another
+    /// order): a run on it is deterministic, agrees with the run on the original order to
+    /// rounding at first, and is not bitwise that run.
     ///
     /// Panics unless `order` is a permutation of `0..len()`.
     pub fn permute(&mut self, order: &[usize]) {

@@ -289,9 +289,16 @@ impl crate::world::World {
         nb.build(&self.balls, &[], gap.max(0.0) + 1e-12, &[]);
         for &(a, b) in &nb.keys_bb {
             let (a, b) = (a as usize, b as usize);
+            // The lower id's radius first: the same bits whatever the storage order
+            // (`|x_b − x_a|` is symmetric; the subtraction order is not).
+            let (lo, hi) = if self.balls.id[a] <= self.balls.id[b] {
+                (a, b)
+            } else {
+                (b, a)
+            };
             let g = (self.balls.pos[b] - self.balls.pos[a]).length()
-                - self.balls.radius[a]
-                - self.balls.radius[b];
+                - self.balls.radius[lo]
+                - self.balls.radius[hi];
             if g > gap {
                 continue;
             }
@@ -415,6 +422,53 @@ mod tests {
         ] {
             let p = m.psc.unwrap();
             assert!(p.sigma_a_pa < m.tensile_strength);
+        }
+    }
+
+    /// Bond strengths are drawn by ball id: the same packing stored in another order
+    /// (a seeded shuffle) gets the same bonds with the same strengths, pair for pair, bit
+    /// for bit; and the order of creation draws them in pair order, as before ids
+    /// decided (the draw of the k-th bond is the k-th pair of draws of the seed).
+    #[test]
+    fn strengths_go_to_the_same_pairs_whatever_the_storage_order() {
+        let mut m = crate::packing::unbreakable_bond_material(None);
+        (m.tensile_strength, m.tensile_strength_sd) = (6e6, 1.2e6);
+        (m.cohesion, m.cohesion_sd) = (6e6, 1.2e6);
+        let by_id = |shuffle: bool| {
+            let mut w = crate::packing::dense_packing(400, 0.001, 42);
+            if shuffle {
+                let order = crate::world::order::shuffled_order(w.balls.len(), 3);
+                w.reorder_balls(&order);
+            }
+            w.bond_materials.push(m.clone());
+            let made = w.install_bonds(&crate::packing::BENCH_BONDING, 9);
+            let (b, id) = (&w.bonds, &w.balls.id);
+            let map: std::collections::BTreeMap<(u64, u64), (u64, u64)> = (0..b.len())
+                .map(|k| {
+                    let (x, y) = (id[b.a[k] as usize], id[b.b[k] as usize]);
+                    (
+                        (x.min(y), x.max(y)),
+                        (b.sigma_c[k].to_bits(), b.cohesion[k].to_bits()),
+                    )
+                })
+                .collect();
+            assert_eq!(map.len(), made);
+            (map, w)
+        };
+        let (plain, w) = by_id(false);
+        let (shuffled, _) = by_id(true);
+        assert!(plain.len() > 500, "{} bonds", plain.len());
+        assert_eq!(plain, shuffled);
+        // In the order of creation the k-th bond (in (a, b) order) has the k-th draws.
+        let mut rng = crate::rng::Rng::new(9);
+        for k in 0..w.bonds.len() {
+            let s = rng.truncated_normal(6e6, 1.2e6, 0.0);
+            let c = rng.truncated_normal(6e6, 1.2e6, 0.0);
+            assert_eq!(
+                (w.bonds.sigma_c[k], w.bonds.cohesion[k]),
+                (s, c),
+                "bond {k}"
+            );
         }
     }
 }

@@ -218,6 +218,27 @@ impl World {
         (t, self.cracks.len() - t)
     }
 
+    /// Store the balls in another order: ball `k` becomes ball `order[k]` of before
+    /// ([`Balls::permute`]; [`order::spatial_order`] gives the spatial one). Only balls
+    /// may exist by index yet: it panics if bonds, clumps, loads or servos do. The
+    /// contact lists and the neighbour lists refer to the old order, so they are
+    /// dropped and rebuilt by the next [`World::prepare`].
+    pub fn reorder_balls(&mut self, order: &[usize]) {
+        assert!(
+            self.bonds.is_empty()
+                && self.clumps.is_empty()
+                && self.loads.is_empty()
+                && self.servos.is_empty(),
+            "reorder the balls before bonds, clumps, loads and servos refer to them"
+        );
+        self.balls.permute(order);
+        self.contacts = ContactList::default();
+        self.wall_contacts = ContactList::default();
+        self.spare = ContactList::default();
+        self.neighbor.dirty = true;
+        self.initialized = false;
+    }
+
     /// Make existing balls `pebbles` (indices) the pebbles of a new rigid clump with
     /// the given mass properties (see [`clump::Clump::new`]); their velocities become
     /// the clump's (at rest). Returns the clump index.

@@ -7,8 +7,8 @@
 //! each contact reaches into memory at random and the cost per particle-step roughly
 //! doubles (VALIDATION.md, "On the specimens users run"). Molecular-dynamics codes sort
 //! their atoms spatially for the same reason (LAMMPS's `atom_modify sort`, by default a
-//! binned sort every 1000 steps). Here the balls are sorted once, at the end of genesis
-//! and before any bond or clump exists (`genesis.ball_order = "spatial"`): in a creep or
+//! binned sort every 1000 steps). Here the balls are sorted once, in genesis once the
+//! floaters are deleted and before any bond or clump exists (`genesis.ball_order = "spatial"`): in a creep or
 //! UCS run they move by a fraction of a radius, so the order stays spatial.
 //!
 //! The order: space is cut into cubic cells of side `cell` from the lowest corner of the
@@ -34,8 +34,9 @@ pub fn morton_key(x: u64, y: u64, z: u64) -> u64 {
 }
 
 /// A spatial order of the balls at `pos`: `order[k]` is the ball to store at row `k`
-/// (the argument of [`crate::world::ball::Balls::permute`]). `cell` is the cell side, m
-/// (a ball diameter keeps a cell's balls within one or two cache lines of each other);
+/// (the argument of [`crate::world::World::reorder_balls`]). `cell` is the cell side, m
+/// (about a ball diameter, so that a cell holds a few balls and the balls a contact
+/// joins sit in the same or a neighbouring cell);
 /// packings wider than 2²¹ cells are clamped into the last cell of each axis, which
 /// keeps the order a permutation and only coarsens it.
 ///
@@ -49,7 +50,7 @@ pub fn spatial_order(pos: &[DVec3], cell: f64) -> Vec<usize> {
     let last = ((1u64 << BITS) - 1) as f64;
     let index = |x: f64| ((x / cell).floor().clamp(0.0, last)) as u64;
     let mut order: Vec<usize> = (0..pos.len()).collect();
-    order.sort_by_key(|&i| {
+    order.sort_by_cached_key(|&i| {
         let q = pos[i] - lo;
         (morton_key(index(q.x), index(q.y), index(q.z)), i)
     });
