@@ -8,8 +8,9 @@
 //! doubles (VALIDATION.md, "On the specimens users run"). Molecular-dynamics codes sort
 //! their atoms spatially for the same reason (LAMMPS's `atom_modify sort`, by default a
 //! binned sort every 1000 steps). Here the balls are sorted once, in genesis once the
-//! floaters are deleted and before any bond or clump exists (`genesis.ball_order = "spatial"`): in a creep or
-//! UCS run they move by a fraction of a radius, so the order stays spatial.
+//! floaters are deleted and before any bond or clump exists (`genesis.ball_order =
+//! "spatial"`): in a creep or UCS run they move by a fraction of a radius, so the order
+//! stays spatial.
 //!
 //! The order: space is cut into cubic cells of side `cell` from the lowest corner of the
 //! packing's bounding box; each ball gets the Morton key of its cell (the bits of the three
@@ -36,9 +37,9 @@ pub fn morton_key(x: u64, y: u64, z: u64) -> u64 {
 /// A spatial order of the balls at `pos`: `order[k]` is the ball to store at row `k`
 /// (the argument of [`crate::world::World::reorder_balls`]). `cell` is the cell side, m
 /// (about a ball diameter, so that a cell holds a few balls and the balls a contact
-/// joins sit in the same or a neighbouring cell);
-/// packings wider than 2²¹ cells are clamped into the last cell of each axis, which
-/// keeps the order a permutation and only coarsens it.
+/// joins sit in the same or a neighbouring cell); packings wider than 2²¹ cells are
+/// clamped into the last cell of each axis, which keeps the order a permutation and only
+/// coarsens it.
 ///
 /// Panics unless `cell` is positive and finite and every position is finite.
 pub fn spatial_order(pos: &[DVec3], cell: f64) -> Vec<usize> {
