@@ -171,6 +171,29 @@ mod tests {
         assert!(a.iter().enumerate().filter(|(k, i)| k == *i).count() < 10);
     }
 
+    /// `World::reorder_balls` moves every ball with its id and refuses a world whose
+    /// bonds refer to balls by index.
+    #[test]
+    fn reorder_balls_moves_the_balls_and_refuses_a_bonded_world() {
+        let mut w = crate::packing::dense_packing(200, 0.001, 1);
+        let before: Vec<(u64, DVec3)> = (0..w.balls.len())
+            .map(|i| (w.balls.id[i], w.balls.pos[i]))
+            .collect();
+        let order = spatial_order(&w.balls.pos, 0.002);
+        w.reorder_balls(&order);
+        for (k, &i) in order.iter().enumerate() {
+            assert_eq!((w.balls.id[k], w.balls.pos[k]), before[i]);
+        }
+        w.prepare().unwrap();
+        w.bond_materials
+            .push(crate::packing::unbreakable_bond_material(None));
+        assert!(w.install_bonds(&crate::packing::BENCH_BONDING, 1) > 0);
+        let refused = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+            w.reorder_balls(&order);
+        }));
+        assert!(refused.is_err(), "a bonded world must not be reordered");
+    }
+
     /// Positions beyond 2²¹ cells are clamped: still a permutation.
     #[test]
     fn a_packing_wider_than_the_key_is_still_permuted() {
