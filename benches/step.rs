@@ -32,26 +32,32 @@ fn bond_material() -> BondMaterial {
     }))
 }
 
+/// The bonded packing in its lattice order.
 fn bonded(n: usize) -> World {
+    bonded_in(n, None)
+}
+
+/// The bonded packing, its balls first stored in `order` of `dense_packing`'s (before
+/// the bonds are made, as genesis does) when given.
+fn bonded_in(n: usize, order: Option<fn(&World) -> Vec<usize>>) -> World {
     let mut w = dense_packing(n, 0.001, 42);
+    if let Some(order) = order {
+        let o = order(&w);
+        w.reorder_balls(&o);
+    }
     w.bond_materials.push(bond_material());
     w.install_bonds(&BONDING, 1);
     w
 }
 
-/// The bonded packing stored in a random or the spatial order (before the bonds are made,
-/// as genesis does).
-fn bonded_in(n: usize, spatial: bool) -> World {
-    let mut w = dense_packing(n, 0.001, 42);
-    let order = if spatial {
-        spatial_order(&w.balls.pos, 0.002)
-    } else {
-        shuffled_order(w.balls.len(), 7)
-    };
-    w.reorder_balls(&order);
-    w.bond_materials.push(bond_material());
-    w.install_bonds(&BONDING, 1);
-    w
+/// The spatial order of `world::order`, one-diameter cells.
+fn spatial(w: &World) -> Vec<usize> {
+    spatial_order(&w.balls.pos, 0.002)
+}
+
+/// A seeded random order: a genesis's order of creation.
+fn random(w: &World) -> Vec<usize> {
+    shuffled_order(w.balls.len(), 7)
 }
 
 fn step(c: &mut Criterion) {
@@ -92,9 +98,12 @@ fn scaling(c: &mut Criterion) {
     g.measurement_time(Duration::from_secs(5));
     g.sample_size(10);
     for n in [1_000usize, 4_000, 16_000, 64_000, 100_000] {
-        for (order, spatial) in [("spatial", true), ("random", false)] {
+        for (order, arrange) in [
+            ("spatial", spatial as fn(&World) -> Vec<usize>),
+            ("random", random),
+        ] {
             let before = rss_bytes();
-            let mut w = bonded_in(n, spatial);
+            let mut w = bonded_in(n, Some(arrange));
             w.prepare().unwrap();
             w.run(20).unwrap();
             let after = rss_bytes();
