@@ -196,7 +196,7 @@ enum Command {
 struct SittingArgs {
     /// Wall time between checkpoints of a creep run (written at a creep equilibrium to
     /// checkpoint.json in the run's folder; the next run of the same scenario into the
-    /// same folder resumes from it bit for bit): seconds, or with a unit (s, min, h).
+    /// same folder resumes from it bit for bit): seconds, or with a unit (s, min or m, h, d).
     #[arg(long, default_value = "10min", value_parser = parse_wall_time)]
     checkpoint_every: f64,
     /// Stop at the first creep equilibrium after this much wall time, with a

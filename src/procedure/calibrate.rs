@@ -136,13 +136,15 @@ impl CalibrationSettings {
     }
 }
 
-/// Parse a duration: a number of seconds, or a number with a unit `s`, `min`, `h`,
-/// `d`, `yr` (365.25 d), e.g. `1d`, `12h`, `3.6e3s`.
+/// Parse a duration: a number of seconds, or a number with a unit `s`, `min` (or `m`,
+/// as `sleep` and Slurm's `--time` read it), `h`, `d`, `yr` (365.25 d), e.g. `1d`, `12h`,
+/// `90min`, `3.6e3s`.
 pub fn parse_duration(text: &str) -> std::result::Result<f64, String> {
     let t = text.trim();
     let units = [
         ("min", 60.0),
         ("yr", 365.25 * 86_400.0),
+        ("m", 60.0),
         ("s", 1.0),
         ("h", 3600.0),
         ("d", 86_400.0),
@@ -151,9 +153,9 @@ pub fn parse_duration(text: &str) -> std::result::Result<f64, String> {
         .iter()
         .find_map(|(u, s)| t.strip_suffix(u).map(|n| (n.trim(), *s)))
         .unwrap_or((t, 1.0));
-    let x: f64 = num
-        .parse()
-        .map_err(|_| format!("`{text}` is not a duration; accepted: e.g. 86400, 3600s, 12h, 1d"))?;
+    let x: f64 = num.parse().map_err(|_| {
+        format!("`{text}` is not a duration; accepted: e.g. 86400, 3600s, 90min, 12h, 1d, 2yr")
+    })?;
     let s = x * scale;
     if !(s.is_finite() && s > 0.0) {
         return Err(format!(
@@ -800,6 +802,7 @@ mod tests {
         assert_eq!(parse_duration("1d").unwrap(), 86_400.0);
         assert_eq!(parse_duration("12h").unwrap(), 43_200.0);
         assert_eq!(parse_duration("90 min").unwrap(), 5_400.0);
+        assert_eq!(parse_duration("140m").unwrap(), 8_400.0);
         assert_eq!(parse_duration("3.6e3s").unwrap(), 3_600.0);
         assert_eq!(parse_duration("86400").unwrap(), 86_400.0);
         assert!(parse_duration("-1d").is_err());
