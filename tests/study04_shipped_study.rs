@@ -32,15 +32,13 @@ fn root() -> &'static Path {
 
 /// A committed study record (`rec`, relative to the repository) checked against its
 /// preset and its report (`report`, with its figures `figures` in the folder
-/// `reproduction-figures/` beside it): the checks of the module doc. `unfinished` names
-/// the cases a record of a study still running leaves out (the record's `missing`; none
-/// for a finished study). Returns the rows and the recomputed findings.
+/// `reproduction-figures/` beside it): the checks of the module doc. Returns the rows and
+/// the recomputed findings.
 fn check_record(
     preset: &str,
     rec: &str,
     report: &str,
     figures: &[&str],
-    unfinished: &[&str],
 ) -> (Vec<study::table::CaseRow>, Vec<study::findings::Finding>) {
     let rec_dir = root().join(rec);
     let shipped = study::spec::load(&root().join(preset)).unwrap();
@@ -65,16 +63,7 @@ fn check_record(
 
     // study.csv has one row per finished case, sorted by case name, with its hash.
     let rows = study::table::read_csv(&rec_dir.join("study.csv")).unwrap();
-    let mut by_name: Vec<(String, String)> = want
-        .iter()
-        .filter(|(name, _)| !unfinished.contains(&name.as_str()))
-        .cloned()
-        .collect();
-    assert_eq!(
-        by_name.len() + unfinished.len(),
-        want.len(),
-        "{rec}: every unfinished case named is a case of {preset}"
-    );
+    let mut by_name = want.clone();
     by_name.sort();
     let have_rows: Vec<(String, String)> = rows
         .iter()
@@ -99,7 +88,7 @@ fn check_record(
         "{rec}: study.json holds the rows of study.csv"
     );
     assert_eq!(json["cases_total"], want.len());
-    assert_eq!(json["missing"], serde_json::json!(unfinished));
+    assert_eq!(json["missing"], serde_json::json!([]));
     let evaluate = |rows: &[study::table::CaseRow]| {
         let mut found = Vec::new();
         for r in &recorded.spec.angle_from {
@@ -135,7 +124,7 @@ fn check_record(
         let line = format!("| {} | {} | {} | {} |", f.id, f.reading, f.claim, f.verdict);
         assert!(md.contains(&line), "{report} lacks the verdict row {line}");
     }
-    for (_, hash) in &by_name {
+    for (_, hash) in &want {
         assert!(
             md.contains(hash.as_str()),
             "{report} lacks case hash {hash}"
@@ -160,7 +149,6 @@ fn the_committed_study_is_the_shipped_preset_and_its_findings_recompute() {
         "validation/study-paper",
         "REPRODUCTION.md",
         &["fig5", "creep_curves", "slip_opening"],
-        &[],
     );
 
     // The numbers VALIDATION.md quotes.
@@ -245,7 +233,6 @@ fn the_committed_static_fatigue_curve_recomputes() {
         "validation/static-fatigue",
         report,
         &["creep_curves", "static_fatigue"],
-        &[],
     );
     let sf = study::report::static_fatigue(&rows, "I");
     let (a, b, r2) = sf.line.expect("failed cases to fit");

@@ -136,8 +136,8 @@ impl CalibrationSettings {
     }
 }
 
-/// Parse a duration: a number of seconds, or a number with a unit `s`, `min` (or `m`,
-/// as `sleep` and Slurm's `--time` read it), `h`, `d`, `yr` (365.25 d), e.g. `1d`, `12h`,
+/// Parse a duration: a number of seconds, or a number with a unit `s`, `min` (or `m`, as
+/// GNU `sleep` reads it), `h`, `d`, `yr` (365.25 d), e.g. `1d`, `12h`,
 /// `90min`, `3.6e3s`.
 pub fn parse_duration(text: &str) -> std::result::Result<f64, String> {
     let t = text.trim();
