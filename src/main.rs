@@ -184,6 +184,11 @@ enum Command {
         /// Cases run at once (default: the number of cores).
         #[arg(long)]
         jobs: Option<usize>,
+        /// Wall time between status lines (on stderr: each running case's phase, stage,
+        /// PSC time, DEM step, axial strain and cracks): seconds, or with a unit (s, min
+        /// or m, h, d).
+        #[arg(long, default_value = "10min", value_parser = parse_wall_time)]
+        status_every: f64,
         #[command(flatten)]
         sitting: SittingArgs,
         #[command(subcommand)]
@@ -236,6 +241,7 @@ impl SittingArgs {
                 .map(|s| now + std::time::Duration::from_secs_f64(s)),
             stop_after_corrosion_steps: None,
             accept_other_build: self.resume_other_build,
+            status: None,
         }
     }
 }
@@ -614,9 +620,10 @@ fn run(cli: Cli) -> Result<()> {
             study: file,
             out,
             jobs,
+            status_every,
             sitting,
             action,
-        } => run_study_command(file, out, jobs, sitting, action),
+        } => run_study_command(file, out, jobs, status_every, sitting, action),
         Command::Export(ExportCommand::Lammps {
             source,
             out,
@@ -689,6 +696,7 @@ fn run_study_command(
     file: Option<PathBuf>,
     out: Option<PathBuf>,
     jobs: Option<usize>,
+    status_every: f64,
     sitting: SittingArgs,
     action: Option<StudyCommand>,
 ) -> Result<()> {
@@ -707,7 +715,13 @@ fn run_study_command(
                     "0 is out of range; accepted: 1 or more",
                 ));
             }
-            let j = study::run_study_controlled(&file, &out, jobs, &sitting.control())?;
+            let j = study::run_study_controlled(
+                &file,
+                &out,
+                jobs,
+                &sitting.control(),
+                Some(std::time::Duration::from_secs_f64(status_every)),
+            )?;
             print_verdicts(&j);
             eprintln!(
                 "study: {} of {} cases in {}/study.csv; `backfill-creep study report {}` \

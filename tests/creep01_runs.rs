@@ -568,6 +568,7 @@ fn a_run_stopped_and_resumed_twice_ends_as_the_run_not_stopped() {
         deadline: None,
         stop_after_corrosion_steps: Some(k),
         accept_other_build: false,
+        status: None,
     };
     let mut stopped_at = Vec::new();
     for k in [n / 3, 2 * n / 3] {
@@ -703,6 +704,7 @@ fn a_graded_run_stopped_in_each_stage_and_resumed_ends_as_the_run_not_stopped() 
             deadline: None,
             stop_after_corrosion_steps: Some(k),
             accept_other_build: false,
+            status: None,
         };
         let e = run_creep_with_controlled(&sc, "graded", &dir, s.clone(), u.clone(), &control)
             .expect_err("stops before failure");

@@ -7,8 +7,11 @@
 //!   bitwise resume itself is `creep01_runs::a_run_stopped_and_resumed_twice_ends_as_the_run_not_stopped`.
 //! * `study --stop-after` past its deadline starts no case and exits 75 naming the cases
 //!   left.
+//! * `study --status-every` prints a status line per running case at that interval:
+//!   while the specimen is built, then with the run's latest row (the load's DEM steps,
+//!   rising).
 //!
-//! Cost: one test-resolution genesis and UCS and a load stage (~30-60 s).
+//! Cost: two test-resolution geneses and UCS tests and load stages (~1-2 min).
 
 use std::path::PathBuf;
 use std::process::Command;
@@ -47,6 +50,7 @@ fn stopped(mut c: Command, out: &std::path::Path, says: &str) -> String {
 #[case("study", &["--checkpoint-every", "0s"], "--checkpoint-every", "accepted: a finite duration > 0")]
 #[case("creep", &["--stop-after", "1e20"], "--stop-after", "accepted: a wall time in (0, 1e9 s]")]
 #[case("study", &["--checkpoint-every", "40yr"], "--checkpoint-every", "accepted: a wall time in (0, 1e9 s]")]
+#[case("study", &["--status-every", "0"], "--status-every", "accepted: a finite duration > 0")]
 fn bad_values_are_refused_naming_the_argument(
     #[case] command: &str,
     #[case] args: &[&str],
@@ -106,5 +110,56 @@ fn study_past_its_deadline_starts_no_case_and_exits_75() {
                 .is_none(),
         "no genesis started: {err}"
     );
+    let _ = std::fs::remove_dir_all(&out);
+}
+
+#[test]
+fn study_status_lines_report_each_running_case() {
+    let out = out_dir("status");
+    std::fs::create_dir_all(&out).unwrap();
+    let file = out.join("one.toml");
+    std::fs::write(
+        &file,
+        "version = 1\nname = \"status\"\ntypes = [\"I\"]\nseeds = [1]\n\
+         resolutions = [\"test\"]\nstress_fractions = [0.8]\n\n[scenario.overrides]\n\
+         output = { vtu_snapshots = 0, plots = false }\n",
+    )
+    .unwrap();
+    let mut c = bin();
+    c.arg("study").arg(&file).args([
+        "--jobs",
+        "1",
+        "--status-every",
+        "0.5s",
+        "--stop-after",
+        "1s",
+    ]);
+    let err = stopped(
+        c,
+        &out.join("study"),
+        "1 case(s) not finished at --stop-after",
+    );
+    let case = "I-a45-s1-f0.8-test";
+    let status: Vec<&str> = err
+        .lines()
+        .filter(|l| l.contains(&format!("study: status {case} (")))
+        .collect();
+    // Genesis and the UCS take seconds: lines before the first row.
+    assert!(
+        status.iter().any(|l| l.ends_with("(no history row yet)")),
+        "{err}"
+    );
+    // The load (thousands of steps, seconds) posts its rows; their DEM steps rise.
+    let steps: Vec<u64> = status
+        .iter()
+        .filter_map(|l| {
+            l.split(": load, stage 1, PSC time 0.0000e0 s, DEM step ")
+                .nth(1)
+        })
+        .map(|t| t.split(',').next().unwrap().parse().unwrap())
+        .collect();
+    assert!(!steps.is_empty(), "no load status line: {err}");
+    assert!(steps.windows(2).all(|w| w[0] <= w[1]), "{steps:?}");
+    assert!(steps[0] > 0, "{steps:?}");
     let _ = std::fs::remove_dir_all(&out);
 }

@@ -85,17 +85,19 @@ pub fn aggregate(study: &Study, dir: &Path) -> Result<StudyJson> {
 /// `backfill-creep study STUDY.toml --out DIR [--jobs N]`: run every unfinished case,
 /// then aggregate. Errors after aggregating if any case stopped with an error.
 pub fn run_study(path: &Path, out: &Path, jobs: Option<usize>) -> Result<StudyJson> {
-    run_study_controlled(path, out, jobs, &RunControl::default())
+    run_study_controlled(path, out, jobs, &RunControl::default(), None)
 }
 
 /// [`run_study`] with every case's checkpoints and stop set by `control`
-/// ([`crate::procedure::creep::checkpoint`]). Errors after aggregating with
+/// ([`crate::procedure::creep::checkpoint`]), and a status line per running case on
+/// stderr every `status_every` ([`run::run_cases`]). Errors after aggregating with
 /// [`Error::StudyPaused`] if the deadline left cases unfinished.
 pub fn run_study_controlled(
     path: &Path,
     out: &Path,
     jobs: Option<usize>,
     control: &RunControl,
+    status_every: Option<std::time::Duration>,
 ) -> Result<StudyJson> {
     let study = spec::load(path)?;
     study.write_resolved(out)?;
@@ -105,7 +107,7 @@ pub fn run_study_controlled(
             .map(|n| n.get())
             .unwrap_or(1)
     });
-    let rep = run::run_cases(&study, &cases, out, jobs, control)?;
+    let rep = run::run_cases(&study, &cases, out, jobs, control, status_every)?;
     eprintln!(
         "study: {} cases run, {} skipped as done, {} errors; {:.1} s wall time",
         rep.ran,

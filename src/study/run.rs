@@ -7,6 +7,11 @@
 //!   in which cases finish; rows are sorted by case name.
 //! * **Resume.** A finished case writes `done.json` with its scenario hash; a case
 //!   whose folder holds a `done.json` with the hash of its present scenario is skipped.
+//! * **Status.** Besides a line as each case starts and ends, every `status_every` of
+//!   wall time one line per running case: its latest history row (phase, stage, PSC
+//!   time, DEM step, axial strain, cracks), posted by the run to its
+//!   [`crate::procedure::creep::StatusSlot`], so that a study of hours in a log or a
+//!   batch job says where it is.
 //! * **Shared specimens.** Cases with the same specimen and UCS settings (they differ
 //!   only in stress or creep settings) share one genesis and UCS, built once (under
 //!   `DIR/specimens/<key>/`, reused on resume through the creep job's caches) and
@@ -15,14 +20,16 @@
 use super::spec::{Case, Study};
 use super::table;
 use crate::error::{Error, Result};
-use crate::procedure::creep::{RunControl, obtain_specimen, obtain_ucs, run_creep_with_controlled};
+use crate::procedure::creep::{
+    RunControl, RunStatus, StatusSlot, obtain_specimen, obtain_ucs, run_creep_with_controlled,
+};
 use crate::procedure::ucs::UcsResult;
 use crate::specimen::genesis::Specimen;
 use std::collections::BTreeMap;
 use std::path::Path;
 use std::sync::atomic::{AtomicUsize, Ordering};
-use std::sync::{Arc, Mutex, OnceLock};
-use std::time::Instant;
+use std::sync::{Arc, Mutex, OnceLock, mpsc};
+use std::time::{Duration, Instant};
 
 type Shared = OnceLock<std::result::Result<Arc<(Specimen, UcsResult)>, String>>;
 
@@ -50,15 +57,41 @@ pub fn write_done(dir: &Path, hash: &str) -> Result<()> {
     std::fs::write(&p, format!("{{\"scenario_hash\":\"{hash}\"}}\n")).map_err(|e| Error::io(&p, e))
 }
 
+/// The status line of running case `name`, `elapsed` after its start in this sitting,
+/// from the latest row its run posted (`None`: no row yet, the case is building or
+/// reading its specimen and UCS, or has not reached its first load row).
+pub fn status_line(name: &str, elapsed: Duration, row: Option<&RunStatus>) -> String {
+    let head = format!(
+        "status {name} ({:.1} min in this sitting)",
+        elapsed.as_secs_f64() / 60.0
+    );
+    match row {
+        None => format!("{head}: specimen and UCS, or the load's start (no history row yet)"),
+        Some(r) => format!(
+            "{head}: {}, stage {}, PSC time {:.4e} s, DEM step {}, axial strain {:.4e}, \
+             cracks {}+{}",
+            r.phase.label(),
+            r.stage + 1,
+            r.psc_time_s,
+            r.step,
+            r.axial_strain,
+            r.cracks.0,
+            r.cracks.1
+        ),
+    }
+}
+
 /// Run every unfinished case of `study` into `out` with `jobs` threads, each under
 /// `control` (its checkpoints; past its deadline a running case stops with a
-/// checkpoint, to resume on the next run, and no case starts).
+/// checkpoint, to resume on the next run, and no case starts); every `status_every`
+/// (if given) a [`status_line`] per running case on stderr.
 pub fn run_cases(
     study: &Study,
     cases: &[Case],
     out: &Path,
     jobs: usize,
     control: &RunControl,
+    status_every: Option<Duration>,
 ) -> Result<RunReport> {
     let t0 = Instant::now();
     let jobs = jobs.max(1);
@@ -84,9 +117,31 @@ pub fn run_cases(
     let line = |s: String| {
         eprintln!("[{:8.1} s] study: {s}", t0.elapsed().as_secs_f64());
     };
+    // The running cases, in the order they started: name, start, status slot.
+    let running: Mutex<Vec<(String, Instant, StatusSlot)>> = Mutex::new(Vec::new());
     std::thread::scope(|scope| {
+        // Each worker holds a sender: the status thread wakes every `status_every` and
+        // ends when the last worker has ended (the channel disconnects).
+        let (alive, ticks) = mpsc::channel::<()>();
+        if let Some(every) = status_every {
+            let (running, line) = (&running, &line);
+            scope.spawn(move || {
+                while let Err(mpsc::RecvTimeoutError::Timeout) = ticks.recv_timeout(every) {
+                    let now = running.lock().expect("no thread panics holding it");
+                    for (name, start, slot) in now.iter() {
+                        let row = *slot.lock().expect("no thread panics holding it");
+                        line(status_line(name, start.elapsed(), row.as_ref()));
+                    }
+                }
+            });
+        }
         for _ in 0..jobs.min(todo.len().max(1)) {
-            scope.spawn(|| {
+            let alive = alive.clone();
+            let (running, next, todo, done) = (&running, &next, &todo, &done);
+            let (paused, errors, shared) = (&paused, &errors, &shared);
+            let (line, past_deadline) = (&line, &past_deadline);
+            scope.spawn(move || {
+                let _alive = alive;
                 loop {
                     let k = next.fetch_add(1, Ordering::SeqCst);
                     let Some(c) = todo.get(k) else { break };
@@ -104,7 +159,27 @@ pub fn run_cases(
                         todo.len()
                     ));
                     let t = Instant::now();
-                    let r = run_case(study, c, out, &shared[c.specimen_key.as_str()], control);
+                    let slot = StatusSlot::default();
+                    running.lock().expect("no thread panics holding it").push((
+                        c.name.clone(),
+                        t,
+                        slot.clone(),
+                    ));
+                    let case_control = RunControl {
+                        status: Some(slot),
+                        ..control.clone()
+                    };
+                    let r = run_case(
+                        study,
+                        c,
+                        out,
+                        &shared[c.specimen_key.as_str()],
+                        &case_control,
+                    );
+                    running
+                        .lock()
+                        .expect("no thread panics holding it")
+                        .retain(|(name, _, _)| name != &c.name);
                     if let Err(e @ Error::Interrupted { .. }) = &r {
                         line(format!("paused {}: {e}", c.name));
                         paused
@@ -134,6 +209,7 @@ pub fn run_cases(
                 }
             });
         }
+        drop(alive);
     });
     let mut errors = errors.into_inner().expect("threads joined");
     errors.sort();

@@ -42,8 +42,31 @@ const VERSION: u32 = 1;
 /// build's uninterrupted run.
 const SOURCE_HASH: &str = env!("BACKFILL_CREEP_SOURCE_HASH");
 
-/// When a creep run checkpoints and when it stops. None of it changes a result.
-#[derive(Clone, Copy, Debug)]
+/// Where a running creep run posts its latest history row, for a caller that reports
+/// on runs it does not print (a study's status lines): the row's phase, stage, PSC
+/// time, DEM step, axial strain and cracks, replaced at every row.
+pub type StatusSlot = std::sync::Arc<std::sync::Mutex<Option<RunStatus>>>;
+
+/// The latest row of a running creep run, as posted to its [`StatusSlot`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RunStatus {
+    /// Load, creep or post-failure.
+    pub phase: super::Phase,
+    /// Stage index (0-based).
+    pub stage: usize,
+    /// PSC time, s.
+    pub psc_time_s: f64,
+    /// DEM step.
+    pub step: u64,
+    /// Axial strain.
+    pub axial_strain: f64,
+    /// Tensile and shear cracks so far.
+    pub cracks: (usize, usize),
+}
+
+/// When a creep run checkpoints and when it stops, and where it posts its progress.
+/// None of it changes a result.
+#[derive(Clone, Debug)]
 pub struct RunControl {
     /// Wall time between checkpoints (none: only when stopping). Default 10 min.
     pub checkpoint_every: Option<Duration>,
@@ -58,6 +81,8 @@ pub struct RunControl {
     /// code matches neither build's uninterrupted run. On (when the physics is known to
     /// be unchanged): resumed, and summary.json's `builds` lists every build's hash.
     pub accept_other_build: bool,
+    /// Post every history row here (none: not posted).
+    pub status: Option<StatusSlot>,
 }
 
 impl Default for RunControl {
@@ -67,6 +92,7 @@ impl Default for RunControl {
             deadline: None,
             stop_after_corrosion_steps: None,
             accept_other_build: false,
+            status: None,
         }
     }
 }

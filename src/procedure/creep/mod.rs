@@ -47,7 +47,7 @@ mod progress;
 pub mod stages;
 
 pub use cache::{fnv1a, obtain_specimen, obtain_ucs};
-pub use checkpoint::RunControl;
+pub use checkpoint::{RunControl, RunStatus, StatusSlot};
 pub use detect::{CreepStages, detect_stages};
 
 use crate::energy::EnergyReport;
@@ -396,6 +396,7 @@ fn run_creep_on(
     mut times: PhaseTimes,
     control: &RunControl,
 ) -> Result<CreepRun> {
+    rep.status = control.status.clone();
     rep.line(&format!(
         "creep: UCS {:.3} MPa, E {:.2} GPa",
         ucs.peak_stress_pa / 1e6,
@@ -427,7 +428,7 @@ fn run_creep_on(
     let phase = Instant::now();
     let mut ckpt = checkpoint::Checkpointer {
         path: ckpt_path.clone(),
-        control: *control,
+        control: control.clone(),
         hash: hash.clone(),
         last: Instant::now(),
         run: state.clone(),

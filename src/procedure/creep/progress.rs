@@ -1,6 +1,8 @@
-//! Progress reporting to the terminal (a bar on a terminal, log lines otherwise).
+//! Progress reporting to the terminal (a bar on a terminal, log lines otherwise), and
+//! to a caller's status slot.
 
 use super::HistoryRow;
+use super::checkpoint::{RunStatus, StatusSlot};
 use crate::io::input::creep_scenario::Progress;
 use std::time::Instant;
 
@@ -10,6 +12,8 @@ pub(super) struct Reporter {
     log: bool,
     last_log: Instant,
     start: Instant,
+    /// Where every row is posted (a study's status lines), if anywhere.
+    pub(super) status: Option<StatusSlot>,
 }
 
 impl Reporter {
@@ -30,6 +34,7 @@ impl Reporter {
             bar,
             last_log: Instant::now(),
             start: Instant::now(),
+            status: None,
         }
     }
     pub(super) fn line(&mut self, text: &str) {
@@ -41,6 +46,19 @@ impl Reporter {
         }
     }
     pub(super) fn update(&mut self, row: &HistoryRow, fraction: Option<f64>) {
+        if let Some(slot) = &self.status {
+            // A poisoned slot only loses a status line.
+            if let Ok(mut s) = slot.lock() {
+                *s = Some(RunStatus {
+                    phase: row.phase,
+                    stage: row.stage,
+                    psc_time_s: row.psc_time_s,
+                    step: row.step,
+                    axial_strain: row.axial_strain,
+                    cracks: (row.cracks_tension, row.cracks_shear),
+                });
+            }
+        }
         let msg = format!(
             "stage {} | PSC time {:.3e} s | strain {:.3e} | cracks {}+{}",
             row.stage, row.psc_time_s, row.axial_strain, row.cracks_tension, row.cracks_shear
