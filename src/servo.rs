@@ -26,8 +26,8 @@ pub(crate) fn apply_servos(
             let mut k = 0.0;
             let c = wall_contacts;
             for i in 0..c.len() {
-                if c.active[i] && c.b[i] as usize == w {
-                    k += c.params[i].kn;
+                if c.rec[i].active && c.b[i] as usize == w {
+                    k += c.rec[i].params.kn;
                 }
             }
             sv.stiffness = k;

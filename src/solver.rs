@@ -129,13 +129,13 @@ impl World {
         let b = &self.balls;
         for k in 0..self.contacts.len() {
             let (i, j) = (self.contacts.a[k] as usize, self.contacts.b[k] as usize);
-            let p = self.contacts.params[k];
+            let p = self.contacts.rec[k].params;
             let km = p.kn.max(p.ks);
             kt[i] += km;
             kt[j] += km;
             kr[i] += p.ks * b.radius[i] * b.radius[i];
             kr[j] += p.ks * b.radius[j] * b.radius[j];
-            let m = self.contacts.bond[k];
+            let m = self.contacts.rec[k].bond;
             if m != NO_BOND && self.bonds.intact[m as usize] {
                 let m = m as usize;
                 let r = self.bonds.radius[m];
@@ -151,7 +151,7 @@ impl World {
         }
         for k in 0..self.wall_contacts.len() {
             let i = self.wall_contacts.a[k] as usize;
-            let p = self.wall_contacts.params[k];
+            let p = self.wall_contacts.rec[k].params;
             kt[i] += p.kn.max(p.ks);
             kr[i] += p.ks * b.radius[i] * b.radius[i];
         }
@@ -427,7 +427,7 @@ impl World {
             let d = xj - xi;
             let sum_r = ri + rj;
             let d2 = d.length_squared();
-            let bk = c.bond[k];
+            let bk = c.rec[k].bond;
             let bonded = bk != NO_BOND && bonds.intact[bk as usize];
             let linear_ref = if bk != NO_BOND {
                 bonds.linear_ref[bk as usize]
@@ -435,7 +435,7 @@ impl World {
                 0.0
             };
             if !bonded && d2 >= sum_r * sum_r {
-                if c.active[k] {
+                if c.rec[k].active {
                     c.deactivate(k);
                 }
                 continue;
@@ -461,20 +461,20 @@ impl World {
             // as it is) and not at all for `k_s = 0` (the law ignores it).
             let mut lin_rot: Option<(DVec3, PlaneRotation)> = None;
             if lin_overlap > 0.0 {
-                let fs_rot = if !c.active[k] || c.params[k].ks == 0.0 {
+                let fs_rot = if !c.rec[k].active || c.rec[k].params.ks == 0.0 {
                     DVec3::ZERO
-                } else if c.fs[k].length_squared() == 0.0 {
-                    c.fs[k]
+                } else if c.rec[k].fs.length_squared() == 0.0 {
+                    c.rec[k].fs
                 } else {
-                    let n_old = c.normal[k];
+                    let n_old = c.rec[k].normal;
                     let rot = PlaneRotation::new(n_old, n, twist);
                     lin_rot = Some((n_old, rot));
-                    rot.apply(c.fs[k])
+                    rot.apply(c.rec[k].fs)
                 };
                 let (fl, d) = c.update_linear_rotated(k, overlap, lin_overlap, n, dus, fs_rot);
                 slip += d;
                 f = fl;
-            } else if c.active[k] {
+            } else if c.rec[k].active {
                 c.deactivate(k);
             }
             if bonded {
@@ -553,7 +553,7 @@ impl World {
             let (n, h) = w.geometry(x);
             let overlap = r - h;
             if overlap <= 0.0 {
-                if c.active[k] {
+                if c.rec[k].active {
                     c.deactivate(k);
                 }
                 continue;
@@ -621,8 +621,9 @@ impl World {
         }
         for list in [&self.contacts, &self.wall_contacts] {
             for k in 0..list.len() {
-                if list.active[k] {
-                    r.strain_contact += strain_energy(&list.params[k], list.fn_[k], list.fs[k]);
+                if list.rec[k].active {
+                    r.strain_contact +=
+                        strain_energy(&list.rec[k].params, list.rec[k].fn_, list.rec[k].fs);
                 }
             }
         }

@@ -67,7 +67,7 @@ fn pure_mode_matches_bond_stiffness(#[case] mode: Mode) {
     w.run(n_steps as u64).unwrap();
     assert!(w.bonds.intact[0]);
     assert!(
-        !w.contacts.active.iter().any(|&a| a),
+        !w.contacts.rec.iter().any(|r| r.active),
         "linear part must stay out"
     );
     let f = w.bonds.force[0];

@@ -73,7 +73,7 @@ fn compression_and_tension_half_periods_and_energy() {
     for _ in 0..steps {
         w.cycle().unwrap();
         let g = gap(&w);
-        saw_linear |= w.contacts.active.iter().any(|&a| a);
+        saw_linear |= w.contacts.rec.iter().any(|r| r.active);
         if (g_prev < 0.0 && g >= 0.0) || (g_prev > 0.0 && g <= 0.0) {
             let tc = t_prev + (w.time - t_prev) * g_prev / (g_prev - g);
             crossings.push((tc, g >= 0.0));

@@ -93,9 +93,9 @@ fn run_bonded_pair() -> (f64, f64, BreakData, backfill_creep::World, f64) {
         }
         let l = &w.contacts;
         for k in 0..l.len() {
-            if l.active[k] {
-                strain_state += l.fn_[k].powi(2) / (2.0 * l.params[k].kn)
-                    + l.fs[k].length_squared() / (2.0 * l.params[k].ks);
+            if l.rec[k].active {
+                strain_state += l.rec[k].fn_.powi(2) / (2.0 * l.rec[k].params.kn)
+                    + l.rec[k].fs.length_squared() / (2.0 * l.rec[k].params.ks);
             }
         }
         let (v_minus, s_minus) = (w.balls.vel[1], w.balls.spin[1]);

@@ -34,22 +34,26 @@ fn shear_grows_elastically_then_slips_at_mu_fn() {
     for _ in 0..4000 {
         w.cycle().unwrap();
         let c = &w.wall_contacts;
-        assert!(c.active[0]);
-        assert!((c.fn_[0] - fn_).abs() < 1e-9 * fn_, "Fn = {}", c.fn_[0]);
+        assert!(c.rec[0].active);
+        assert!(
+            (c.rec[0].fn_ - fn_).abs() < 1e-9 * fn_,
+            "Fn = {}",
+            c.rec[0].fn_
+        );
         let x = w.balls.disp[0].x;
-        let fs = c.fs[0].length();
-        assert!(c.fs[0].x <= 0.0, "shear force must oppose the drag");
+        let fs = c.rec[0].fs.length();
+        assert!(c.rec[0].fs.x <= 0.0, "shear force must oppose the drag");
         if x < x_slip * (1.0 - 1e-6) {
             assert!(
                 (fs - ks * x).abs() < 1e-9 * ks * x,
                 "elastic: {fs} vs {}",
                 ks * x
             );
-            assert!(!c.slipping[0]);
+            assert!(!c.rec[0].slipping);
             saw_elastic += 1;
         } else if x > x_slip * (1.0 + 1e-6) {
             assert!((fs - mu * fn_).abs() < 1e-12 * mu * fn_, "slip: {fs}");
-            assert!(c.slipping[0]);
+            assert!(c.rec[0].slipping);
             saw_slip += 1;
         }
     }

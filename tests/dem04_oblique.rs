@@ -33,10 +33,10 @@ fn outgoing_velocity_and_spin_match_full_slip_closed_form() {
     let mut was_in_contact = false;
     loop {
         w.cycle().unwrap();
-        let active = !w.wall_contacts.is_empty() && w.wall_contacts.active[0];
+        let active = !w.wall_contacts.is_empty() && w.wall_contacts.rec[0].active;
         if active {
             assert!(
-                w.wall_contacts.slipping[0],
+                w.wall_contacts.rec[0].slipping,
                 "contact stuck at step {}",
                 w.step
             );

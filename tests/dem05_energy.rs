@@ -35,10 +35,10 @@ fn state_energy(w: &World) -> (f64, f64) {
     let mut strain = 0.0;
     for list in [&w.contacts, &w.wall_contacts] {
         for k in 0..list.len() {
-            if list.active[k] {
-                let p = &list.params[k];
-                strain +=
-                    list.fn_[k].powi(2) / (2.0 * p.kn) + list.fs[k].length_squared() / (2.0 * p.ks);
+            if list.rec[k].active {
+                let p = &list.rec[k].params;
+                strain += list.rec[k].fn_.powi(2) / (2.0 * p.kn)
+                    + list.rec[k].fs.length_squared() / (2.0 * p.ks);
             }
         }
     }
@@ -129,10 +129,10 @@ fn damped_compression_balances_its_ledger() {
     let mut strain = 0.0;
     for list in [&w.contacts, &w.wall_contacts] {
         for k in 0..list.len() {
-            if list.active[k] {
-                let p = &list.params[k];
-                strain +=
-                    list.fn_[k].powi(2) / (2.0 * p.kn) + list.fs[k].length_squared() / (2.0 * p.ks);
+            if list.rec[k].active {
+                let p = &list.rec[k].params;
+                strain += list.rec[k].fn_.powi(2) / (2.0 * p.kn)
+                    + list.rec[k].fs.length_squared() / (2.0 * p.ks);
             }
         }
     }

@@ -17,8 +17,8 @@ fn bits(w: &World) -> Vec<u64> {
         }
     }
     for k in 0..w.contacts.len() {
-        out.extend(w.contacts.fs[k].to_array().map(f64::to_bits));
-        out.push(w.contacts.fn_[k].to_bits());
+        out.extend(w.contacts.rec[k].fs.to_array().map(f64::to_bits));
+        out.push(w.contacts.rec[k].fn_.to_bits());
     }
     let e = w.energy();
     out.extend(e.values().map(f64::to_bits));

@@ -228,15 +228,15 @@ fn no_floaters() {
         let n = w.balls.len();
         let mut links = vec![0usize; n];
         for k in 0..w.contacts.len() {
-            let m = w.contacts.bond[k];
+            let m = w.contacts.rec[k].bond;
             let bonded = m != NO_BOND && w.bonds.intact[m as usize];
-            if bonded || w.contacts.active[k] {
+            if bonded || w.contacts.rec[k].active {
                 links[w.contacts.a[k] as usize] += 1;
                 links[w.contacts.b[k] as usize] += 1;
             }
         }
         for k in 0..w.wall_contacts.len() {
-            if w.wall_contacts.active[k] {
+            if w.wall_contacts.rec[k].active {
                 links[w.wall_contacts.a[k] as usize] += 1;
             }
         }

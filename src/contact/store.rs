@@ -1,7 +1,11 @@
 //! Persistent contact lists.
 //!
 //! A [`ContactList`] holds every candidate pair found by the neighbour search (pairs
-//! whose gap is below the Verlet skin), struct-of-arrays, sorted by the key `(a, b)`.
+//! whose gap is below the Verlet skin), sorted by the key `(a, b)`: the keys as two
+//! columns (the merge reads them), everything else of a pair as one record
+//! ([`ContactRec`]), so that the force loop reads one stream per list where it read
+//! eight columns (about 10 % of the cost per particle-step at 10⁵ bonded balls; the
+//! same numbers, VALIDATION "Scaling").
 //! For ball-ball pairs `a < b` are ball indices; for ball-wall pairs `a` is the ball
 //! index and `b` the wall index. A pair is *active* while its surfaces overlap; its
 //! history (stored shear force and the normal it was stored against) lives as long as
@@ -25,23 +29,29 @@ pub struct ContactList {
     pub a: Vec<u32>,
     /// Second index (ball with `b > a`, or wall).
     pub b: Vec<u32>,
-    /// Linear parameters.
-    pub params: Vec<LinearParams>,
+    /// Everything else of a pair, one record each.
+    pub rec: Vec<ContactRec>,
+}
+
+/// One pair's state.
+#[derive(Clone, Copy, Debug, Default, Serialize, Deserialize)]
+pub struct ContactRec {
     /// Normal at the last step the contact was active (A to B).
-    pub normal: Vec<DVec3>,
-    /// Normal force, N (compression positive; 0 when inactive).
-    pub fn_: Vec<f64>,
+    pub normal: DVec3,
     /// Shear force exerted by A on B, N.
-    pub fs: Vec<DVec3>,
+    pub fs: DVec3,
+    /// Linear parameters.
+    pub params: LinearParams,
+    /// Normal force, N (compression positive; 0 when inactive).
+    pub fn_: f64,
     /// Overlap at the last force step, m (0 when inactive).
-    pub overlap: Vec<f64>,
+    pub overlap: f64,
+    /// Index of the pair's bond in the world's bond list, or [`NO_BOND`].
+    pub bond: u32,
     /// Surfaces overlap.
-    pub active: Vec<bool>,
+    pub active: bool,
     /// Slipped in the last step.
-    pub slipping: Vec<bool>,
-    /// Index of the pair's bond in the world's bond list, or [`NO_BOND`]
-    /// (refreshed after every merge).
-    pub bond: Vec<u32>,
+    pub slipping: bool,
 }
 
 /// Marker of a pair without a bond.
@@ -58,17 +68,17 @@ impl ContactList {
     }
     /// Number of active contacts.
     pub fn active_count(&self) -> usize {
-        self.active.iter().filter(|&&x| x).count()
+        self.rec.iter().filter(|r| r.active).count()
     }
 
     /// Mark pair `k` separated: its linear force and shear history are cleared.
     #[inline]
     pub fn deactivate(&mut self, k: usize) {
-        self.active[k] = false;
-        self.slipping[k] = false;
-        self.fn_[k] = 0.0;
-        self.fs[k] = DVec3::ZERO;
-        self.overlap[k] = 0.0;
+        self.rec[k].active = false;
+        self.rec[k].slipping = false;
+        self.rec[k].fn_ = 0.0;
+        self.rec[k].fs = DVec3::ZERO;
+        self.rec[k].overlap = 0.0;
     }
 
     /// Advance pair `k`'s linear contact: `overlap` is the geometric overlap (stored),
@@ -85,8 +95,8 @@ impl ContactList {
         dus: DVec3,
         twist: f64,
     ) -> (DVec3, f64) {
-        let fs_rot = if self.active[k] && self.params[k].ks != 0.0 {
-            rotate_into_plane(self.fs[k], self.normal[k], n, twist)
+        let fs_rot = if self.rec[k].active && self.rec[k].params.ks != 0.0 {
+            rotate_into_plane(self.rec[k].fs, self.rec[k].normal, n, twist)
         } else {
             DVec3::ZERO
         };
@@ -107,53 +117,39 @@ impl ContactList {
         dus: DVec3,
         fs_rot: DVec3,
     ) -> (DVec3, f64) {
-        let out = linear_force(&self.params[k], lin_overlap, dus, fs_rot);
-        self.active[k] = true;
-        self.normal[k] = n;
-        self.fn_[k] = out.fn_;
-        self.fs[k] = out.fs;
-        self.overlap[k] = overlap;
-        self.slipping[k] = out.slipping;
+        let out = linear_force(&self.rec[k].params, lin_overlap, dus, fs_rot);
+        self.rec[k].active = true;
+        self.rec[k].normal = n;
+        self.rec[k].fn_ = out.fn_;
+        self.rec[k].fs = out.fs;
+        self.rec[k].overlap = overlap;
+        self.rec[k].slipping = out.slipping;
         (n * out.fn_ + out.fs, out.slip_dissipation)
     }
 
     fn clear(&mut self) {
         self.a.clear();
         self.b.clear();
-        self.params.clear();
-        self.normal.clear();
-        self.fn_.clear();
-        self.fs.clear();
-        self.overlap.clear();
-        self.active.clear();
-        self.slipping.clear();
-        self.bond.clear();
+        self.rec.clear();
     }
 
     fn push_from(&mut self, other: &ContactList, k: usize, params: LinearParams) {
         self.a.push(other.a[k]);
         self.b.push(other.b[k]);
-        self.params.push(params);
-        self.normal.push(other.normal[k]);
-        self.fn_.push(other.fn_[k]);
-        self.fs.push(other.fs[k]);
-        self.overlap.push(other.overlap[k]);
-        self.active.push(other.active[k]);
-        self.slipping.push(other.slipping[k]);
-        self.bond.push(other.bond[k]);
+        self.rec.push(ContactRec {
+            params,
+            ..other.rec[k]
+        });
     }
 
     fn push_new(&mut self, a: u32, b: u32, params: LinearParams) {
         self.a.push(a);
         self.b.push(b);
-        self.params.push(params);
-        self.normal.push(DVec3::ZERO);
-        self.fn_.push(0.0);
-        self.fs.push(DVec3::ZERO);
-        self.overlap.push(0.0);
-        self.active.push(false);
-        self.slipping.push(false);
-        self.bond.push(NO_BOND);
+        self.rec.push(ContactRec {
+            params,
+            bond: NO_BOND,
+            ..ContactRec::default()
+        });
     }
 
     /// Replace the pair set by `keys` (sorted, unique), keeping the history of pairs
@@ -192,7 +188,7 @@ impl ContactList {
             while m < bond_a.len() && (bond_a[m], bond_b[m]) < key {
                 m += 1;
             }
-            self.bond[k] = if m < bond_a.len() && (bond_a[m], bond_b[m]) == key {
+            self.rec[k].bond = if m < bond_a.len() && (bond_a[m], bond_b[m]) == key {
                 m as u32
             } else {
                 NO_BOND
@@ -215,12 +211,12 @@ mod tests {
         let mut list = ContactList::default();
         let mut spare = ContactList::default();
         list.merge(&[(0, 1), (0, 3), (2, 3)], &mut spare, |_, _| p);
-        list.fs[1] = DVec3::X;
-        list.active[1] = true;
+        list.rec[1].fs = DVec3::X;
+        list.rec[1].active = true;
         list.merge(&[(0, 2), (0, 3), (1, 2)], &mut spare, |_, _| p);
         assert_eq!(list.a, vec![0, 0, 1]);
         assert_eq!(list.b, vec![2, 3, 2]);
-        assert_eq!(list.fs[1], DVec3::X);
-        assert!(list.active[1] && !list.active[0] && !list.active[2]);
+        assert_eq!(list.rec[1].fs, DVec3::X);
+        assert!(list.rec[1].active && !list.rec[0].active && !list.rec[2].active);
     }
 }

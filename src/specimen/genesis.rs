@@ -483,22 +483,22 @@ fn stiffness_moment(w: &World) -> f64 {
     let b = &w.balls;
     let mut sum = 0.0;
     for k in 0..w.contacts.len() {
-        if !w.contacts.active[k] {
+        if !w.contacts.rec[k].active {
             continue;
         }
         let (i, j) = (w.contacts.a[k] as usize, w.contacts.b[k] as usize);
         let d = (b.pos[j] - b.pos[i]).length();
         let overlap = b.radius[i] + b.radius[j] - d;
         let phi = b.radius[i] + b.radius[j];
-        let kn = w.contacts.params[k].kn;
+        let kn = w.contacts.rec[k].params.kn;
         sum += kn * phi * ((b.radius[i] - 0.5 * overlap) + (b.radius[j] - 0.5 * overlap));
     }
     for k in 0..w.wall_contacts.len() {
-        if !w.wall_contacts.active[k] {
+        if !w.wall_contacts.rec[k].active {
             continue;
         }
         let i = w.wall_contacts.a[k] as usize;
-        sum += w.wall_contacts.params[k].kn * b.radius[i] * b.radius[i];
+        sum += w.wall_contacts.rec[k].params.kn * b.radius[i] * b.radius[i];
     }
     sum
 }

@@ -128,9 +128,9 @@ pub fn report(
     // Coordination: touching or bonded pairs.
     let mut pairs = 0usize;
     for k in 0..w.contacts.len() {
-        let m = w.contacts.bond[k];
+        let m = w.contacts.rec[k].bond;
         let bonded = m != crate::contact::store::NO_BOND && w.bonds.intact[m as usize];
-        if w.contacts.active[k] || bonded {
+        if w.contacts.rec[k].active || bonded {
             pairs += 1;
         }
     }

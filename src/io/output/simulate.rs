@@ -31,20 +31,20 @@ fn write_contacts(
     id_a: impl Fn(u32) -> u64,
     id_b: impl Fn(u32) -> u64,
 ) -> Result<()> {
-    for k in (0..c.len()).filter(|&k| c.active[k]) {
-        let fs = c.fs[k];
+    for k in (0..c.len()).filter(|&k| c.rec[k].active) {
+        let fs = c.rec[k].fs;
         w.write_record([
             at[0].to_string(),
             at[1].to_string(),
             kind.to_string(),
             id_a(c.a[k]).to_string(),
             id_b(c.b[k]).to_string(),
-            num(c.overlap[k]),
-            num(c.fn_[k]),
+            num(c.rec[k].overlap),
+            num(c.rec[k].fn_),
             num(fs.x),
             num(fs.y),
             num(fs.z),
-            (c.slipping[k] as u8).to_string(),
+            (c.rec[k].slipping as u8).to_string(),
         ])
         .map_err(|e| csv_err(path, e))?;
     }

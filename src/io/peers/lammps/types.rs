@@ -135,7 +135,7 @@ impl AtomTypes {
         let mut err = 0.0f64;
         for k in 0..c.len() {
             let (i, j) = (c.a[k] as usize, c.b[k] as usize);
-            let exact = c.params[k].kn;
+            let exact = c.rec[k].params.kn;
             let typed = self.pair_params(world, self.of_ball[i], self.of_ball[j]).kn;
             if exact > 0.0 {
                 err = err.max((typed - exact).abs() / exact);
