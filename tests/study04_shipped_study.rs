@@ -9,8 +9,7 @@
 //! * the record's cases are the preset's, scenario hash for scenario hash (a change of
 //!   the preset, the built-in scenario or a specimen preset changes a hash and fails
 //!   here until the study is rerun);
-//! * every case finished, but those a record names as still running over sittings
-//!   (the fine pair's Type-II case), which it lists as `missing`;
+//! * every case finished;
 //! * the findings re-evaluated by `study::findings` from the committed `study.csv` equal
 //!   the committed `study.json`'s, every number bit for bit (a change of a measure, a
 //!   statistic or a verdict rule fails here until the record is regenerated with
@@ -33,16 +32,13 @@ fn root() -> &'static Path {
 
 /// A committed study record (`rec`, relative to the repository) checked against its
 /// preset and its report (`report`, with its figures `figures` in the folder
-/// `reproduction-figures/` beside it): the checks of the module doc. The cases named in
-/// `unfinished` are still running over sittings: the record must list exactly them as
-/// `missing`, and has no row (and the report no hash) for them. Returns the rows and the
-/// recomputed findings.
+/// `reproduction-figures/` beside it): the checks of the module doc. Returns the rows and
+/// the recomputed findings.
 fn check_record(
     preset: &str,
     rec: &str,
     report: &str,
     figures: &[&str],
-    unfinished: &[&str],
 ) -> (Vec<study::table::CaseRow>, Vec<study::findings::Finding>) {
     let rec_dir = root().join(rec);
     let shipped = study::spec::load(&root().join(preset)).unwrap();
@@ -64,24 +60,6 @@ fn check_record(
         "{rec} is not a record of {preset} as it stands: rerun the study (README, \
          \"Reproduction studies\") and commit its record"
     );
-
-    for u in unfinished {
-        assert!(
-            want.iter().any(|(name, _)| name == u),
-            "{rec}: unfinished case {u} is not a case of {preset}"
-        );
-    }
-    // The record lists its unfinished cases in the preset's case order.
-    let missing: Vec<&str> = want
-        .iter()
-        .map(|(name, _)| name.as_str())
-        .filter(|name| unfinished.contains(name))
-        .collect();
-    let missing = serde_json::json!(missing);
-    let want: Vec<(String, String)> = want
-        .into_iter()
-        .filter(|(name, _)| !unfinished.contains(&name.as_str()))
-        .collect();
 
     // study.csv has one row per finished case, sorted by case name, with its hash.
     let rows = study::table::read_csv(&rec_dir.join("study.csv")).unwrap();
@@ -109,11 +87,8 @@ fn check_record(
         json["rows"],
         "{rec}: study.json holds the rows of study.csv"
     );
-    assert_eq!(json["cases_total"], want.len() + unfinished.len());
-    assert_eq!(
-        json["missing"], missing,
-        "{rec}: the record's missing cases are the unfinished ones"
-    );
+    assert_eq!(json["cases_total"], want.len());
+    assert_eq!(json["missing"], serde_json::json!([]));
     let evaluate = |rows: &[study::table::CaseRow]| {
         let mut found = Vec::new();
         for r in &recorded.spec.angle_from {
@@ -174,7 +149,6 @@ fn the_committed_study_is_the_shipped_preset_and_its_findings_recompute() {
         "validation/study-paper",
         "REPRODUCTION.md",
         &["fig5", "creep_curves", "slip_opening"],
-        &[],
     );
 
     // The numbers VALIDATION.md quotes.
@@ -259,7 +233,6 @@ fn the_committed_static_fatigue_curve_recomputes() {
         "validation/static-fatigue",
         report,
         &["creep_curves", "static_fatigue"],
-        &[],
     );
     let sf = study::report::static_fatigue(&rows, "I");
     let (a, b, r2) = sf.line.expect("failed cases to fit");
@@ -305,10 +278,10 @@ fn the_committed_static_fatigue_curve_recomputes() {
 }
 
 /// The fine pair's record (`validation/study-paper-fine/`, report
-/// `reproduction/fine/REPRODUCTION.md`), committed while its Type-II case still runs
-/// over sittings (it is the record's one `missing` case): the checks of [`check_record`],
-/// and the numbers of the finished Type-I case that VALIDATION.md and the README quote,
-/// its phase wall times from its summary.json, committed beside the record.
+/// `reproduction/fine/REPRODUCTION.md`; both cases finished, over three and two
+/// sittings): the checks of [`check_record`], and the numbers of each case that
+/// VALIDATION.md and the README quote, its phase wall times from its summary.json,
+/// committed beside the record.
 #[test]
 fn the_committed_fine_pair_record_recomputes() {
     let rec_dir = "validation/study-paper-fine";
@@ -316,43 +289,54 @@ fn the_committed_fine_pair_record_recomputes() {
         "examples/study_paper_fine.toml",
         rec_dir,
         "reproduction/fine/REPRODUCTION.md",
-        &["creep_curves"],
-        &["II-a65-s1-f0.8-fine"],
+        &["fig5", "creep_curves", "slip_opening"],
     );
     let rec = |k: &str, v: f64| measured::record(&format!("study04_shipped_study.fine_{k}"), v);
-    let i = rows
-        .iter()
-        .find(|r| r.case == "I-a45-s1-f0.8-fine")
-        .expect("the fine Type-I case is in the record");
-    assert_eq!(i.failed, 1, "the fine Type-I case reached creep failure");
-    let p = root()
-        .join(rec_dir)
-        .join("cases/I-a45-s1-f0.8-fine/summary.json");
-    let s: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&p).unwrap()).unwrap();
-    assert_eq!(
-        s["scenario_hash"].as_str(),
-        Some(i.scenario_hash.as_str()),
-        "{}: the summary of the recorded case",
-        p.display()
-    );
-    assert_eq!(s["failure_time_s"].as_f64(), Some(i.failure_time_s));
-    rec("i_failure_time_s", i.failure_time_s);
-    rec("i_balls", i.balls);
-    rec("i_bonds", i.bonds);
-    rec("i_corrosion_steps", i.corrosion_steps);
-    rec("i_dem_steps", i.dem_steps);
-    rec("i_cracks", i.cracks_tension + i.cracks_shear);
-    rec("i_post_failure_cycles", i.post_failure_cycles);
-    rec("i_eq_cycles_median", i.eq_cycles_median);
-    rec("i_wall_time_s", i.wall_time_s);
-    rec("i_sittings", s["sittings"].as_f64().unwrap());
-    let t = &s["phase_wall_times_s"];
-    let phase = |k: &str| t[k].as_f64().unwrap_or_else(|| panic!("phase {k}"));
-    for k in ["load", "creep", "post_failure", "fits"] {
-        rec(&format!("i_{k}_s"), phase(k));
+    for (tag, case) in [("i", "I-a45-s1-f0.8-fine"), ("ii", "II-a65-s1-f0.8-fine")] {
+        let r = rows
+            .iter()
+            .find(|r| r.case == case)
+            .unwrap_or_else(|| panic!("{case} is in the record"));
+        assert_eq!(r.failed, 1, "{case} reached creep failure");
+        let p = root()
+            .join(rec_dir)
+            .join("cases")
+            .join(case)
+            .join("summary.json");
+        let s: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(&p).unwrap()).unwrap();
+        assert_eq!(
+            s["scenario_hash"].as_str(),
+            Some(r.scenario_hash.as_str()),
+            "{}: the summary of the recorded case",
+            p.display()
+        );
+        assert_eq!(s["failure_time_s"].as_f64(), Some(r.failure_time_s));
+        let rec = |k: &str, v: f64| rec(&format!("{tag}_{k}"), v);
+        rec("failure_time_s", r.failure_time_s);
+        rec("balls", r.balls);
+        rec("bonds", r.bonds);
+        rec("corrosion_steps", r.corrosion_steps);
+        rec("dem_steps", r.dem_steps);
+        rec("cracks", r.cracks_tension + r.cracks_shear);
+        rec("post_failure_cycles", r.post_failure_cycles);
+        rec("eq_cycles_median", r.eq_cycles_median);
+        rec("wall_time_s", r.wall_time_s);
+        rec("sittings", s["sittings"].as_f64().unwrap());
+        let t = &s["phase_wall_times_s"];
+        let phase = |k: &str| t[k].as_f64().unwrap_or_else(|| panic!("phase {k}"));
+        for k in ["load", "creep", "post_failure", "fits"] {
+            rec(&format!("{k}_s"), phase(k));
+        }
+        rec(
+            "load_creep_post_min",
+            (phase("load") + phase("creep") + phase("post_failure")) / 60.0,
+        );
+        rec(
+            "dilatancy_end_deg",
+            s["kinematics_at_end"]["dilatancy_angle_deg"]
+                .as_f64()
+                .unwrap(),
+        );
     }
-    rec(
-        "i_load_creep_post_min",
-        (phase("load") + phase("creep") + phase("post_failure")) / 60.0,
-    );
 }
