@@ -74,11 +74,12 @@ impl ContactList {
     /// Mark pair `k` separated: its linear force and shear history are cleared.
     #[inline]
     pub fn deactivate(&mut self, k: usize) {
-        self.rec[k].active = false;
-        self.rec[k].slipping = false;
-        self.rec[k].fn_ = 0.0;
-        self.rec[k].fs = DVec3::ZERO;
-        self.rec[k].overlap = 0.0;
+        let r = &mut self.rec[k];
+        r.active = false;
+        r.slipping = false;
+        r.fn_ = 0.0;
+        r.fs = DVec3::ZERO;
+        r.overlap = 0.0;
     }
 
     /// Advance pair `k`'s linear contact: `overlap` is the geometric overlap (stored),
@@ -95,8 +96,9 @@ impl ContactList {
         dus: DVec3,
         twist: f64,
     ) -> (DVec3, f64) {
-        let fs_rot = if self.rec[k].active && self.rec[k].params.ks != 0.0 {
-            rotate_into_plane(self.rec[k].fs, self.rec[k].normal, n, twist)
+        let r = &self.rec[k];
+        let fs_rot = if r.active && r.params.ks != 0.0 {
+            rotate_into_plane(r.fs, r.normal, n, twist)
         } else {
             DVec3::ZERO
         };
@@ -117,13 +119,14 @@ impl ContactList {
         dus: DVec3,
         fs_rot: DVec3,
     ) -> (DVec3, f64) {
-        let out = linear_force(&self.rec[k].params, lin_overlap, dus, fs_rot);
-        self.rec[k].active = true;
-        self.rec[k].normal = n;
-        self.rec[k].fn_ = out.fn_;
-        self.rec[k].fs = out.fs;
-        self.rec[k].overlap = overlap;
-        self.rec[k].slipping = out.slipping;
+        let r = &mut self.rec[k];
+        let out = linear_force(&r.params, lin_overlap, dus, fs_rot);
+        r.active = true;
+        r.normal = n;
+        r.fn_ = out.fn_;
+        r.fs = out.fs;
+        r.overlap = overlap;
+        r.slipping = out.slipping;
         (n * out.fn_ + out.fs, out.slip_dissipation)
     }
 

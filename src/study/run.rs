@@ -21,7 +21,7 @@ use super::spec::{Case, Study};
 use super::table;
 use crate::error::{Error, Result};
 use crate::procedure::creep::{
-    RunControl, RunStatus, StatusSlot, obtain_specimen, obtain_ucs, run_creep_with_controlled,
+    HistoryRow, RunControl, StatusSlot, obtain_specimen, obtain_ucs, run_creep_with_controlled,
 };
 use crate::procedure::ucs::UcsResult;
 use crate::specimen::genesis::Specimen;
@@ -60,7 +60,7 @@ pub fn write_done(dir: &Path, hash: &str) -> Result<()> {
 /// The status line of running case `name`, `elapsed` after its start in this sitting,
 /// from the latest row its run posted (`None`: no row yet, the case is building or
 /// reading its specimen and UCS, or has not reached its first load row).
-pub fn status_line(name: &str, elapsed: Duration, row: Option<&RunStatus>) -> String {
+pub fn status_line(name: &str, elapsed: Duration, row: Option<&HistoryRow>) -> String {
     let head = format!(
         "status {name} ({:.1} min in this sitting)",
         elapsed.as_secs_f64() / 60.0
@@ -75,8 +75,8 @@ pub fn status_line(name: &str, elapsed: Duration, row: Option<&RunStatus>) -> St
             r.psc_time_s,
             r.step,
             r.axial_strain,
-            r.cracks.0,
-            r.cracks.1
+            r.cracks_tension,
+            r.cracks_shear
         ),
     }
 }
@@ -129,7 +129,7 @@ pub fn run_cases(
                 while let Err(mpsc::RecvTimeoutError::Timeout) = ticks.recv_timeout(every) {
                     let now = running.lock().expect("no thread panics holding it");
                     for (name, start, slot) in now.iter() {
-                        let row = *slot.lock().expect("no thread panics holding it");
+                        let row = slot.lock().expect("no thread panics holding it").clone();
                         line(status_line(name, start.elapsed(), row.as_ref()));
                     }
                 }

@@ -43,26 +43,8 @@ const VERSION: u32 = 1;
 const SOURCE_HASH: &str = env!("BACKFILL_CREEP_SOURCE_HASH");
 
 /// Where a running creep run posts its latest history row, for a caller that reports
-/// on runs it does not print (a study's status lines): the row's phase, stage, PSC
-/// time, DEM step, axial strain and cracks, replaced at every row.
-pub type StatusSlot = std::sync::Arc<std::sync::Mutex<Option<RunStatus>>>;
-
-/// The latest row of a running creep run, as posted to its [`StatusSlot`].
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct RunStatus {
-    /// Load, creep or post-failure.
-    pub phase: super::Phase,
-    /// Stage index (0-based).
-    pub stage: usize,
-    /// PSC time, s.
-    pub psc_time_s: f64,
-    /// DEM step.
-    pub step: u64,
-    /// Axial strain.
-    pub axial_strain: f64,
-    /// Tensile and shear cracks so far.
-    pub cracks: (usize, usize),
-}
+/// on runs it does not print (a study's status lines), replaced at every row.
+pub type StatusSlot = std::sync::Arc<std::sync::Mutex<Option<super::HistoryRow>>>;
 
 /// When a creep run checkpoints and when it stops, and where it posts its progress.
 /// None of it changes a result.

@@ -47,7 +47,7 @@ mod progress;
 pub mod stages;
 
 pub use cache::{fnv1a, obtain_specimen, obtain_ucs};
-pub use checkpoint::{RunControl, RunStatus, StatusSlot};
+pub use checkpoint::{RunControl, StatusSlot};
 pub use detect::{CreepStages, detect_stages};
 
 use crate::energy::EnergyReport;

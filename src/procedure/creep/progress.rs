@@ -2,7 +2,7 @@
 //! to a caller's status slot.
 
 use super::HistoryRow;
-use super::checkpoint::{RunStatus, StatusSlot};
+use super::checkpoint::StatusSlot;
 use crate::io::input::creep_scenario::Progress;
 use std::time::Instant;
 
@@ -49,14 +49,7 @@ impl Reporter {
         if let Some(slot) = &self.status {
             // A poisoned slot only loses a status line.
             if let Ok(mut s) = slot.lock() {
-                *s = Some(RunStatus {
-                    phase: row.phase,
-                    stage: row.stage,
-                    psc_time_s: row.psc_time_s,
-                    step: row.step,
-                    axial_strain: row.axial_strain,
-                    cracks: (row.cracks_tension, row.cracks_shear),
-                });
+                *s = Some(row.clone());
             }
         }
         let msg = format!(
