@@ -172,17 +172,17 @@ impl World {
         out.clear();
         let l = &self.bonds;
         for m in 0..l.len() {
-            if !l.intact[m] {
+            if !l.rec[m].intact {
                 continue;
             }
             let Some(p) = self.bond_materials[l.material[m] as usize].psc else {
                 continue;
             };
-            let (sigma, _) = parallel_bond::stresses(&l.force[m], l.radius[m]);
+            let (sigma, _) = parallel_bond::stresses(&l.rec[m].force, l.rec[m].radius);
             if sigma >= p.sigma_a_pa {
                 out.push(Active {
                     bond: m,
-                    gamma: p.beta1_m_s * libm::exp(p.beta2 * sigma / l.sigma_c[m]),
+                    gamma: p.beta1_m_s * libm::exp(p.beta2 * sigma / l.rec[m].sigma_c),
                 });
             }
         }
@@ -193,9 +193,9 @@ impl World {
     /// found by bisection (1e-10 relative), floored at the implosion radius.
     fn bond_failure_time(&self, m: usize, gamma: f64) -> f64 {
         let l = &self.bonds;
-        let (r, f) = (l.radius[m], l.force[m]);
+        let (r, f) = (l.rec[m].radius, l.rec[m].force);
         let beta_min = (0.01 * l.ball_radius[m] / r).min(1.0);
-        let (sc, c, tp) = (l.sigma_c[m], l.cohesion[m], l.tan_phi[m]);
+        let (sc, c, tp) = (l.rec[m].sigma_c, l.rec[m].cohesion, l.rec[m].tan_phi);
         let excess = |beta: f64| -> f64 {
             let rb = beta * r;
             let (s, t) = parallel_bond::stresses(&f, rb);
@@ -224,15 +224,15 @@ impl World {
         let mut dt = f64::INFINITY;
         for a in active {
             let m = a.bond;
-            let r = l.radius[m];
-            let f = l.force[m];
+            let r = l.rec[m].radius;
+            let f = l.rec[m].force;
             let p = self.bond_materials[l.material[m] as usize].psc.unwrap();
             let pi = std::f64::consts::PI;
             // dσ̄/dR̄ with forces held: σ̄ = −F̄n/(πR̄²) + 4|M̄b|/(πR̄³).
             let dsdr = 2.0 * f.fn_ / (pi * r * r * r) - 12.0 * f.mb.length() / (pi * r.powi(4));
             let dsdt = dsdr * (-0.5 * a.gamma);
             if p.beta2 > 0.0 && dsdt > 0.0 {
-                dt = dt.min(bound * l.sigma_c[m] / (p.beta2 * dsdt));
+                dt = dt.min(bound * l.rec[m].sigma_c / (p.beta2 * dsdt));
             }
             dt = dt.min(bound * 2.0 * r / a.gamma);
             dt = dt.min(self.bond_failure_time(m, a.gamma) * (1.0 + 1e-9));
@@ -247,15 +247,15 @@ impl World {
         for a in active {
             let m = a.bond;
             let l = &mut self.bonds;
-            let r = l.radius[m];
+            let r = l.rec[m].radius;
             let beta = (r - 0.5 * a.gamma * dt) / r;
-            let e0 = parallel_bond::strain_energy(&l.force[m], l.kn[m], l.ks[m], r);
+            let e0 = parallel_bond::strain_energy(&l.rec[m].force, l.rec[m].kn, l.rec[m].ks, r);
             if beta * r < 0.01 * l.ball_radius[m] {
                 released += e0;
-                l.intact[m] = false;
+                l.rec[m].intact = false;
                 let (i, j) = (l.a[m] as usize, l.b[m] as usize);
-                l.force[m] = Default::default();
-                let n = l.normal[m];
+                l.rec[m].force = Default::default();
+                let n = l.rec[m].normal;
                 let b = &self.balls;
                 let xc = b.pos[i]
                     + n * (b.radius[i]
@@ -276,13 +276,14 @@ impl World {
                 continue;
             }
             let (b2, b4) = (beta * beta, beta * beta * beta * beta);
-            let f = &mut l.force[m];
+            let f = &mut l.rec[m].force;
             f.fn_ *= b2;
             f.fs *= b2;
             f.mt *= b4;
             f.mb *= b4;
-            l.radius[m] = beta * r;
-            removed += e0 - parallel_bond::strain_energy(&l.force[m], l.kn[m], l.ks[m], beta * r);
+            l.rec[m].radius = beta * r;
+            removed += e0
+                - parallel_bond::strain_energy(&l.rec[m].force, l.rec[m].kn, l.rec[m].ks, beta * r);
         }
         self.ledger.corrosion_release += removed;
         self.ledger.bond_break_release += released;

@@ -86,7 +86,7 @@ impl World {
         let mut extra = std::mem::take(&mut self.bond_keys);
         extra.clear();
         for k in 0..self.bonds.len() {
-            if self.bonds.intact[k] {
+            if self.bonds.rec[k].intact {
                 extra.push((self.bonds.a[k], self.bonds.b[k]));
             }
         }
@@ -136,10 +136,9 @@ impl World {
             kr[i] += p.ks * b.radius[i] * b.radius[i];
             kr[j] += p.ks * b.radius[j] * b.radius[j];
             let m = self.contacts.rec[k].bond;
-            if m != NO_BOND && self.bonds.intact[m as usize] {
-                let m = m as usize;
-                let r = self.bonds.radius[m];
-                let (kn, ks) = (self.bonds.kn[m], self.bonds.ks[m]);
+            if m != NO_BOND && self.bonds.rec[m as usize].intact {
+                let br = &self.bonds.rec[m as usize];
+                let (r, kn, ks) = (br.radius, br.kn, br.ks);
                 let a = parallel_bond::area(r);
                 let kt_bond = kn.max(ks) * a;
                 let kr_bond = (ks * parallel_bond::polar(r)).max(kn * parallel_bond::inertia(r));
@@ -428,11 +427,11 @@ impl World {
             let sum_r = ri + rj;
             let d2 = d.length_squared();
             let bk = c.rec[k].bond;
-            let bonded = bk != NO_BOND && bonds.intact[bk as usize];
-            let linear_ref = if bk != NO_BOND {
-                bonds.linear_ref[bk as usize]
+            let (bonded, linear_ref) = if bk != NO_BOND {
+                let br = &bonds.rec[bk as usize];
+                (br.intact, br.linear_ref)
             } else {
-                0.0
+                (false, 0.0)
             };
             if !bonded && d2 >= sum_r * sum_r {
                 if c.rec[k].active {
@@ -478,10 +477,10 @@ impl World {
                 c.deactivate(k);
             }
             if bonded {
-                let m = bk as usize;
-                let r = bonds.radius[m];
-                let n_old = bonds.normal[m];
-                let bf = &mut bonds.force[m];
+                let br = &mut bonds.rec[bk as usize];
+                let r = br.radius;
+                let n_old = br.normal;
+                let bf = &mut br.force;
                 if bf.fs.length_squared() != 0.0 || bf.mb.length_squared() != 0.0 {
                     let rot = match lin_rot {
                         Some((n_lin, rot)) if same_bits(n_lin, n_old) => rot,
@@ -499,27 +498,22 @@ impl World {
                     dtb: dth - n * dtt,
                 };
                 let prev = *bf;
-                parallel_bond::update(bf, bonds.kn[m], bonds.ks[m], r, &inc);
-                bonds.normal[m] = n;
-                let bf = bonds.force[m];
-                if let Some(mode) = parallel_bond::failure(
-                    &bf,
-                    r,
-                    bonds.sigma_c[m],
-                    bonds.cohesion[m],
-                    bonds.tan_phi[m],
-                ) {
+                parallel_bond::update(bf, br.kn, br.ks, r, &inc);
+                br.normal = n;
+                let bf = br.force;
+                if let Some(mode) =
+                    parallel_bond::failure(&bf, r, br.sigma_c, br.cohesion, br.tan_phi)
+                {
                     // The broken bond exerts nothing at the end of this step, so the
                     // kinetic energy saw only the first half of its work this step
                     // (trapezoid with the previous force): what it releases is its
                     // energy before the step less that half.
                     let work_half =
                         0.5 * ((n * prev.fn_ + prev.fs).dot(du) + (n * prev.mt + prev.mb).dot(dth));
-                    let energy = parallel_bond::strain_energy(&prev, bonds.kn[m], bonds.ks[m], r)
-                        - work_half;
+                    let energy = parallel_bond::strain_energy(&prev, br.kn, br.ks, r) - work_half;
                     released += energy;
-                    bonds.intact[m] = false;
-                    bonds.force[m] = Default::default();
+                    br.intact = false;
+                    br.force = Default::default();
                     self.cracks.push(Crack {
                         step: self.step,
                         time: self.time,
@@ -627,15 +621,8 @@ impl World {
                 }
             }
         }
-        for m in 0..self.bonds.len() {
-            if self.bonds.intact[m] {
-                r.strain_bond += parallel_bond::strain_energy(
-                    &self.bonds.force[m],
-                    self.bonds.kn[m],
-                    self.bonds.ks[m],
-                    self.bonds.radius[m],
-                );
-            }
+        for br in self.bonds.rec.iter().filter(|br| br.intact) {
+            r.strain_bond += parallel_bond::strain_energy(&br.force, br.kn, br.ks, br.radius);
         }
         let wall_pending: f64 = self
             .walls

@@ -65,12 +65,12 @@ fn pure_mode_matches_bond_stiffness(#[case] mode: Mode) {
     }
     w.prepare().unwrap();
     w.run(n_steps as u64).unwrap();
-    assert!(w.bonds.intact[0]);
+    assert!(w.bonds.rec[0].intact);
     assert!(
         !w.contacts.rec.iter().any(|r| r.active),
         "linear part must stay out"
     );
-    let f = w.bonds.force[0];
+    let f = w.bonds.rec[0].force;
     // Stress-unit components: normal, shear, twist, bending.
     let s = [
         f.fn_.abs() / c.a,

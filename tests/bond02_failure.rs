@@ -104,13 +104,13 @@ fn pure_mode_breaks_at_closed_form_strength(#[case] mode: Mode) {
     w.prepare().unwrap();
     let mut last = 0.0;
     for _ in 0..10000 {
-        last = load(&w.bonds.force[0]);
+        last = load(&w.bonds.rec[0].force);
         w.cycle().unwrap();
-        if !w.bonds.intact[0] {
+        if !w.bonds.rec[0].intact {
             break;
         }
     }
-    assert!(!w.bonds.intact[0], "{mode:?}: no break");
+    assert!(!w.bonds.rec[0].intact, "{mode:?}: no break");
     assert_eq!(w.cracks.len(), 1);
     assert_eq!(w.cracks[0].mode, want, "{mode:?}");
     let frac = (closed - last) / inc;
@@ -167,16 +167,16 @@ proptest! {
         w.prepare().unwrap();
         let (mut f1, mut f2) = (BondForce::default(), BondForce::default());
         let mut steps = 0;
-        while w.bonds.intact[0] && steps < 100_000 {
+        while w.bonds.rec[0].intact && steps < 100_000 {
             f1 = f2;
-            f2 = w.bonds.force[0];
+            f2 = w.bonds.rec[0].force;
             let (sig, tau) = formula1(&f2, &c);
             prop_assert!(sig < SIGMA_C, "intact with sigma {sig}");
             prop_assert!(tau < shear_strength(&f2, &c, tan_phi), "intact with tau {tau}");
             w.cycle().unwrap();
             steps += 1;
         }
-        prop_assume!(!w.bonds.intact[0] && steps > 10);
+        prop_assume!(!w.bonds.rec[0].intact && steps > 10);
         let fe = extrapolate(&f1, &f2);
         let (sig, tau) = formula1(&fe, &c);
         let tc = shear_strength(&fe, &c, tan_phi);

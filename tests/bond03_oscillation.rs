@@ -89,7 +89,7 @@ fn compression_and_tension_half_periods_and_energy() {
         g_prev = g;
         t_prev = w.time;
     }
-    assert!(saw_linear && w.bonds.intact[0]);
+    assert!(saw_linear && w.bonds.rec[0].intact);
     assert!(crossings.len() >= 8, "{crossings:?}");
     let (mut worst_c, mut worst_t, mut nc, mut nt) = (0.0f64, 0.0f64, 0, 0);
     for p in crossings.windows(2) {

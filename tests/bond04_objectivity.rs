@@ -79,14 +79,14 @@ struct Out {
 fn turn(dt: f64, steps_per_turn: u64) -> Out {
     let (mut w, s) = preloaded(dt);
     let c = s.consts();
-    let f0 = w.bonds.force[0];
+    let f0 = w.bonds.rec[0].force;
     let d = (w.balls.pos[1] - w.balls.pos[0]).length();
     let phi = 2.0 * PI / steps_per_turn as f64;
     rotate(&mut w, phi, steps_per_turn / 4);
-    let quarter = w.bonds.force[0];
+    let quarter = w.bonds.rec[0].force;
     rotate(&mut w, phi, steps_per_turn - steps_per_turn / 4);
-    assert!(w.bonds.intact[0]);
-    let full = w.bonds.force[0];
+    assert!(w.bonds.rec[0].intact);
+    let full = w.bonds.rec[0].force;
     let drift_closed = -c.kn * c.a * steps_per_turn as f64 * d * (1.0 - phi.cos());
     Out {
         f0,

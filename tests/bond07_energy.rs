@@ -48,7 +48,7 @@ fn strain_bond_is_closed_form_energy_of_the_bond_forces() {
     );
     w.prepare().unwrap();
     w.run(1000).unwrap();
-    let f = w.bonds.force[0];
+    let f = w.bonds.rec[0].force;
     assert!(f.fn_ != 0.0 && f.fs.length() > 0.0 && f.mt != 0.0 && f.mb.length() > 0.0);
     let e = w.energy();
     let expect = energy(&f, &c);
@@ -82,12 +82,12 @@ fn run_bonded_pair() -> (f64, f64, BreakData, backfill_creep::World, f64) {
     let mut broke = None;
     for _ in 0..20000 {
         let e_now = w.energy();
-        let f_bond = w.bonds.force[0];
+        let f_bond = w.bonds.rec[0].force;
         let fn_prev = f_bond.fn_;
         let e_prev = e_now.strain_bond;
         let x_prev = w.balls.pos[1].x - w.balls.pos[0].x;
         let mut strain_state = 0.0;
-        if w.bonds.intact[0] {
+        if w.bonds.rec[0].intact {
             assert!(f_bond.fs == DVec3::ZERO && f_bond.mt == 0.0 && f_bond.mb == DVec3::ZERO);
             strain_state += fn_prev * fn_prev / (2.0 * kb);
         }
@@ -109,7 +109,7 @@ fn run_bonded_pair() -> (f64, f64, BreakData, backfill_creep::World, f64) {
             + e_now.strain_contact;
         state_diff = state_diff.max((kinetic_state + strain_state - ledger).abs() / scale);
         let e = w.energy();
-        if broke.is_none() && !w.bonds.intact[0] {
+        if broke.is_none() && !w.bonds.rec[0].intact {
             let du = (w.balls.pos[1].x - w.balls.pos[0].x) - x_prev;
             broke = Some((fn_prev, e_prev, du, e.bond_break_release, e.balance_error));
         }

@@ -184,7 +184,7 @@ fn below_the_activation_stress_the_bond_lives_forever() {
     assert_eq!(out.end, PscEnd::StaticFatigueLimit);
     assert_eq!(out.corrosion_steps, 0);
     assert_eq!(w.psc_time, 0.0);
-    assert!(w.bonds.intact[0]);
+    assert!(w.bonds.rec[0].intact);
 }
 
 #[test]

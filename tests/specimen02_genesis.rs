@@ -229,7 +229,7 @@ fn no_floaters() {
         let mut links = vec![0usize; n];
         for k in 0..w.contacts.len() {
             let m = w.contacts.rec[k].bond;
-            let bonded = m != NO_BOND && w.bonds.intact[m as usize];
+            let bonded = m != NO_BOND && w.bonds.rec[m as usize].intact;
             if bonded || w.contacts.rec[k].active {
                 links[w.contacts.a[k] as usize] += 1;
                 links[w.contacts.b[k] as usize] += 1;

@@ -71,10 +71,10 @@ fn bonds(s: &Specimen) -> BTreeMap<(u64, u64), [u64; 5]> {
                 (x.min(y), x.max(y)),
                 [
                     b.material[k] as u64,
-                    b.sigma_c[k].to_bits(),
-                    b.cohesion[k].to_bits(),
-                    b.kn[k].to_bits(),
-                    b.ks[k].to_bits(),
+                    b.rec[k].sigma_c.to_bits(),
+                    b.rec[k].cohesion.to_bits(),
+                    b.rec[k].kn.to_bits(),
+                    b.rec[k].ks.to_bits(),
                 ],
             )
         })

@@ -22,8 +22,11 @@ use crate::contact::linear::linear_force;
 use glam::DVec3;
 use serde::{Deserialize, Serialize};
 
-/// Candidate and active contacts of one kind, sorted by `(a, b)`.
+/// Candidate and active contacts of one kind, sorted by `(a, b)`. Files (specimens,
+/// checkpoints) keep the column layout ([`ContactColumns`]), so that a file written
+/// before the record loads unchanged.
 #[derive(Clone, Debug, Default, Serialize, Deserialize)]
+#[serde(try_from = "ContactColumns", into = "ContactColumns")]
 pub struct ContactList {
     /// First index (ball).
     pub a: Vec<u32>,
@@ -34,7 +37,7 @@ pub struct ContactList {
 }
 
 /// One pair's state.
-#[derive(Clone, Copy, Debug, Default, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct ContactRec {
     /// Normal at the last step the contact was active (A to B).
     pub normal: DVec3,
@@ -52,6 +55,88 @@ pub struct ContactRec {
     pub active: bool,
     /// Slipped in the last step.
     pub slipping: bool,
+}
+
+/// The file layout of a [`ContactList`]: one column per quantity, in this order (the
+/// layout of the files written before [`ContactRec`]).
+#[derive(Clone, Debug, Default, Serialize, Deserialize)]
+pub struct ContactColumns {
+    a: Vec<u32>,
+    b: Vec<u32>,
+    params: Vec<LinearParams>,
+    normal: Vec<DVec3>,
+    fn_: Vec<f64>,
+    fs: Vec<DVec3>,
+    overlap: Vec<f64>,
+    active: Vec<bool>,
+    slipping: Vec<bool>,
+    bond: Vec<u32>,
+}
+
+impl From<ContactList> for ContactColumns {
+    fn from(l: ContactList) -> Self {
+        let r = &l.rec;
+        ContactColumns {
+            params: r.iter().map(|r| r.params).collect(),
+            normal: r.iter().map(|r| r.normal).collect(),
+            fn_: r.iter().map(|r| r.fn_).collect(),
+            fs: r.iter().map(|r| r.fs).collect(),
+            overlap: r.iter().map(|r| r.overlap).collect(),
+            active: r.iter().map(|r| r.active).collect(),
+            slipping: r.iter().map(|r| r.slipping).collect(),
+            bond: r.iter().map(|r| r.bond).collect(),
+            a: l.a,
+            b: l.b,
+        }
+    }
+}
+
+impl TryFrom<ContactColumns> for ContactList {
+    type Error = String;
+    /// Columns of unequal length (a damaged or hand-edited file) are refused.
+    fn try_from(c: ContactColumns) -> Result<Self, String> {
+        let n = c.a.len();
+        let lens = [
+            ("b", c.b.len()),
+            ("params", c.params.len()),
+            ("normal", c.normal.len()),
+            ("fn_", c.fn_.len()),
+            ("fs", c.fs.len()),
+            ("overlap", c.overlap.len()),
+            ("active", c.active.len()),
+            ("slipping", c.slipping.len()),
+            ("bond", c.bond.len()),
+        ];
+        equal_columns("contact", n, &lens)?;
+        let rec = (0..n)
+            .map(|k| ContactRec {
+                normal: c.normal[k],
+                fs: c.fs[k],
+                params: c.params[k],
+                fn_: c.fn_[k],
+                overlap: c.overlap[k],
+                bond: c.bond[k],
+                active: c.active[k],
+                slipping: c.slipping[k],
+            })
+            .collect();
+        Ok(ContactList {
+            a: c.a,
+            b: c.b,
+            rec,
+        })
+    }
+}
+
+/// A file's columns, `(name, length)`, all of length `n` (the key column's), or the
+/// first that is not, named with its `kind` (contact, bond).
+pub(crate) fn equal_columns(kind: &str, n: usize, lens: &[(&str, usize)]) -> Result<(), String> {
+    match lens.iter().find(|(_, len)| *len != n) {
+        Some((name, len)) => Err(format!(
+            "{kind} column `{name}` has {len} entries where `a` has {n}"
+        )),
+        None => Ok(()),
+    }
 }
 
 /// Marker of a pair without a bond.

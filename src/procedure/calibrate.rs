@@ -721,8 +721,8 @@ pub fn calibrate(set: &CalibrationSettings, origin: &str, out: &Path) -> Result<
             let b = &p.specimen.world.bonds;
             let (mut s, mut n) = (0.0, 0usize);
             for k in 0..b.len() {
-                if b.intact[k] {
-                    s += 2.0 * b.radius[k];
+                if b.rec[k].intact {
+                    s += 2.0 * b.rec[k].radius;
                     n += 1;
                 }
             }

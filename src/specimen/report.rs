@@ -129,7 +129,7 @@ pub fn report(
     let mut pairs = 0usize;
     for k in 0..w.contacts.len() {
         let m = w.contacts.rec[k].bond;
-        let bonded = m != crate::contact::store::NO_BOND && w.bonds.intact[m as usize];
+        let bonded = m != crate::contact::store::NO_BOND && w.bonds.rec[m as usize].intact;
         if w.contacts.rec[k].active || bonded {
             pairs += 1;
         }
@@ -137,7 +137,7 @@ pub fn report(
     // Bonds per material pair.
     let mut bonds: Vec<(String, usize)> = Vec::new();
     for m in 0..w.bonds.len() {
-        if !w.bonds.intact[m] {
+        if !w.bonds.rec[m].intact {
             continue;
         }
         let (ma, mb) = (

@@ -48,8 +48,13 @@ pub struct BondMaterial {
     pub psc: Option<PscParams>,
 }
 
-/// All bonds, struct-of-arrays, sorted by `(a, b)`.
+/// All bonds, sorted by `(a, b)`: the keys, material and ball radius as columns (the
+/// merge, the search and the set-up read them), everything the force loop reads of a
+/// bond as one record ([`BondRec`]), one stream where it read ten columns. Files
+/// (specimens, checkpoints) keep the column layout ([`BondColumns`]), so that a file
+/// written before the record loads unchanged.
 #[derive(Clone, Debug, Default, Serialize, Deserialize)]
+#[serde(try_from = "BondColumns", into = "BondColumns")]
 pub struct BondList {
     /// Lower ball index.
     pub a: Vec<u32>,
@@ -57,29 +62,123 @@ pub struct BondList {
     pub b: Vec<u32>,
     /// Bond material index.
     pub material: Vec<u32>,
-    /// Current bond radius R̄, m.
-    pub radius: Vec<f64>,
     /// `min(R_A, R_B)`, m (the radius multiplier is `radius / ball_radius`).
     pub ball_radius: Vec<f64>,
-    /// Normal stiffness k̄_n, Pa/m.
-    pub kn: Vec<f64>,
-    /// Shear stiffness k̄_s, Pa/m.
-    pub ks: Vec<f64>,
-    /// Tensile strength σ̄_c of this bond, Pa.
-    pub sigma_c: Vec<f64>,
-    /// Cohesion c̄ of this bond, Pa.
-    pub cohesion: Vec<f64>,
-    /// tan φ̄.
-    pub tan_phi: Vec<f64>,
-    /// Force and moment carried.
-    pub force: Vec<BondForce>,
-    /// Normal at the last step (A to B).
-    pub normal: Vec<DVec3>,
+    /// The state and parameters of each bond.
+    pub rec: Vec<BondRec>,
+}
+
+/// One bond's state and parameters.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct BondRec {
     /// Intact (not broken).
-    pub intact: Vec<bool>,
+    pub intact: bool,
     /// Reference overlap of the pair's linear contact (the overlap at bonding when the
     /// linear part is reset; 0 otherwise): the linear law uses `overlap − linear_ref`.
-    pub linear_ref: Vec<f64>,
+    pub linear_ref: f64,
+    /// Current bond radius R̄, m.
+    pub radius: f64,
+    /// Normal stiffness k̄_n, Pa/m.
+    pub kn: f64,
+    /// Shear stiffness k̄_s, Pa/m.
+    pub ks: f64,
+    /// Normal at the last step (A to B).
+    pub normal: DVec3,
+    /// Force and moment carried.
+    pub force: BondForce,
+    /// Tensile strength σ̄_c of this bond, Pa.
+    pub sigma_c: f64,
+    /// Cohesion c̄ of this bond, Pa.
+    pub cohesion: f64,
+    /// tan φ̄.
+    pub tan_phi: f64,
+}
+
+/// The file layout of a [`BondList`]: one column per quantity, in this order (the
+/// layout of the files written before [`BondRec`]).
+#[derive(Clone, Debug, Default, Serialize, Deserialize)]
+pub struct BondColumns {
+    a: Vec<u32>,
+    b: Vec<u32>,
+    material: Vec<u32>,
+    radius: Vec<f64>,
+    ball_radius: Vec<f64>,
+    kn: Vec<f64>,
+    ks: Vec<f64>,
+    sigma_c: Vec<f64>,
+    cohesion: Vec<f64>,
+    tan_phi: Vec<f64>,
+    force: Vec<BondForce>,
+    normal: Vec<DVec3>,
+    intact: Vec<bool>,
+    linear_ref: Vec<f64>,
+}
+
+impl From<BondList> for BondColumns {
+    fn from(l: BondList) -> Self {
+        let col = |f: fn(&BondRec) -> f64| l.rec.iter().map(f).collect::<Vec<f64>>();
+        BondColumns {
+            radius: col(|r| r.radius),
+            kn: col(|r| r.kn),
+            ks: col(|r| r.ks),
+            sigma_c: col(|r| r.sigma_c),
+            cohesion: col(|r| r.cohesion),
+            tan_phi: col(|r| r.tan_phi),
+            linear_ref: col(|r| r.linear_ref),
+            force: l.rec.iter().map(|r| r.force).collect(),
+            normal: l.rec.iter().map(|r| r.normal).collect(),
+            intact: l.rec.iter().map(|r| r.intact).collect(),
+            a: l.a,
+            b: l.b,
+            material: l.material,
+            ball_radius: l.ball_radius,
+        }
+    }
+}
+
+impl TryFrom<BondColumns> for BondList {
+    type Error = String;
+    /// Columns of unequal length (a damaged or hand-edited file) are refused.
+    fn try_from(c: BondColumns) -> Result<Self, String> {
+        let n = c.a.len();
+        let lens = [
+            ("b", c.b.len()),
+            ("material", c.material.len()),
+            ("radius", c.radius.len()),
+            ("ball_radius", c.ball_radius.len()),
+            ("kn", c.kn.len()),
+            ("ks", c.ks.len()),
+            ("sigma_c", c.sigma_c.len()),
+            ("cohesion", c.cohesion.len()),
+            ("tan_phi", c.tan_phi.len()),
+            ("force", c.force.len()),
+            ("normal", c.normal.len()),
+            ("intact", c.intact.len()),
+            ("linear_ref", c.linear_ref.len()),
+        ];
+        crate::contact::store::equal_columns("bond", n, &lens)?;
+        let rec = (0..n)
+            .map(|k| BondRec {
+                intact: c.intact[k],
+                linear_ref: c.linear_ref[k],
+                radius: c.radius[k],
+                kn: c.kn[k],
+                ks: c.ks[k],
+                normal: c.normal[k],
+                force: c.force[k],
+                sigma_c: c.sigma_c[k],
+                cohesion: c.cohesion[k],
+                tan_phi: c.tan_phi[k],
+            })
+            .collect();
+        Ok(BondList {
+            a: c.a,
+            b: c.b,
+            material: c.material,
+            ball_radius: c.ball_radius,
+            rec,
+        })
+    }
 }
 
 impl BondList {
@@ -93,7 +192,7 @@ impl BondList {
     }
     /// Number of intact bonds.
     pub fn intact_count(&self) -> usize {
-        self.intact.iter().filter(|&&x| x).count()
+        self.rec.iter().filter(|r| r.intact).count()
     }
     /// Restore the `(a, b)` order after appending (set-up only).
     pub fn sort(&mut self) {
@@ -109,17 +208,8 @@ impl BondList {
         permute(&mut self.a, &idx);
         permute(&mut self.b, &idx);
         permute(&mut self.material, &idx);
-        permute(&mut self.radius, &idx);
         permute(&mut self.ball_radius, &idx);
-        permute(&mut self.kn, &idx);
-        permute(&mut self.ks, &idx);
-        permute(&mut self.sigma_c, &idx);
-        permute(&mut self.cohesion, &idx);
-        permute(&mut self.tan_phi, &idx);
-        permute(&mut self.force, &idx);
-        permute(&mut self.normal, &idx);
-        permute(&mut self.intact, &idx);
-        permute(&mut self.linear_ref, &idx);
+        permute(&mut self.rec, &idx);
     }
 
     /// Position of the bond of pair `(a, b)`, if any.
@@ -227,25 +317,26 @@ impl crate::world::World {
         l.a.insert(at, a as u32);
         l.b.insert(at, b as u32);
         l.material.insert(at, material);
-        l.radius.insert(at, m.radius_multiplier * rmin);
         l.ball_radius.insert(at, rmin);
-        l.kn.insert(at, kn);
-        l.ks.insert(at, ks);
-        l.sigma_c.insert(at, sigma_c);
-        l.cohesion.insert(at, cohesion);
-        l.tan_phi
-            .insert(at, libm::tan(m.friction_angle_deg.to_radians()));
-        l.force.insert(at, BondForce::default());
-        l.normal.insert(
+        l.rec.insert(
             at,
-            if d.length() > 0.0 {
-                d.normalize()
-            } else {
-                DVec3::Z
+            BondRec {
+                intact: true,
+                linear_ref,
+                radius: m.radius_multiplier * rmin,
+                kn,
+                ks,
+                normal: if d.length() > 0.0 {
+                    d.normalize()
+                } else {
+                    DVec3::Z
+                },
+                force: BondForce::default(),
+                sigma_c,
+                cohesion,
+                tan_phi: libm::tan(m.friction_angle_deg.to_radians()),
             },
         );
-        l.intact.insert(at, true);
-        l.linear_ref.insert(at, linear_ref);
         // The list was sorted: only an out-of-order tail needs the full sort (so a
         // rule that adds pairs in key order costs O(1) per bond).
         if at > 0 && (l.a[at - 1], l.b[at - 1]) > (a as u32, b as u32) {
@@ -448,7 +539,7 @@ mod tests {
                     let (x, y) = (id[b.a[k] as usize], id[b.b[k] as usize]);
                     (
                         (x.min(y), x.max(y)),
-                        (b.sigma_c[k].to_bits(), b.cohesion[k].to_bits()),
+                        (b.rec[k].sigma_c.to_bits(), b.rec[k].cohesion.to_bits()),
                     )
                 })
                 .collect();
@@ -465,7 +556,7 @@ mod tests {
             let s = rng.truncated_normal(6e6, 1.2e6, 0.0);
             let c = rng.truncated_normal(6e6, 1.2e6, 0.0);
             assert_eq!(
-                (w.bonds.sigma_c[k], w.bonds.cohesion[k]),
+                (w.bonds.rec[k].sigma_c, w.bonds.rec[k].cohesion),
                 (s, c),
                 "bond {k}"
             );

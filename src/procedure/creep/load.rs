@@ -68,7 +68,7 @@ pub(super) fn load_stage(
     Ok(Loaded {
         status,
         after_load: sinks.mon.history.last().expect("recorded").axial_strain,
-        bonds_at_start: w.bonds.intact.iter().filter(|b| **b).count(),
+        bonds_at_start: w.bonds.intact_count(),
         load_start,
         bonds_broken: w.cracks.len() - cracks_before,
     })

@@ -190,11 +190,11 @@ impl BondTypes {
         let mut reset = 0usize;
         let mut broken = 0usize;
         for m in 0..bl.len() {
-            if !bl.intact[m] {
+            if !bl.rec[m].intact {
                 broken += 1;
                 continue;
             }
-            if bl.linear_ref[m] != 0.0 {
+            if bl.rec[m].linear_ref != 0.0 {
                 reset += 1;
             }
             let (i, j) = (bl.a[m] as usize, bl.b[m] as usize);
@@ -203,21 +203,21 @@ impl BondTypes {
                 of_ball[i].min(of_ball[j]),
                 of_ball[i].max(of_ball[j]),
             );
-            let r = bl.radius[m];
+            let r = bl.rec[m].radius;
             let (area, inertia, polar) = (
                 parallel_bond::area(r),
                 parallel_bond::inertia(r),
                 parallel_bond::polar(r),
             );
             let acc = types.entry(key).or_default();
-            acc.kr += bl.kn[m] * area;
-            acc.ks += bl.ks[m] * area;
-            acc.kt += bl.ks[m] * polar;
-            acc.kb += bl.kn[m] * inertia;
-            acc.fcr += bl.sigma_c[m] * area;
-            acc.fcs += bl.cohesion[m] * area;
-            acc.tct += bl.cohesion[m] * polar / r;
-            acc.tcb += bl.sigma_c[m] * inertia / r;
+            acc.kr += bl.rec[m].kn * area;
+            acc.ks += bl.rec[m].ks * area;
+            acc.kt += bl.rec[m].ks * polar;
+            acc.kb += bl.rec[m].kn * inertia;
+            acc.fcr += bl.rec[m].sigma_c * area;
+            acc.fcs += bl.rec[m].cohesion * area;
+            acc.tct += bl.rec[m].cohesion * polar / r;
+            acc.tcb += bl.rec[m].sigma_c * inertia / r;
             acc.count += 1;
             rows.push((key, i, j));
         }
@@ -238,7 +238,9 @@ impl BondTypes {
         }
         if types.values().any(|a| a.count > 1) {
             let spread = rows.len() > types.len();
-            if spread && (0..bl.len()).any(|m| bl.intact[m] && bl.sigma_c[m] != bl.sigma_c[0]) {
+            if spread
+                && (0..bl.len()).any(|m| bl.rec[m].intact && bl.rec[m].sigma_c != bl.rec[0].sigma_c)
+            {
                 notes.push(
                     "bond strengths vary bond by bond: break limits are the bond type's mean"
                         .into(),
