@@ -172,17 +172,18 @@ impl World {
         out.clear();
         let l = &self.bonds;
         for m in 0..l.len() {
-            if !l.rec[m].intact {
+            let br = &l.rec[m];
+            if !br.intact {
                 continue;
             }
             let Some(p) = self.bond_materials[l.material[m] as usize].psc else {
                 continue;
             };
-            let (sigma, _) = parallel_bond::stresses(&l.rec[m].force, l.rec[m].radius);
+            let (sigma, _) = parallel_bond::stresses(&br.force, br.radius);
             if sigma >= p.sigma_a_pa {
                 out.push(Active {
                     bond: m,
-                    gamma: p.beta1_m_s * libm::exp(p.beta2 * sigma / l.rec[m].sigma_c),
+                    gamma: p.beta1_m_s * libm::exp(p.beta2 * sigma / br.sigma_c),
                 });
             }
         }
@@ -193,9 +194,10 @@ impl World {
     /// found by bisection (1e-10 relative), floored at the implosion radius.
     fn bond_failure_time(&self, m: usize, gamma: f64) -> f64 {
         let l = &self.bonds;
-        let (r, f) = (l.rec[m].radius, l.rec[m].force);
+        let br = &l.rec[m];
+        let (r, f) = (br.radius, br.force);
         let beta_min = (0.01 * l.ball_radius[m] / r).min(1.0);
-        let (sc, c, tp) = (l.rec[m].sigma_c, l.rec[m].cohesion, l.rec[m].tan_phi);
+        let (sc, c, tp) = (br.sigma_c, br.cohesion, br.tan_phi);
         let excess = |beta: f64| -> f64 {
             let rb = beta * r;
             let (s, t) = parallel_bond::stresses(&f, rb);
@@ -224,15 +226,14 @@ impl World {
         let mut dt = f64::INFINITY;
         for a in active {
             let m = a.bond;
-            let r = l.rec[m].radius;
-            let f = l.rec[m].force;
+            let (r, f, sigma_c) = (l.rec[m].radius, l.rec[m].force, l.rec[m].sigma_c);
             let p = self.bond_materials[l.material[m] as usize].psc.unwrap();
             let pi = std::f64::consts::PI;
             // dσ̄/dR̄ with forces held: σ̄ = −F̄n/(πR̄²) + 4|M̄b|/(πR̄³).
             let dsdr = 2.0 * f.fn_ / (pi * r * r * r) - 12.0 * f.mb.length() / (pi * r.powi(4));
             let dsdt = dsdr * (-0.5 * a.gamma);
             if p.beta2 > 0.0 && dsdt > 0.0 {
-                dt = dt.min(bound * l.rec[m].sigma_c / (p.beta2 * dsdt));
+                dt = dt.min(bound * sigma_c / (p.beta2 * dsdt));
             }
             dt = dt.min(bound * 2.0 * r / a.gamma);
             dt = dt.min(self.bond_failure_time(m, a.gamma) * (1.0 + 1e-9));
@@ -247,15 +248,17 @@ impl World {
         for a in active {
             let m = a.bond;
             let l = &mut self.bonds;
-            let r = l.rec[m].radius;
+            let (i, j) = (l.a[m] as usize, l.b[m] as usize);
+            let floor = 0.01 * l.ball_radius[m];
+            let br = &mut l.rec[m];
+            let r = br.radius;
             let beta = (r - 0.5 * a.gamma * dt) / r;
-            let e0 = parallel_bond::strain_energy(&l.rec[m].force, l.rec[m].kn, l.rec[m].ks, r);
-            if beta * r < 0.01 * l.ball_radius[m] {
+            let e0 = parallel_bond::strain_energy(&br.force, br.kn, br.ks, r);
+            if beta * r < floor {
                 released += e0;
-                l.rec[m].intact = false;
-                let (i, j) = (l.a[m] as usize, l.b[m] as usize);
-                l.rec[m].force = Default::default();
-                let n = l.rec[m].normal;
+                br.intact = false;
+                br.force = Default::default();
+                let n = br.normal;
                 let b = &self.balls;
                 let xc = b.pos[i]
                     + n * (b.radius[i]
@@ -276,14 +279,13 @@ impl World {
                 continue;
             }
             let (b2, b4) = (beta * beta, beta * beta * beta * beta);
-            let f = &mut l.rec[m].force;
+            let f = &mut br.force;
             f.fn_ *= b2;
             f.fs *= b2;
             f.mt *= b4;
             f.mb *= b4;
-            l.rec[m].radius = beta * r;
-            removed += e0
-                - parallel_bond::strain_energy(&l.rec[m].force, l.rec[m].kn, l.rec[m].ks, beta * r);
+            br.radius = beta * r;
+            removed += e0 - parallel_bond::strain_energy(&br.force, br.kn, br.ks, beta * r);
         }
         self.ledger.corrosion_release += removed;
         self.ledger.bond_break_release += released;

@@ -77,14 +77,14 @@ impl From<ContactList> for ContactColumns {
     fn from(l: ContactList) -> Self {
         let r = &l.rec;
         ContactColumns {
-            params: r.iter().map(|r| r.params).collect(),
-            normal: r.iter().map(|r| r.normal).collect(),
-            fn_: r.iter().map(|r| r.fn_).collect(),
-            fs: r.iter().map(|r| r.fs).collect(),
-            overlap: r.iter().map(|r| r.overlap).collect(),
-            active: r.iter().map(|r| r.active).collect(),
-            slipping: r.iter().map(|r| r.slipping).collect(),
-            bond: r.iter().map(|r| r.bond).collect(),
+            params: column(r, |r| r.params),
+            normal: column(r, |r| r.normal),
+            fn_: column(r, |r| r.fn_),
+            fs: column(r, |r| r.fs),
+            overlap: column(r, |r| r.overlap),
+            active: column(r, |r| r.active),
+            slipping: column(r, |r| r.slipping),
+            bond: column(r, |r| r.bond),
             a: l.a,
             b: l.b,
         }
@@ -126,6 +126,11 @@ impl TryFrom<ContactColumns> for ContactList {
             rec,
         })
     }
+}
+
+/// One field of every record, as a file column.
+pub(crate) fn column<R, T>(rec: &[R], field: impl Fn(&R) -> T) -> Vec<T> {
+    rec.iter().map(field).collect()
 }
 
 /// A file's columns, `(name, length)`, all of length `n` (the key column's), or the

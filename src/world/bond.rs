@@ -116,18 +116,19 @@ pub struct BondColumns {
 
 impl From<BondList> for BondColumns {
     fn from(l: BondList) -> Self {
-        let col = |f: fn(&BondRec) -> f64| l.rec.iter().map(f).collect::<Vec<f64>>();
+        use crate::contact::store::column;
+        let r = &l.rec;
         BondColumns {
-            radius: col(|r| r.radius),
-            kn: col(|r| r.kn),
-            ks: col(|r| r.ks),
-            sigma_c: col(|r| r.sigma_c),
-            cohesion: col(|r| r.cohesion),
-            tan_phi: col(|r| r.tan_phi),
-            linear_ref: col(|r| r.linear_ref),
-            force: l.rec.iter().map(|r| r.force).collect(),
-            normal: l.rec.iter().map(|r| r.normal).collect(),
-            intact: l.rec.iter().map(|r| r.intact).collect(),
+            radius: column(r, |r| r.radius),
+            kn: column(r, |r| r.kn),
+            ks: column(r, |r| r.ks),
+            sigma_c: column(r, |r| r.sigma_c),
+            cohesion: column(r, |r| r.cohesion),
+            tan_phi: column(r, |r| r.tan_phi),
+            linear_ref: column(r, |r| r.linear_ref),
+            force: column(r, |r| r.force),
+            normal: column(r, |r| r.normal),
+            intact: column(r, |r| r.intact),
             a: l.a,
             b: l.b,
             material: l.material,
