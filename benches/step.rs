@@ -15,11 +15,11 @@
 //! cargo bench --bench step -- scaling   # or setup, step, psc
 //! ```
 
-use backfill_creep::corrosion::{PscSettings, StepControl, run_psc};
+use backfill_creep::dem::corrosion::{PscSettings, StepControl, run_psc};
+use backfill_creep::dem::world::World;
+use backfill_creep::dem::world::bond::{BondMaterial, PscParams};
+use backfill_creep::dem::world::order::{shuffled_order, spatial_order};
 use backfill_creep::packing::{BENCH_BONDING as BONDING, dense_packing, unbreakable_bond_material};
-use backfill_creep::world::World;
-use backfill_creep::world::bond::{BondMaterial, PscParams};
-use backfill_creep::world::order::{shuffled_order, spatial_order};
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use std::time::Duration;
 

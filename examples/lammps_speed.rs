@@ -12,8 +12,8 @@
 //! parallel bonds that do not break here), no damping (LAMMPS has no local damping, so
 //! both codes do the same undamped work), the top wall at 0.05 m/s.
 use backfill_creep::World;
-use backfill_creep::world::bond::{BondInstall, BondMaterial, LinearAtBonding};
-use backfill_creep::world::material::{Material, Stiffness};
+use backfill_creep::dem::world::bond::{BondInstall, BondMaterial, LinearAtBonding};
+use backfill_creep::dem::world::material::{Material, Stiffness};
 use glam::DVec3;
 
 fn build(n: usize) -> World {

@@ -29,8 +29,8 @@ fn main() {
     let mut w = backfill_creep::packing::dense_packing(n, 0.001, 42);
     let mut order: Vec<usize> = (0..w.balls.len()).collect();
     match order_name {
-        "morton" => order = backfill_creep::world::order::spatial_order(&w.balls.pos, 0.002),
-        "shuffle" => order = backfill_creep::world::order::shuffled_order(w.balls.len(), 7),
+        "morton" => order = backfill_creep::dem::world::order::spatial_order(&w.balls.pos, 0.002),
+        "shuffle" => order = backfill_creep::dem::world::order::shuffled_order(w.balls.len(), 7),
         _ => {}
     }
     w.reorder_balls(&order);

@@ -46,24 +46,18 @@
 //! * [`error`]: the one error type.
 #![forbid(unsafe_code)]
 
-pub mod contact;
-pub mod corrosion;
 pub mod creep_law;
-pub mod energy;
-pub mod equilibrium;
+pub mod dem;
 pub mod error;
 pub mod io;
+pub mod laws;
 pub mod monitor;
-pub mod motion;
-pub mod neighbor;
 pub mod packing;
 pub mod procedure;
 pub mod rng;
-pub mod servo;
-pub mod solver;
 pub mod specimen;
 pub mod study;
-pub mod world;
+pub mod validate;
 
+pub use dem::world::World;
 pub use error::{Error, Result};
-pub use world::World;

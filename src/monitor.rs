@@ -10,8 +10,8 @@
 //!   mean displacement of all its balls; axial = its z component, lateral = its radial
 //!   component (outward positive) at the rock's reference centroid.
 
-use crate::world::World;
-use crate::world::ball::NO_ROCK;
+use crate::dem::world::World;
+use crate::dem::world::ball::NO_ROCK;
 use glam::DVec3;
 use serde::{Deserialize, Serialize};
 

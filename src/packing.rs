@@ -7,12 +7,12 @@
 //! The same seed gives the same packing on every machine ([`crate::rng`]), so it can
 //! be written out and run in another code.
 
+use crate::dem::world::ball::Fixity;
+use crate::dem::world::bond::{BondInstall, BondMaterial, LinearAtBonding, PscParams};
+use crate::dem::world::material::{Material, Stiffness};
+use crate::dem::world::wall::Wall;
+use crate::dem::world::{Settings, TimeStep, World};
 use crate::rng::Rng;
-use crate::world::ball::Fixity;
-use crate::world::bond::{BondInstall, BondMaterial, LinearAtBonding, PscParams};
-use crate::world::material::{Material, Stiffness};
-use crate::world::wall::Wall;
-use crate::world::{Settings, TimeStep, World};
 use glam::DVec3;
 
 /// A dense packing of about `n` balls (the next cube of a whole number), mean radius

@@ -32,7 +32,7 @@
 
 mod bondkit;
 mod measured;
-use backfill_creep::contact::parallel_bond::{BondForce, FailureMode};
+use backfill_creep::laws::parallel_bond::{BondForce, FailureMode};
 use bondkit::{Consts, PairSpec, formula1, prescribe};
 use glam::DVec3;
 use proptest::prelude::*;

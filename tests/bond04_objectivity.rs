@@ -27,7 +27,7 @@
 mod bondkit;
 mod measured;
 use backfill_creep::World;
-use backfill_creep::contact::parallel_bond::BondForce;
+use backfill_creep::laws::parallel_bond::BondForce;
 use bondkit::{PairSpec, prescribe};
 use glam::{DMat3, DVec3};
 use std::f64::consts::PI;

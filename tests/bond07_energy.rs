@@ -29,7 +29,7 @@
 mod bondkit;
 mod common;
 mod measured;
-use backfill_creep::contact::parallel_bond::FailureMode;
+use backfill_creep::laws::parallel_bond::FailureMode;
 use bondkit::{PairSpec, energy, prescribe};
 use glam::DVec3;
 use std::f64::consts::PI;

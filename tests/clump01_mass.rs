@@ -3,7 +3,7 @@
 //! rotated body recovered.
 
 mod measured;
-use backfill_creep::world::mass::{MassProperties, mass_properties, principal_axes};
+use backfill_creep::dem::world::mass::{MassProperties, mass_properties, principal_axes};
 use glam::{DMat3, DQuat, DVec3};
 use std::f64::consts::PI;
 

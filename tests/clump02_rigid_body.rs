@@ -12,9 +12,9 @@
 //!    time-reversible rule).
 
 mod measured;
-use backfill_creep::world::ball::Fixity;
-use backfill_creep::world::material::{Material, Stiffness};
-use backfill_creep::world::{Settings, TimeStep, World};
+use backfill_creep::dem::world::ball::Fixity;
+use backfill_creep::dem::world::material::{Material, Stiffness};
+use backfill_creep::dem::world::{Settings, TimeStep, World};
 use glam::{DQuat, DVec3};
 
 /// A world holding one clump of three pebbles along the body z axis, with the given

@@ -14,10 +14,10 @@
 //! drop energy `M g h`; measured 1.3e-5).
 
 mod measured;
-use backfill_creep::world::ball::Fixity;
-use backfill_creep::world::material::{Material, Stiffness};
-use backfill_creep::world::wall::Wall;
-use backfill_creep::world::{Settings, TimeStep, World};
+use backfill_creep::dem::world::ball::Fixity;
+use backfill_creep::dem::world::material::{Material, Stiffness};
+use backfill_creep::dem::world::wall::Wall;
+use backfill_creep::dem::world::{Settings, TimeStep, World};
 use glam::{DQuat, DVec3};
 
 const R: f64 = 0.005;

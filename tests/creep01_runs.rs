@@ -349,7 +349,7 @@ fn after_crack_floor_waits_a_crossing_after_every_break() {
     let mut sc = scenario(SpecimenType::I, 0.8);
     sc.creep.post_failure_strain = 0.0;
     sc.creep.eq_wave_floor = WaveFloor::AfterCrack;
-    sc.creep.psc.criterion = backfill_creep::equilibrium::Criterion::Both;
+    sc.creep.psc.criterion = backfill_creep::dem::equilibrium::Criterion::Both;
     let fast = run_creep_with(
         &sc,
         "after_crack",

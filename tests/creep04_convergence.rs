@@ -47,7 +47,7 @@
 
 mod measured;
 
-use backfill_creep::equilibrium::Criterion;
+use backfill_creep::dem::equilibrium::Criterion;
 use backfill_creep::io::input::creep_scenario::{CreepScenario, Progress, StageSpec, WaveFloor};
 use backfill_creep::io::input::ucs::UcsSettings;
 use backfill_creep::procedure::creep::{CreepRun, Phase, run_creep_with};
@@ -146,7 +146,7 @@ fn scenario(base: Base, t: SpecimenType, seed: u64, change: &str) -> CreepScenar
             sc.creep.psc.max_ratio_limit *= 0.1;
         }
         "divisor_x2" => {
-            if let backfill_creep::corrosion::StepControl::PscFis { divisor, .. } =
+            if let backfill_creep::dem::corrosion::StepControl::PscFis { divisor, .. } =
                 &mut sc.creep.psc.control
             {
                 *divisor *= 2;

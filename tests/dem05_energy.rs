@@ -15,7 +15,7 @@
 mod common;
 mod measured;
 use backfill_creep::World;
-use backfill_creep::world::TimeStep;
+use backfill_creep::dem::world::TimeStep;
 
 /// Kinetic and strain energy computed here from the state, not from the ledger: for
 /// every ball `½ m v₋·v₊ + ½ I ω₋·ω₊`, the leapfrog's kinetic energy at the current time

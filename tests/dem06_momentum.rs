@@ -7,9 +7,9 @@
 //! momentum stays at its initial value to round-off (1e-12 of the momentum scale).
 
 use backfill_creep::World;
-use backfill_creep::world::ball::Fixity;
-use backfill_creep::world::material::{Material, Stiffness};
-use backfill_creep::world::{Settings, TimeStep};
+use backfill_creep::dem::world::ball::Fixity;
+use backfill_creep::dem::world::material::{Material, Stiffness};
+use backfill_creep::dem::world::{Settings, TimeStep};
 use glam::DVec3;
 use proptest::prelude::*;
 

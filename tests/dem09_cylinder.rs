@@ -12,10 +12,10 @@
 //!    (the balance closes to 1e-6 of the work).
 
 mod measured;
-use backfill_creep::world::ball::Fixity;
-use backfill_creep::world::material::{Material, Stiffness};
-use backfill_creep::world::wall::{Wall, WallShape};
-use backfill_creep::world::{Load, Settings, TimeStep, World};
+use backfill_creep::dem::world::ball::Fixity;
+use backfill_creep::dem::world::material::{Material, Stiffness};
+use backfill_creep::dem::world::wall::{Wall, WallShape};
+use backfill_creep::dem::world::{Load, Settings, TimeStep, World};
 use glam::DVec3;
 
 const KN: f64 = 1e5;

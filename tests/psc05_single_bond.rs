@@ -24,11 +24,11 @@
 
 mod measured;
 use backfill_creep::World;
-use backfill_creep::corrosion::{PscEnd, PscSettings, StepControl, run_psc};
+use backfill_creep::dem::corrosion::{PscEnd, PscSettings, StepControl, run_psc};
+use backfill_creep::dem::world::Load;
+use backfill_creep::dem::world::ball::Fixity;
+use backfill_creep::dem::world::bond::LinearAtBonding;
 use backfill_creep::rng::Rng;
-use backfill_creep::world::Load;
-use backfill_creep::world::ball::Fixity;
-use backfill_creep::world::bond::LinearAtBonding;
 use glam::DVec3;
 use psckit::{BETA1, BETA2, R, SIGMA_A_RATIO};
 use std::f64::consts::PI;
@@ -202,7 +202,7 @@ fn the_bond_breaks_in_tension_at_the_predicted_radius() {
     );
     assert_eq!(
         c.mode,
-        backfill_creep::contact::parallel_bond::FailureMode::Tension
+        backfill_creep::laws::parallel_bond::FailureMode::Tension
     );
     assert!((c.bond_radius - rf).abs() < 1e-3 * rf);
     // Oracle 7: the ledger balances through thousands of corrosion increments and the

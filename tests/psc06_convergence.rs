@@ -12,11 +12,11 @@
 
 mod measured;
 use backfill_creep::World;
-use backfill_creep::corrosion::{PscEnd, PscSettings, StepControl, run_psc};
+use backfill_creep::dem::corrosion::{PscEnd, PscSettings, StepControl, run_psc};
+use backfill_creep::dem::world::Load;
+use backfill_creep::dem::world::ball::Fixity;
+use backfill_creep::dem::world::bond::{BondInstall, LinearAtBonding};
 use backfill_creep::rng::Rng;
-use backfill_creep::world::Load;
-use backfill_creep::world::ball::Fixity;
-use backfill_creep::world::bond::{BondInstall, LinearAtBonding};
 use glam::DVec3;
 use psckit::R;
 

@@ -30,10 +30,10 @@
 
 mod measured;
 
-use backfill_creep::contact::store::NO_BOND;
+use backfill_creep::dem::contacts::NO_BOND;
+use backfill_creep::dem::world::ball::{NO_BODY, NO_ROCK};
 use backfill_creep::specimen::genesis::{self, Specimen};
 use backfill_creep::specimen::spec::{Resolution, SpecimenSpec, SpecimenType};
-use backfill_creep::world::ball::{NO_BODY, NO_ROCK};
 use glam::DVec3;
 use std::f64::consts::PI;
 use std::sync::OnceLock;

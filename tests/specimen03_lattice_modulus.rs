@@ -38,12 +38,12 @@
 mod measured;
 
 use backfill_creep::World;
-use backfill_creep::world::Load;
-use backfill_creep::world::ball::Fixity;
-use backfill_creep::world::bond::{BondMaterial, LinearAtBonding};
-use backfill_creep::world::material::{Material, Stiffness};
-use backfill_creep::world::wall::Wall;
-use backfill_creep::world::{Settings, TimeStep};
+use backfill_creep::dem::world::Load;
+use backfill_creep::dem::world::ball::Fixity;
+use backfill_creep::dem::world::bond::{BondMaterial, LinearAtBonding};
+use backfill_creep::dem::world::material::{Material, Stiffness};
+use backfill_creep::dem::world::wall::Wall;
+use backfill_creep::dem::world::{Settings, TimeStep};
 use glam::DVec3;
 use std::f64::consts::PI;
 
@@ -279,7 +279,7 @@ fn specimen_moduli_over_particle_modulus() {
     let b = &typ1.world.balls;
     let vol = |i: usize| b.radius[i].powi(3);
     let c = (0..b.len())
-        .filter(|&i| b.rock[i] != backfill_creep::world::ball::NO_ROCK)
+        .filter(|&i| b.rock[i] != backfill_creep::dem::world::ball::NO_ROCK)
         .map(vol)
         .sum::<f64>()
         / (0..b.len()).map(vol).sum::<f64>();

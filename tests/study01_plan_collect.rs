@@ -187,7 +187,7 @@ fn planned_cases_collected_equal_the_local_study() {
 /// faster equilibrium option their headers name. Nothing is run.
 #[test]
 fn shipped_study_presets_are_valid() {
-    use backfill_creep::equilibrium::Criterion;
+    use backfill_creep::dem::equilibrium::Criterion;
     use backfill_creep::io::input::creep_scenario::WaveFloor;
     use backfill_creep::specimen::spec::Resolution;
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples");

@@ -38,13 +38,13 @@
 
 use crate::error::{Error, Result};
 use crate::io::input::creep_scenario::{CreepScenario, Progress, StageSpec};
-use crate::io::input::validate::{MAX_ITEMS, Range};
 use crate::io::output::calibration::write_outputs;
 use crate::procedure::creep::{obtain_specimen, obtain_ucs, run_creep_with};
 use crate::procedure::parallel::map;
 use crate::procedure::ucs::UcsResult;
 use crate::specimen::genesis::Specimen;
 use crate::specimen::spec::SpecimenType;
+use crate::validate::{MAX_ITEMS, Range};
 use serde::Serialize;
 use std::path::Path;
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -607,7 +607,9 @@ pub fn calibrate(set: &CalibrationSettings, origin: &str, out: &Path) -> Result<
                 .spec
                 .cement_bond
                 .psc
-                .map_or(crate::world::bond::BETA2_DEFAULT_RESOLUTION, |p| p.beta2);
+                .map_or(crate::dem::world::bond::BETA2_DEFAULT_RESOLUTION, |p| {
+                    p.beta2
+                });
             let pilot = job.run(&[
                 ("pilot", t, base_beta2, s1),
                 ("pilot", t, base_beta2 + PILOT_STEP, s1),

@@ -1,15 +1,15 @@
 //! `simulate`: run a world for the scenario's length, writing balls.csv, contacts.csv,
 //! energy.csv every output interval and summary.json at the end (also when the run
 //! stops on an error, with `status` saying why). With a `[psc]` section the PSC outer
-//! loop ([`crate::corrosion::run_psc_until`]) follows the DEM run, writing a row set
+//! loop ([`crate::dem::corrosion::run_psc_until`]) follows the DEM run, writing a row set
 //! every `output.psc_interval` corrosion steps and the outcome into summary.json.
 
-use crate::corrosion::{PscOutcome, run_psc_until};
-use crate::energy::EnergyReport;
+use crate::dem::corrosion::{PscOutcome, run_psc_until};
+use crate::dem::energy::EnergyReport;
+use crate::dem::world::World;
 use crate::error::{Error, Result};
 use crate::io::input::scenario::{RunLength, RunSpec};
 use crate::io::output::simulate::Outputs;
-use crate::world::World;
 use serde::Serialize;
 use std::path::Path;
 use std::time::Instant;

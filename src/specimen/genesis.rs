@@ -4,7 +4,7 @@
 //! The procedure follows PFC's material genesis by radius expansion (Potyondy & Cundall
 //! 2004 §3.1; FishTank, `shared/reference/pfc-psc.md` §5):
 //!
-//! 1. **Vessel**: an analytic cylinder wall ([`crate::world::wall::WallShape::Cylinder`])
+//! 1. **Vessel**: an analytic cylinder wall ([`crate::dem::world::wall::WallShape::Cylinder`])
 //!    of radius `R` and two platens at `z = 0` and `z = H`, frictionless and with no
 //!    shear stiffness.
 //! 2. **Cloud**: `N` radii drawn uniform in `[R_min, ratio R_min]` until their volume
@@ -21,11 +21,11 @@
 //! 5. **Rocks**: the rock layout ([`crate::specimen::rocks`], cell size searched for the
 //!    rock volume fraction, no rock dropped) carves the packing: a ball wholly inside a
 //!    rock polyhedron becomes phyllite and part of that rock, a rigid clump
-//!    ([`crate::world::clump`]) or a bonded cluster; every other ball is
+//!    ([`crate::dem::world::clump`]) or a bonded cluster; every other ball is
 //!    cement-tailings. The joint band and the gaps between rocks are therefore filled
 //!    with cement-tailings balls, and no particle gap is narrower than the polyhedra's.
 //!    With `genesis.ball_order = "spatial"` (the fine preset's) the ball table is then
-//!    stored in Z-curve order ([`crate::world::order`]): the same balls, cheaper to
+//!    stored in Z-curve order ([`crate::dem::world::order`]): the same balls, cheaper to
 //!    cycle at 20 000 balls.
 //! 6. **Bonds** at gap `≤ install_gap_ratio · R_min`: phyllite bonds inside a cluster
 //!    rock, cement-tailings bonds everywhere else (matrix, rock-matrix interface);
@@ -38,6 +38,10 @@
 //! Everything is seeded from `spec.seed` through [`crate::rng::Rng`] and iterates in
 //! index order, so one seed gives a bitwise-identical specimen on any machine.
 
+use crate::dem::world::ball::{Fixity, NO_ROCK};
+use crate::dem::world::material::{Material, Stiffness};
+use crate::dem::world::wall::Wall;
+use crate::dem::world::{Settings, TimeStep, World};
 use crate::error::{Error, Result};
 use crate::monitor::LateralGauge;
 use crate::rng::Rng;
@@ -46,10 +50,6 @@ use crate::specimen::rocks::{
     JointGeometry, RockLayout, RockLayoutSpec, assign, layout_rocks_measured, trim_to_gaps,
 };
 use crate::specimen::spec::{BallOrder, RockModel, SpecimenSpec};
-use crate::world::ball::{Fixity, NO_ROCK};
-use crate::world::material::{Material, Stiffness};
-use crate::world::wall::Wall;
-use crate::world::{Settings, TimeStep, World};
 use glam::DVec3;
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
@@ -383,7 +383,7 @@ pub fn build(spec: &SpecimenSpec) -> Result<Specimen> {
     }
     // The storage order from here on (no bond, clump, load or servo exists yet).
     if spec.genesis.ball_order == BallOrder::Spatial {
-        let order = crate::world::order::spatial_order(&w.balls.pos, 2.0 * rmax);
+        let order = crate::dem::world::order::spatial_order(&w.balls.pos, 2.0 * rmax);
         w.reorder_balls(&order);
     }
     // New materials: contact parameters are taken afresh at the next build.
@@ -532,7 +532,7 @@ pub fn reset_reference(w: &mut World) {
 /// For each ball of `which`, the gaps to the surfaces of balls and planar walls (the
 /// platens) within `reach`, ascending, each flagged `true` for a wall.
 fn surface_gaps(w: &World, which: &[usize], reach: f64) -> Vec<Vec<(f64, bool)>> {
-    let mut nb = crate::neighbor::Neighbor::default();
+    let mut nb = crate::dem::neighbor::Neighbor::default();
     nb.build(&w.balls, &w.walls, reach, &[]);
     let mut out: Vec<Vec<(f64, bool)>> = vec![Vec::new(); which.len()];
     let pos_of = |i: usize| which.binary_search(&i).ok();
@@ -613,8 +613,8 @@ fn make_clumps(w: &mut World, layout: &RockLayout, density: f64) {
             .iter()
             .map(|&p| w.balls.radius[p as usize])
             .collect();
-        let mp = crate::world::mass::mass_properties(&centres, &radii, density, 0.01);
-        let (moments, orient) = crate::world::mass::principal_axes(mp.inertia);
+        let mp = crate::dem::world::mass::mass_properties(&centres, &radii, density, 0.01);
+        let (moments, orient) = crate::dem::world::mass::principal_axes(mp.inertia);
         w.add_clump(
             layout.rocks[k].id as u64,
             pebbles,

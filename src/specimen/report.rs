@@ -13,10 +13,10 @@
 //! * gaps between neighbouring rocks: the polyhedra's (exact, by construction) and the
 //!   particles' (smallest surface-to-surface distance between the two rocks' balls).
 
+use crate::dem::world::World;
+use crate::dem::world::ball::NO_ROCK;
 use crate::specimen::rocks::RockLayout;
 use crate::specimen::spec::SpecimenSpec;
-use crate::world::World;
-use crate::world::ball::NO_ROCK;
 use glam::DVec3;
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
@@ -129,7 +129,7 @@ pub fn report(
     let mut pairs = 0usize;
     for k in 0..w.contacts.len() {
         let m = w.contacts.rec[k].bond;
-        let bonded = m != crate::contact::store::NO_BOND && w.bonds.rec[m as usize].intact;
+        let bonded = m != crate::dem::contacts::NO_BOND && w.bonds.rec[m as usize].intact;
         if w.contacts.rec[k].active || bonded {
             pairs += 1;
         }

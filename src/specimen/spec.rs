@@ -1,5 +1,5 @@
 //! What a specimen is made of: the typed, validated description that genesis
-//! ([`crate::specimen::genesis`]) turns into a [`crate::world::World`].
+//! ([`crate::specimen::genesis`]) turns into a [`crate::dem::world::World`].
 //!
 //! Everything is SI. The presets follow the paper's section 2.2 (φ75 × 150 mm
 //! cylinders, waste rocks with 5-10 mm gaps, a centre joint at 40-50° (Type-I) or
@@ -8,12 +8,10 @@
 //! scale the ball size, and with it the rock gaps and sizes, so that a gap always holds
 //! at least one cement-tailings ball across.
 
+use crate::dem::world::bond::{BondMaterial, LinearAtBonding};
+use crate::dem::world::material::{Material, Stiffness};
 use crate::error::Result;
-use crate::io::input::validate::{
-    self, BondFieldNames, MAX_BALLS, MAX_ITEMS, MAX_STEPS, Range, Validator,
-};
-use crate::world::bond::{BondMaterial, LinearAtBonding};
-use crate::world::material::{Material, Stiffness};
+use crate::validate::{self, BondFieldNames, MAX_BALLS, MAX_ITEMS, MAX_STEPS, Range, Validator};
 use serde::{Deserialize, Serialize};
 
 /// Specimen type (paper, Fig. 2).
@@ -68,8 +66,10 @@ impl Resolution {
     /// default's value.
     pub fn calibrated_beta2(self) -> f64 {
         match self {
-            Resolution::Test => crate::world::bond::BETA2_TEST_RESOLUTION,
-            Resolution::Default | Resolution::Fine => crate::world::bond::BETA2_DEFAULT_RESOLUTION,
+            Resolution::Test => crate::dem::world::bond::BETA2_TEST_RESOLUTION,
+            Resolution::Default | Resolution::Fine => {
+                crate::dem::world::bond::BETA2_DEFAULT_RESOLUTION
+            }
         }
     }
 }
@@ -128,7 +128,7 @@ pub struct GenesisControls {
     pub ball_order: BallOrder,
 }
 
-/// Storage order of a specimen's ball table ([`crate::world::order`]). It changes no
+/// Storage order of a specimen's ball table ([`crate::dem::world::order`]). It changes no
 /// physics: the same balls, bonds and strengths (drawn by ball id), stored in another
 /// order. It changes the order of floating-point sums (the force loop's, a clump's mass
 /// properties), so the two orders agree to rounding at first and, like any two runs of
@@ -334,7 +334,7 @@ impl SpecimenSpec {
     }
 
     /// Check every field's range at node `v` (e.g. `specimen.overrides` of a creep
-    /// scenario), with the one validator of every description ([`crate::io::input::validate`]).
+    /// scenario), with the one validator of every description ([`crate::validate`]).
     pub fn check(&self, v: &Validator) -> Result<()> {
         v.real("radius_m", self.radius_m, Range::POSITIVE)?;
         v.real("height_m", self.height_m, Range::POSITIVE)?;

@@ -34,14 +34,14 @@
 //! case's type, resolution, seed, joint angle (`specimen.overrides`, from the axis),
 //! stress (one stage, if `stress_fractions` is given) and `output.progress = "none"`.
 //! Unknown keys are rejected and every field is range-checked by the crate's one
-//! validator ([`crate::io::input::validate`]); errors in the overrides are named
+//! validator ([`crate::validate`]); errors in the overrides are named
 //! `scenario.overrides.<path>`.
 
 use crate::error::{Error, Result};
 use crate::io::input::creep_scenario::{self, CreepScenario};
-use crate::io::input::validate::{MAX_ITEMS, Range, Validator, deserialize_toml};
 use crate::procedure::creep::fnv1a;
 use crate::specimen::spec::{AngleFrom, Resolution, SpecimenType};
+use crate::validate::{MAX_ITEMS, Range, Validator, deserialize_toml};
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
@@ -342,7 +342,7 @@ impl StudySpec {
             if !Range::OPEN_UNIT.contains(*f) {
                 return Err(vs.item(k).out_of_range(
                     "",
-                    crate::io::input::validate::num(*f),
+                    crate::validate::num(*f),
                     "(0, 1), below the UCS",
                 ));
             }

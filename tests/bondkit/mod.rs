@@ -4,12 +4,12 @@
 #![allow(dead_code)]
 
 use backfill_creep::World;
-use backfill_creep::contact::parallel_bond::BondForce;
+use backfill_creep::dem::world::ball::Fixity;
+use backfill_creep::dem::world::bond::{BondMaterial, LinearAtBonding};
+use backfill_creep::dem::world::material::{Material, Stiffness};
+use backfill_creep::dem::world::{Settings, TimeStep};
+use backfill_creep::laws::parallel_bond::BondForce;
 use backfill_creep::rng::Rng;
-use backfill_creep::world::ball::Fixity;
-use backfill_creep::world::bond::{BondMaterial, LinearAtBonding};
-use backfill_creep::world::material::{Material, Stiffness};
-use backfill_creep::world::{Settings, TimeStep};
 use glam::DVec3;
 use std::f64::consts::PI;
 

@@ -4,9 +4,9 @@
 #![allow(dead_code)]
 
 use backfill_creep::World;
-use backfill_creep::world::bond::{BondMaterial, PscParams};
-use backfill_creep::world::material::{Material, Stiffness};
-use backfill_creep::world::{Settings, TimeStep};
+use backfill_creep::dem::world::bond::{BondMaterial, PscParams};
+use backfill_creep::dem::world::material::{Material, Stiffness};
+use backfill_creep::dem::world::{Settings, TimeStep};
 
 /// Ball radius, m.
 pub const R: f64 = 0.001;

@@ -2,8 +2,8 @@
 //! round-trip form and read back exactly (`serde_json` with `float_roundtrip`), so a
 //! resumed run continues bit for bit.
 
+use crate::dem::world::World;
 use crate::error::{Error, Result};
-use crate::world::World;
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 

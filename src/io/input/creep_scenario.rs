@@ -5,14 +5,14 @@
 //!
 //! Unknown keys are rejected at every nesting level (`[specimen.overrides]` included)
 //! and every value is range-checked at parse time, the specimen description too, by the
-//! one validator of every description ([`crate::io::input::validate`]); every error names the
+//! one validator of every description ([`crate::validate`]); every error names the
 //! file, the field's full path and what is accepted.
 
-use crate::corrosion::PscSettings;
+use crate::dem::corrosion::PscSettings;
 use crate::error::{Error, Result};
 use crate::io::input::ucs::UcsSettings;
-use crate::io::input::validate::{self, MAX_ITEMS, MAX_STEPS, Range, Validator, deserialize_toml};
 use crate::specimen::spec::{Resolution, RockModel, SpecimenSpec, SpecimenType};
+use crate::validate::{self, MAX_ITEMS, MAX_STEPS, Range, Validator, deserialize_toml};
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
@@ -203,7 +203,7 @@ pub fn default_psc() -> PscSettings {
         ratio_limit: 1e-4,
         max_eq_steps: 20_000,
         max_psc_steps: 100_000,
-        control: crate::corrosion::StepControl::PscFis {
+        control: crate::dem::corrosion::StepControl::PscFis {
             divisor: 4,
             growth: 2.0,
         },
@@ -323,7 +323,7 @@ impl CreepScenario {
 
     /// Check every field, the specimen description (preset and overrides) included;
     /// `origin` names the file. Uses the one validator of every description
-    /// ([`crate::io::input::validate`]).
+    /// ([`crate::validate`]).
     pub fn validate(&self, origin: &str) -> Result<()> {
         let root = Validator::new(origin);
         if self.version != 1 {
@@ -544,7 +544,7 @@ mod tests {
             format!("{head}[creep.psc]\ncontrol = {{ mode = \"accuracy\", bound = 0.02 }}\n{tail}");
         let sc = parse(&text, "t.toml").unwrap();
         let mut want = d.creep.psc.clone();
-        want.control = crate::corrosion::StepControl::Accuracy { bound: 0.02 };
+        want.control = crate::dem::corrosion::StepControl::Accuracy { bound: 0.02 };
         assert_eq!(sc.creep.psc, want);
         // An absent table is the default one.
         let sc = parse(&format!("{head}{tail}"), "t.toml").unwrap();

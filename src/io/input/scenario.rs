@@ -39,12 +39,12 @@
 //! # Stress corrosion: `[psc]`
 //!
 //! With a `[psc]` section, `simulate` first runs the DEM for the `[solver]` length
-//! (e.g. to ramp loads in), then the PSC outer loop of [`crate::corrosion::run_psc`]
+//! (e.g. to ramp loads in), then the PSC outer loop of [`crate::dem::corrosion::run_psc`]
 //! (Potyondy 2007; equilibrate, corrode every bond whose material has `psc` parameters
 //! and whose stress is at least σ_a, advance the PSC time) until the assembly fails
 //! (no equilibrium within `max_eq_steps`), no bond corrodes any more (static-fatigue
 //! limit), or a limit is reached. The keys are those of a creep run's `[creep.psc]`
-//! ([`crate::corrosion::PscSettings`]); every key is optional, the defaults are shown:
+//! ([`crate::dem::corrosion::PscSettings`]); every key is optional, the defaults are shown:
 //!
 //! ```toml
 //! [psc]
@@ -67,18 +67,18 @@
 //! sigma_a_pa = ... }` in `[[bond_materials]]`. Example: `examples/psc_single_bond.toml`.
 //!
 //! See `examples/` for one commented scenario per oracle. Every key is checked by the
-//! one validator of every description ([`crate::io::input::validate`]): unknown keys are
+//! one validator of every description ([`crate::validate`]): unknown keys are
 //! rejected at every level, and every error names the file, the field (full dotted
 //! path) and what is accepted.
 
-use crate::corrosion::PscSettings;
+use crate::dem::corrosion::PscSettings;
+use crate::dem::world::ball::Fixity;
+use crate::dem::world::material::{Material, Stiffness};
+use crate::dem::world::wall::Wall;
+use crate::dem::world::{Load, Settings, TimeStep, World};
 use crate::error::{Error, Result};
-use crate::io::input::validate::{self, BondFieldNames, MAX_BALLS, MAX_STEPS, Range, Validator};
 use crate::rng::Rng;
-use crate::world::ball::Fixity;
-use crate::world::material::{Material, Stiffness};
-use crate::world::wall::Wall;
-use crate::world::{Load, Settings, TimeStep, World};
+use crate::validate::{self, BondFieldNames, MAX_BALLS, MAX_STEPS, Range, Validator};
 use glam::DVec3;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeSet;
@@ -127,14 +127,14 @@ pub struct ScenarioFile {
     #[serde(default)]
     pub output: OutputSpec,
     /// Stress corrosion after the DEM run: the same settings and step controls as a
-    /// creep run's `[creep.psc]` ([`crate::corrosion::PscSettings`]).
+    /// creep run's `[creep.psc]` ([`crate::dem::corrosion::PscSettings`]).
     #[serde(default)]
     pub psc: Option<PscSettings>,
 }
 
 /// `[[clumps]]`: balls that move as one rigid body. Mass, centroid and principal
 /// moments are those of the union of the pebbles (overlaps counted once,
-/// [`crate::world::mass::mass_properties`]) at `density_kg_m3` (default: the first
+/// [`crate::dem::world::mass::mass_properties`]) at `density_kg_m3` (default: the first
 /// pebble's material density); the clump starts at rest.
 #[derive(Clone, Debug, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
@@ -307,7 +307,7 @@ pub struct LoadSpec {
 }
 
 /// `[[bond_materials]]`: a parallel-bond material (see
-/// [`crate::contact::parallel_bond`]).
+/// [`crate::laws::parallel_bond`]).
 #[derive(Clone, Debug, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct BondMaterialSpec {
@@ -334,7 +334,7 @@ pub struct BondMaterialSpec {
     #[serde(default)]
     pub friction_angle_deg: f64,
     /// Stress corrosion parameters.
-    pub psc: Option<crate::world::bond::PscParams>,
+    pub psc: Option<crate::dem::world::bond::PscParams>,
 }
 
 fn one() -> f64 {
@@ -351,7 +351,7 @@ pub struct BondSpec {
     pub material: String,
     /// Linear part at bonding.
     #[serde(default)]
-    pub linear: crate::world::bond::LinearAtBonding,
+    pub linear: crate::dem::world::bond::LinearAtBonding,
     /// Seed of the strength draw.
     #[serde(default)]
     pub seed: u64,
@@ -370,7 +370,7 @@ pub struct BondInstallSpec {
     pub between: Option<[String; 2]>,
     /// Linear part at bonding.
     #[serde(default)]
-    pub linear: crate::world::bond::LinearAtBonding,
+    pub linear: crate::dem::world::bond::LinearAtBonding,
     /// Seed of the strength draws.
     #[serde(default)]
     pub seed: u64,
@@ -457,7 +457,7 @@ pub struct RunSpec {
     pub output_interval: u64,
     /// Which files.
     pub output: OutputSpec,
-    /// Stress corrosion after the DEM run ([`crate::corrosion::run_psc`]), if any.
+    /// Stress corrosion after the DEM run ([`crate::dem::corrosion::run_psc`]), if any.
     #[serde(default)]
     pub psc: Option<PscSettings>,
 }
@@ -486,7 +486,7 @@ fn parse_file(text: &str, file: &str) -> Result<ScenarioFile> {
     deserialize_toml(text, file, "")
 }
 
-pub(crate) use crate::io::input::validate::deserialize_toml;
+pub(crate) use crate::validate::deserialize_toml;
 
 /// Validate a parsed scenario and build its world.
 pub fn build(spec: &ScenarioFile, file: &str) -> Result<Scenario> {
@@ -815,8 +815,8 @@ fn clumps(
             .iter()
             .map(|&i| world.balls.radius[i as usize])
             .collect();
-        let mp = crate::world::mass::mass_properties(&centres, &radii, density, 1e-6);
-        let (moments, orient) = crate::world::mass::principal_axes(mp.inertia);
+        let mp = crate::dem::world::mass::mass_properties(&centres, &radii, density, 1e-6);
+        let (moments, orient) = crate::dem::world::mass::principal_axes(mp.inertia);
         world.add_clump(cs.id, idx, mp.mass, mp.centroid, moments, orient);
     }
     Ok(())
@@ -901,7 +901,7 @@ fn bond_materials(v: &Validator, specs: &[BondMaterialSpec], world: &mut World) 
                 ),
             ));
         }
-        let bm = crate::world::bond::BondMaterial {
+        let bm = crate::dem::world::bond::BondMaterial {
             name: m.name.clone(),
             emod: m.emod_pa,
             kratio: m.kratio,
@@ -971,7 +971,7 @@ fn bond_install(
             None => None,
         };
         world.install_bonds(
-            &crate::world::bond::BondInstall {
+            &crate::dem::world::bond::BondInstall {
                 material,
                 gap,
                 between,
@@ -996,8 +996,11 @@ fn servos(v: &Validator, specs: &[ServoSpec], world: &mut World) -> Result<()> {
         v.real("velocity_limit_m_s", sv.velocity_limit_m_s, Range::POSITIVE)?;
         v.real("gain", sv.gain, Range::UNIT)?;
         v.count("refresh_steps", sv.refresh_steps.into(), 1, u32::MAX.into())?;
-        let mut servo =
-            crate::world::servo::Servo::new(w as u32, sv.target_force_n, sv.velocity_limit_m_s);
+        let mut servo = crate::dem::world::servo::Servo::new(
+            w as u32,
+            sv.target_force_n,
+            sv.velocity_limit_m_s,
+        );
         servo.alpha = sv.gain;
         servo.refresh = sv.refresh_steps;
         world.servos.push(servo);

@@ -1,6 +1,6 @@
 //! The settings of a UCS test ([`crate::procedure::ucs::run_ucs`]): the creep TOML's
 //! `[ucs]` section and the `ucs` command's options, checked by the one validator
-//! ([`crate::io::input::validate`]).
+//! ([`crate::validate`]).
 
 use crate::error::Result;
 use serde::{Deserialize, Serialize};
@@ -36,14 +36,14 @@ impl Default for UcsSettings {
 impl UcsSettings {
     /// Check ranges; `origin` names the source in errors, fields are `ucs.<field>`.
     pub fn validate(&self, origin: &str) -> Result<()> {
-        self.check(&crate::io::input::validate::Validator::new(origin).at("ucs"))
+        self.check(&crate::validate::Validator::new(origin).at("ucs"))
     }
 
-    /// Check ranges at node `v` ([`crate::io::input::validate`]): strain rate `> 0`, damping in
+    /// Check ranges at node `v` ([`crate::validate`]): strain rate `> 0`, damping in
     /// `[0, 1)`, stop fraction in `(0, 1)`, strain cap in `(0, 0.5)`, record interval 1
     /// to `MAX_STEPS`.
-    pub fn check(&self, v: &crate::io::input::validate::Validator) -> Result<()> {
-        use crate::io::input::validate::{MAX_STEPS, Range};
+    pub fn check(&self, v: &crate::validate::Validator) -> Result<()> {
+        use crate::validate::{MAX_STEPS, Range};
         v.real("strain_rate_per_s", self.strain_rate_per_s, Range::POSITIVE)?;
         v.real("damping", self.damping, Range::FRACTION)?;
         v.real("stop_fraction", self.stop_fraction, Range::OPEN_UNIT)?;

@@ -1,7 +1,7 @@
 //! The creep outputs: history.csv, rocks.csv, the SVG plots (creep curve with the fitted
 //! laws, monitored rocks as the paper's Fig. 5, cracks) and summary.json.
 
-use crate::energy::EnergyReport;
+use crate::dem::energy::EnergyReport;
 use crate::error::{Error, Result};
 use crate::io::input::creep_scenario::CreepScenario;
 use crate::io::output::figures::{

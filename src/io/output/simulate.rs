@@ -3,11 +3,11 @@
 //! Each file has a header with units; rows are written as the run goes and flushed on
 //! every exit path, so a run that stops with an error keeps what it had written.
 
-use crate::contact::store::ContactList;
-use crate::energy::EnergyReport;
+use crate::dem::contacts::ContactList;
+use crate::dem::energy::EnergyReport;
+use crate::dem::world::World;
 use crate::error::{Error, Result};
 use crate::io::output::{csv_err, num};
-use crate::world::World;
 use std::fs::File;
 use std::path::{Path, PathBuf};
 

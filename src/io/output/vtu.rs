@@ -16,9 +16,9 @@
 //! temporary file, then renamed over the index), so the `.pvd` is complete and valid
 //! whenever a run stops.
 
+use crate::dem::world::World;
+use crate::dem::world::ball::NO_ROCK;
 use crate::error::{Error, Result};
-use crate::world::World;
-use crate::world::ball::NO_ROCK;
 use base64::Engine as _;
 use base64::engine::general_purpose::STANDARD as BASE64;
 use glam::DVec3;

@@ -3,7 +3,7 @@
 //!
 //! A checkpoint is taken at a creep equilibrium: the world in equilibrium
 //! ([`crate::io::input::checkpoint`]'s exact JSON), the PSC loop's state
-//! ([`crate::corrosion::PscState`]), the stage loop's, the load stage's results, the
+//! ([`crate::dem::corrosion::PscState`]), the stage loop's, the load stage's results, the
 //! rows recorded so far and the snapshot index. It is written as `checkpoint.json` in
 //! the run's folder (through a temporary file renamed over it, so a stop while writing
 //! leaves the previous one), every [`RunControl::checkpoint_every`] of wall time and
@@ -25,10 +25,10 @@
 use super::load::Loaded;
 use super::monitoring::MonitorState;
 use super::{PhaseTimes, StageRun};
-use crate::corrosion::PscState;
-use crate::equilibrium::Ratios;
+use crate::dem::corrosion::PscState;
+use crate::dem::equilibrium::Ratios;
+use crate::dem::world::World;
 use crate::error::{Error, Result};
-use crate::world::World;
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};

@@ -1,15 +1,15 @@
 //! The instantaneous load stage: the bottom platen fixed, a servo on the top platen
-//! ([`crate::servo`]) driven to the first stage's force `σ π R²`; cycles until the platen
+//! ([`crate::dem::servo`]) driven to the first stage's force `σ π R²`; cycles until the platen
 //! force is within `load_tolerance` of it and the equilibrium ratio is below the PSC
-//! criterion ([`crate::corrosion::PscSettings::equilibrium_test`]), or the cycle cap
+//! criterion ([`crate::dem::corrosion::PscSettings::equilibrium_test`]), or the cycle cap
 //! passes (a failure during loading). The servo's speed limit is the load strain rate
 //! times the specimen height (see [`platen_speed`]).
 
 use super::{Phase, Sinks};
+use crate::dem::world::World;
 use crate::error::Result;
 use crate::io::input::creep_scenario::CreepScenario;
 use crate::specimen::genesis::TOP;
-use crate::world::World;
 use serde::{Deserialize, Serialize};
 
 /// What the load stage leaves for the creep stages.

@@ -1,6 +1,6 @@
 //! The creep experiment (paper §2.3): a specimen, its UCS, an instantaneous load by the
 //! servo-controlled top platen, then constant or graded load with parallel-bond stress
-//! corrosion ([`crate::corrosion`]) until failure.
+//! corrosion ([`crate::dem::corrosion`]) until failure.
 //!
 //! 1. **Specimen** from the scenario (built, or loaded from a file), cached in the
 //!    output folder as `specimen.json` (reused when the description is unchanged).
@@ -9,11 +9,11 @@
 //!    stresses given as a fraction of the UCS use its peak, and a stage stress at or
 //!    above the UCS is refused.
 //! 3. **Instantaneous load** ([`load`]): the bottom platen is fixed, a servo on the top
-//!    platen ([`crate::servo`]) holds `σ π R²`, its speed limited to the load strain
+//!    platen ([`crate::dem::servo`]) holds `σ π R²`, its speed limited to the load strain
 //!    rate (at most the UCS test's) times the height; cycles until the platen force is
 //!    within `load_tolerance` of it and the equilibrium test passes.
 //! 4. **Creep** ([`stages`]): for each stage the servo target is set and
-//!    [`crate::corrosion::run_psc_until`] runs until the stage's end in PSC time
+//!    [`crate::dem::corrosion::run_psc_until`] runs until the stage's end in PSC time
 //!    (corrosion steps clipped at the boundary) or failure; a stage in which no bond is
 //!    above σ_a (static-fatigue limit) jumps to its end. Failure is a lost equilibrium
 //!    (PSC's rule) or an axial strain beyond `failure_strain_factor` times the strain at
@@ -50,8 +50,10 @@ pub use cache::{fnv1a, obtain_specimen, obtain_ucs};
 pub use checkpoint::{RunControl, StatusSlot};
 pub use detect::{CreepStages, detect_stages};
 
-use crate::energy::EnergyReport;
-use crate::equilibrium::{Criterion, Ratios};
+use crate::dem::energy::EnergyReport;
+use crate::dem::equilibrium::{Criterion, Ratios};
+use crate::dem::world::World;
+use crate::dem::world::servo::Servo;
 use crate::error::{Error, Result};
 use crate::io::input::creep_scenario::{CreepScenario, WaveFloor};
 use crate::io::output::creep::write_outputs;
@@ -61,8 +63,6 @@ use crate::monitor::RockDisplacement;
 use crate::procedure::ucs::UcsResult;
 use crate::specimen::genesis::Specimen;
 use crate::specimen::genesis::TOP;
-use crate::world::World;
-use crate::world::servo::Servo;
 use glam::DVec3;
 use progress::Reporter;
 use serde::{Deserialize, Serialize};
@@ -588,7 +588,7 @@ type Started<'a> = (
     World,
     Sinks<'a>,
     checkpoint::RunState,
-    Option<(checkpoint::StagesState, crate::corrosion::PscState)>,
+    Option<(checkpoint::StagesState, crate::dem::corrosion::PscState)>,
 );
 
 /// Resume: the world, rows and loop states as the checkpoint `saved` left them.
@@ -652,7 +652,8 @@ fn start_fresh<'a>(
         // Sensitivity option: the platens' friction (shear stiffness on when > 0).
         let m = &mut w.materials[crate::specimen::genesis::PLATEN as usize];
         m.friction = mu;
-        if let crate::world::material::Stiffness::EffectiveModulus { kratio, .. } = &mut m.stiffness
+        if let crate::dem::world::material::Stiffness::EffectiveModulus { kratio, .. } =
+            &mut m.stiffness
         {
             *kratio = if mu > 0.0 { 1.0 } else { 0.0 };
         }
@@ -796,7 +797,7 @@ pub fn wave_crossing_cycles(w: &World, specimen: &Specimen, youngs_modulus_pa: f
     let b = &w.balls;
     let mut m = 0.0;
     for i in 0..b.len() {
-        if b.body[i] == crate::world::ball::NO_BODY {
+        if b.body[i] == crate::dem::world::ball::NO_BODY {
             m += b.mass[i] * b.mass_scale[i];
         }
     }

@@ -3,15 +3,15 @@
 //! monitored rocks (paper §2.3, Fig. 5).
 
 use super::{HistoryRow, Phase};
-use crate::contact::parallel_bond::FailureMode;
+use crate::dem::world::World;
+use crate::dem::world::ball::NO_ROCK;
 use crate::io::input::creep_scenario::CreepScenario;
+use crate::laws::parallel_bond::FailureMode;
 use crate::monitor::{
     CrackPlace, RockDisplacement, crack_angle_to_joint_deg, joint_kinematics, rock_displacements,
 };
 use crate::specimen::genesis::Specimen;
 use crate::specimen::rocks::JointGeometry;
-use crate::world::World;
-use crate::world::ball::NO_ROCK;
 use glam::DVec3;
 use serde::{Deserialize, Serialize};
 

@@ -16,10 +16,10 @@
 //! joint, outward rock movement) are those of the failure mechanism.
 
 use super::{Phase, Sinks};
+use crate::dem::world::World;
 use crate::error::Result;
 use crate::io::input::creep_scenario::CreepScenario;
 use crate::specimen::genesis::{Specimen, TOP};
-use crate::world::World;
 use serde::Serialize;
 
 /// How the post-failure stage went (summary.json).

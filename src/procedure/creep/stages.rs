@@ -8,11 +8,11 @@
 
 use super::checkpoint::{Checkpointer, StagesState};
 use super::{Phase, Sinks, StageRun};
-use crate::corrosion::{PscEnd, PscState, run_psc_from};
-use crate::equilibrium::Ratios;
+use crate::dem::corrosion::{PscEnd, PscState, run_psc_from};
+use crate::dem::equilibrium::Ratios;
+use crate::dem::world::World;
 use crate::error::Result;
 use crate::io::input::creep_scenario::CreepScenario;
-use crate::world::World;
 
 /// What the stage loop produced.
 pub(super) struct StagesRun {
@@ -33,7 +33,7 @@ pub(super) struct StagesRun {
 /// Run the creep stages at `stresses` (Pa) over the platen area `area` (m²), from the
 /// axial strain `after_load`, with `fail_strain` the axial-strain guard and
 /// `(min_eq_steps, settle_after_crack)` the cycles before an equilibrium's first check
-/// and those it must run after a bond breaks ([`crate::corrosion::PscSettings`]).
+/// and those it must run after a bond breaks ([`crate::dem::corrosion::PscSettings`]).
 /// `resume` continues from a checkpoint's stage and PSC loop states; `ckpt` writes
 /// checkpoints at creep equilibria and stops the run when told to
 /// ([`super::checkpoint`]).

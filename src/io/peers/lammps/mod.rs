@@ -46,9 +46,9 @@ mod types;
 
 pub use specimen::{export_specimen, specimen_steps};
 
+use crate::dem::world::World;
+use crate::dem::world::wall::{Wall, WallShape};
 use crate::error::{Error, Result};
-use crate::world::World;
-use crate::world::wall::{Wall, WallShape};
 use glam::DVec3;
 use std::path::Path;
 use types::{AtomTypes, BondTypes, ClumpBodies};

@@ -2,9 +2,9 @@
 //! wall fixes, outputs and the run.
 
 use super::{ExportOptions, Model, fmt, is_plane};
-use crate::contact::linear::LinearParams;
-use crate::world::material::ball_wall_params;
-use crate::world::wall::Wall;
+use crate::dem::world::material::ball_wall_params;
+use crate::dem::world::wall::Wall;
+use crate::laws::linear::LinearParams;
 use glam::DVec3;
 use std::fmt::Write as _;
 

@@ -30,7 +30,7 @@ pub fn export_specimen(
     let mut opts = opts.clone();
     let keep = matches!(
         specimen.spec.linear_at_bonding,
-        crate::world::bond::LinearAtBonding::Keep
+        crate::dem::world::bond::LinearAtBonding::Keep
     );
     let mut header = vec![
         format!(

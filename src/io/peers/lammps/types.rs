@@ -2,11 +2,11 @@
 //! (bond material and the two atom types) with their mean properties, and the rigid
 //! bodies of clumps with their density scaling.
 
-use crate::contact::linear::LinearParams;
-use crate::contact::parallel_bond;
-use crate::world::World;
-use crate::world::ball::Balls;
-use crate::world::material::ball_ball_params;
+use crate::dem::world::World;
+use crate::dem::world::ball::Balls;
+use crate::dem::world::material::ball_ball_params;
+use crate::laws::linear::LinearParams;
+use crate::laws::parallel_bond;
 use glam::DVec3;
 use std::collections::BTreeMap;
 

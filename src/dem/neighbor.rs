@@ -12,8 +12,8 @@
 //! layout. Pebbles of one clump are never candidates of each other. Ball-wall
 //! candidates are tested directly (walls are few).
 
-use crate::world::ball::{Balls, NO_BODY};
-use crate::world::wall::Wall;
+use crate::dem::world::ball::{Balls, NO_BODY};
+use crate::dem::world::wall::Wall;
 use glam::DVec3;
 use serde::{Deserialize, Serialize};
 

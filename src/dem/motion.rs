@@ -21,7 +21,7 @@
 //! [`ball_step`] returns the before-half (`pending`) and after-half (`lead`) of each
 //! channel so that the solver and the energy report share one arithmetic.
 
-use crate::world::ball::Balls;
+use crate::dem::world::ball::Balls;
 use glam::DVec3;
 
 /// One degree of freedom: returns `(v^{t+½}, F_d)`.

@@ -8,9 +8,9 @@
 //! steps (α = 0.5: the wall closes half the force error per step at the current
 //! stiffness). With no contact on the wall it moves towards the balls at `v_max`.
 
-use crate::contact::store::ContactList;
-use crate::world::servo::Servo;
-use crate::world::wall::Wall;
+use crate::dem::contacts::ContactList;
+use crate::dem::world::servo::Servo;
+use crate::dem::world::wall::Wall;
 
 /// Set every servo-driven wall's velocity for the coming step, from the walls' forces
 /// and their contacts' normal stiffness (`wall_contacts`) at step `dt`.

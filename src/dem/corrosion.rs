@@ -22,7 +22,7 @@
 //!
 //! # Outer loop ([`run_psc`])
 //! 1. equilibrate (loads and servos active) until the equilibrium ratio
-//!    ([`crate::equilibrium`]) is at most the limit; if that takes more than
+//!    ([`crate::dem::equilibrium`]) is at most the limit; if that takes more than
 //!    `max_eq_steps` the specimen has failed macroscopically and the current PSC time is
 //!    its time to failure;
 //! 2. stop if no bond is active (static-fatigue limit: infinite life) or at the time
@@ -34,12 +34,12 @@
 //! ([`PscSettings::density_scaling`]): every ball's inertial mass is raised so that its
 //! critical step equals the largest one, so light balls beside heavy ones do not force a
 //! tiny step; gravity keeps acting on the physical mass ([`World::apply_density_scaling`],
-//! in [`crate::equilibrium`]).
+//! in [`crate::dem::equilibrium`]).
 
-use crate::contact::parallel_bond::{self, FailureMode};
-use crate::equilibrium::{Criterion, EquilibriumTest, Ratios};
+use crate::dem::equilibrium::{Criterion, EquilibriumTest, Ratios};
+use crate::dem::world::{Crack, World};
 use crate::error::{Error, Result};
-use crate::world::{Crack, World};
+use crate::laws::parallel_bond::{self, FailureMode};
 use serde::{Deserialize, Serialize};
 
 /// How the PSC step Δt is chosen.
@@ -67,11 +67,11 @@ pub enum StepControl {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct PscSettings {
-    /// Which ratio decides equilibrium ([`crate::equilibrium::Criterion`]).
+    /// Which ratio decides equilibrium ([`crate::dem::equilibrium::Criterion`]).
     pub criterion: Criterion,
-    /// Limit of the average equilibrium ratio (see [`crate::equilibrium`]).
+    /// Limit of the average equilibrium ratio (see [`crate::dem::equilibrium`]).
     pub ratio_limit: f64,
-    /// Limit of the maximum equilibrium ratio (see [`crate::equilibrium`]).
+    /// Limit of the maximum equilibrium ratio (see [`crate::dem::equilibrium`]).
     pub max_ratio_limit: f64,
     /// Cycles before the first ratio check of an equilibrium (psc.fis: 10).
     pub min_eq_steps: u64,

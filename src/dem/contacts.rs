@@ -16,9 +16,9 @@
 //! one, so history carries over without a hash map, and iteration (hence force
 //! accumulation) order is canonical: it never depends on insertion or hash order.
 
-use crate::contact::geometry::rotate_into_plane;
-use crate::contact::linear::LinearParams;
-use crate::contact::linear::linear_force;
+use crate::laws::geometry::rotate_into_plane;
+use crate::laws::linear::LinearParams;
+use crate::laws::linear::linear_force;
 use glam::DVec3;
 use serde::{Deserialize, Serialize};
 

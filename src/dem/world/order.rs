@@ -35,7 +35,7 @@ pub fn morton_key(x: u64, y: u64, z: u64) -> u64 {
 }
 
 /// A spatial order of the balls at `pos`: `order[k]` is the ball to store at row `k`
-/// (the argument of [`crate::world::World::reorder_balls`]). `cell` is the cell side, m
+/// (the argument of [`crate::dem::world::World::reorder_balls`]). `cell` is the cell side, m
 /// (about a ball diameter, so that a cell holds a few balls and the balls a contact
 /// joins sit in the same or a neighbouring cell); packings wider than 2²¹ cells are
 /// clamped into the last cell of each axis, which keeps the order a permutation and only

@@ -36,10 +36,10 @@
 //! years or exhausting memory: [`MAX_STEPS`] for step counts, [`MAX_BALLS`] for ball
 //! counts, [`MAX_ITEMS`] for lists and file counts.
 
-use crate::corrosion::{PscSettings, StepControl};
+use crate::dem::corrosion::{PscSettings, StepControl};
+use crate::dem::world::bond::{BondMaterial, PscParams};
+use crate::dem::world::material::{Material, Stiffness};
 use crate::error::{Error, Result};
-use crate::world::bond::{BondMaterial, PscParams};
-use crate::world::material::{Material, Stiffness};
 use glam::DVec3;
 use std::fmt;
 

@@ -77,10 +77,10 @@ pub struct Balls {
     /// N (the denominator of the equilibrium ratio).
     pub force_mag: Vec<f64>,
     /// Inertial mass scale (1 except under density scaling, see
-    /// [`crate::corrosion`]); gravity acts on the physical mass.
+    /// [`crate::dem::corrosion`]); gravity acts on the physical mass.
     pub mass_scale: Vec<f64>,
     /// Rigid body (clump) index the ball is a pebble of, or [`NO_BODY`]. A pebble's
-    /// motion is the clump's ([`crate::world::clump`]); pebbles of one clump never
+    /// motion is the clump's ([`crate::dem::world::clump`]); pebbles of one clump never
     /// touch each other.
     #[serde(default)]
     pub body: Vec<u32>,
@@ -149,11 +149,11 @@ impl Balls {
     }
 
     /// Reorder the ball table: ball `k` of the result is ball `order[k]` before (for a
-    /// spatial ordering of a packing's storage, [`crate::world::order`]). Every per-ball
+    /// spatial ordering of a packing's storage, [`crate::dem::world::order`]). Every per-ball
     /// column moves together; the destructuring below stops compiling when a column is
     /// added and not moved here. Only this table moves: whatever refers to balls by index
     /// (bonds, contacts, clump pebbles, loads, servos) must be built afterwards; in a
-    /// world, call [`crate::world::World::reorder_balls`], which checks that and drops
+    /// world, call [`crate::dem::world::World::reorder_balls`], which checks that and drops
     /// the contact lists. A reordered packing is the same problem in another floating-point order (bond
     /// strengths are drawn by ball id, so each pair gets the same ones; the per-ball force
     /// sums, and a clump's mass properties summed over its pebbles, run in another

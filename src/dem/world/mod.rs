@@ -10,10 +10,10 @@ pub mod order;
 pub mod servo;
 pub mod wall;
 
-use crate::contact::parallel_bond::FailureMode;
-use crate::contact::store::ContactList;
-use crate::energy::Ledger;
-use crate::neighbor::Neighbor;
+use crate::dem::contacts::ContactList;
+use crate::dem::energy::Ledger;
+use crate::dem::neighbor::Neighbor;
+use crate::laws::parallel_bond::FailureMode;
 use ball::Balls;
 use bond::{BondList, BondMaterial};
 use glam::DVec3;

@@ -5,7 +5,7 @@
 //! overlap (see [`BondList::linear_ref`]) survives, as PFC keeps a contact's reference
 //! gap after its bond breaks.
 
-use crate::contact::parallel_bond::BondForce;
+use crate::laws::parallel_bond::BondForce;
 use glam::DVec3;
 use serde::{Deserialize, Serialize};
 
@@ -116,7 +116,7 @@ pub struct BondColumns {
 
 impl From<BondList> for BondColumns {
     fn from(l: BondList) -> Self {
-        use crate::contact::store::column;
+        use crate::dem::contacts::column;
         let r = &l.rec;
         BondColumns {
             radius: column(r, |r| r.radius),
@@ -157,7 +157,7 @@ impl TryFrom<BondColumns> for BondList {
             ("intact", c.intact.len()),
             ("linear_ref", c.linear_ref.len()),
         ];
-        crate::contact::store::equal_columns("bond", n, &lens)?;
+        crate::dem::contacts::equal_columns("bond", n, &lens)?;
         let rec = (0..n)
             .map(|k| BondRec {
                 intact: c.intact[k],
@@ -256,7 +256,7 @@ pub struct BondInstall {
     pub linear: LinearAtBonding,
 }
 
-impl crate::world::World {
+impl crate::dem::world::World {
     /// Bond balls `i` and `j` (indices) with bond material `material`; strengths are
     /// drawn from the material's distributions with `rng` (truncated at 0, FishTank's
     /// rule). Returns `false` if the pair is already bonded.
@@ -289,7 +289,7 @@ impl crate::world::World {
         (sigma_c, cohesion)
     }
 
-    /// [`World::add_bond`](crate::world::World::add_bond) with the strengths given.
+    /// [`World::add_bond`](crate::dem::world::World::add_bond) with the strengths given.
     fn add_bond_with_strengths(
         &mut self,
         i: usize,
@@ -349,7 +349,7 @@ impl crate::world::World {
     }
 
     /// Apply an installation rule; strengths drawn from `seed` as in
-    /// [`World::install_bonds_with`](crate::world::World::install_bonds_with).
+    /// [`World::install_bonds_with`](crate::dem::world::World::install_bonds_with).
     /// Returns the number of bonds made.
     pub fn install_bonds(&mut self, rule: &BondInstall, seed: u64) -> usize {
         let between = rule.between;
@@ -377,7 +377,7 @@ impl crate::world::World {
         mut choose: impl FnMut(&Self, usize, usize) -> Option<u32>,
     ) -> usize {
         let mut pairs = Vec::new();
-        let mut nb = crate::neighbor::Neighbor::default();
+        let mut nb = crate::dem::neighbor::Neighbor::default();
         nb.build(&self.balls, &[], gap.max(0.0) + 1e-12, &[]);
         for &(a, b) in &nb.keys_bb {
             let (a, b) = (a as usize, b as usize);
@@ -529,7 +529,7 @@ mod tests {
         let by_id = |shuffle: bool| {
             let mut w = crate::packing::dense_packing(400, 0.001, 42);
             if shuffle {
-                let order = crate::world::order::shuffled_order(w.balls.len(), 3);
+                let order = crate::dem::world::order::shuffled_order(w.balls.len(), 3);
                 w.reorder_balls(&order);
             }
             w.bond_materials.push(m.clone());

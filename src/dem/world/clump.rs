@@ -1,4 +1,4 @@
-//! Rigid clumps: sets of pebbles (balls of [`crate::world::ball::Balls`] whose `body`
+//! Rigid clumps: sets of pebbles (balls of [`crate::dem::world::ball::Balls`] whose `body`
 //! names the clump) that move as one rigid body.
 //!
 //! Loads on a clump (Itasca PFC *Clump Logic*; `shared/reference/pfc-psc.md` §4):
@@ -10,10 +10,10 @@
 //!
 //! with `F_p`, `M_p` the contact and bond forces and moments on pebble `p` (a pebble
 //! feels no gravity of its own: the clump's mass `m`, from
-//! [`crate::world::mass::mass_properties`], carries it at the centroid `x_G`).
+//! [`crate::dem::world::mass::mass_properties`], carries it at the centroid `x_G`).
 //!
 //! Motion, per step `Δt` (leapfrog; local damping on the six degrees of freedom in
-//! world components, as for balls, see [`crate::motion`]):
+//! world components, as for balls, see [`crate::dem::motion`]):
 //!
 //! ```text
 //! v^{t+½}  = v^{t−½} + (F + F_d)/m Δt,            F_d,c = −α |F_c| sign(v_c^{t−½})
@@ -37,7 +37,7 @@
 //! Clumps have no fixity (the paper fixes none); under density scaling a clump has
 //! one inertial mass scale for its mass and its moments.
 
-use crate::world::ball::{Balls, NO_BODY};
+use crate::dem::world::ball::{Balls, NO_BODY};
 use glam::{DMat3, DQuat, DVec3};
 use serde::{Deserialize, Serialize};
 
@@ -175,7 +175,7 @@ impl Clump {
         let mut l1 = l0;
         let mut md_all = DVec3::ZERO;
         for c in 0..3 {
-            let (v, fd) = crate::motion::advance(v0[c], f[c], 1.0 / m, alpha, dt);
+            let (v, fd) = crate::dem::motion::advance(v0[c], f[c], 1.0 / m, alpha, dt);
             v1[c] = v;
             out.damp.0 += 0.5 * fd * v0[c] * dt_prev;
             out.damp.1 += 0.5 * fd * v * dt;

@@ -28,7 +28,7 @@
 //! half-spring (PFC4's ball-wall rule, with `r = R_ball`). Walls cannot use the ball
 //! modulus convention. Friction of any pair is the smaller of the two coefficients.
 
-use crate::contact::linear::LinearParams;
+use crate::laws::linear::LinearParams;
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 

@@ -1,6 +1,6 @@
 //! Wall servo state: which wall, the target force, the gain and its refresh counter,
 //! as plain data the world holds (and a checkpoint keeps). The control law that drives
-//! the wall is [`crate::servo`] (Itasca FishTank servo,
+//! the wall is [`crate::dem::servo`] (Itasca FishTank servo,
 //! `shared/reference/pfc-psc.md` §5):
 //!
 //! With `F` the compressive force the balls exert on the wall (along −n) and `F*` the

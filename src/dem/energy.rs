@@ -1,7 +1,7 @@
 //! The energy ledger.
 //!
 //! Channels (J): translational and rotational kinetic energy (`½ m v^{t−½}·v^{t+½}`, the
-//! leapfrog-consistent form, see [`crate::motion`]), contact strain energy
+//! leapfrog-consistent form, see [`crate::dem::motion`]), contact strain energy
 //! (`F_n²/2k_n + |F_s|²/2k_s`), gravity potential (`−Σ m g·x`), boundary work done on
 //! the balls by walls (`Σ F_wall→balls·Δx_wall`), by applied loads and by the agents
 //! holding fixed degrees of freedom, friction slip dissipation, local-damping
@@ -20,7 +20,7 @@
 use serde::{Deserialize, Serialize};
 
 /// Accumulated work and dissipation, closed through the current time, plus the
-/// after-halves (`lead_*`) of the current forces (see [`crate::motion`]).
+/// after-halves (`lead_*`) of the current forces (see [`crate::dem::motion`]).
 #[derive(Clone, Debug, Default, Serialize, Deserialize)]
 pub struct Ledger {
     /// Work done on the balls by walls, J.

@@ -1,7 +1,7 @@
 //! Static equilibrium of a world: the unbalanced-force ratios, cycling until one is
 //! reached, and density scaling (the quasi-static device of PFC). Used by genesis
 //! ([`crate::specimen::genesis`]), the creep experiment ([`crate::procedure::creep`])
-//! and the PSC outer loop ([`crate::corrosion`]).
+//! and the PSC outer loop ([`crate::dem::corrosion`]).
 //!
 //! # Ratios (PFC5/6 `model solve ratio-average` / `ratio-maximum`;
 //! `shared/reference/pfc-psc.md` §2.4)
@@ -21,9 +21,9 @@
 //! `R_max`; the maximum ratio therefore sees a broken bond's load that has not been
 //! redistributed, the average ratio does not.
 
+use crate::dem::world::ball::NO_BODY;
+use crate::dem::world::{TimeStep, World};
 use crate::error::Result;
-use crate::world::ball::NO_BODY;
-use crate::world::{TimeStep, World};
 use serde::{Deserialize, Serialize};
 
 /// Both unbalanced-force ratios of a state (see the module doc).
@@ -266,8 +266,8 @@ impl World {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::world::Settings;
-    use crate::world::ball::Fixity;
+    use crate::dem::world::Settings;
+    use crate::dem::world::ball::Fixity;
     use glam::DVec3;
 
     /// Oracle: a hand-built state (no gravity, no loads; unbalanced and applied forces
@@ -347,11 +347,11 @@ mod tests {
             gravity: DVec3::ZERO,
             ..Settings::default()
         });
-        w.materials.push(crate::world::material::Material {
+        w.materials.push(crate::dem::world::material::Material {
             name: "m".into(),
             density: 1000.0,
             friction: 0.5,
-            stiffness: crate::world::material::Stiffness::EffectiveModulus {
+            stiffness: crate::dem::world::material::Stiffness::EffectiveModulus {
                 emod_pa: 1e8,
                 kratio: 1.5,
             },
@@ -377,13 +377,13 @@ mod tests {
         };
         let e = w.equilibrate_by(&t).unwrap();
         assert!(e.reached && e.cycles == 10, "{e:?}");
-        let crack = |step| crate::world::Crack {
+        let crack = |step| crate::dem::world::Crack {
             step,
             time: 0.0,
             psc_time: 0.0,
             id_a: 1,
             id_b: 2,
-            mode: crate::contact::parallel_bond::FailureMode::Tension,
+            mode: crate::laws::parallel_bond::FailureMode::Tension,
             position: DVec3::ZERO,
             normal: DVec3::Z,
             bond_radius: 0.0,

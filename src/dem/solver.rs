@@ -1,31 +1,31 @@
 //! One solver cycle, in PFC's order (Itasca PFC *Calculation Cycle*):
 //!
 //! 1. law of motion for balls and walls, with the forces of the previous cycle
-//!    ([`crate::motion`]); the time advances;
+//!    ([`crate::dem::motion`]); the time advances;
 //! 2. contact detection: rebuild the candidate lists if the skin rule calls for it
-//!    ([`crate::neighbor`]), refreshing the automatic time step;
+//!    ([`crate::dem::neighbor`]), refreshing the automatic time step;
 //! 3. force-displacement: every candidate pair, in key order, through the linear law
-//!    ([`crate::contact::linear`]) and, if bonded, the parallel bond
-//!    ([`crate::contact::parallel_bond`]) acting beside it, accumulated into balls and
+//!    ([`crate::laws::linear`]) and, if bonded, the parallel bond
+//!    ([`crate::laws::parallel_bond`]) acting beside it, accumulated into balls and
 //!    walls in that order, so the result is bitwise repeatable; a bond that fails is
 //!    logged as a crack.
 //!
-//! Wall servos ([`crate::servo`]) set their walls' velocities before step 1.
+//! Wall servos ([`crate::dem::servo`]) set their walls' velocities before step 1.
 //!
 //! The time-step loop allocates nothing once the contact buffers have grown.
 
-use crate::contact::geometry::{PlaneRotation, same_bits};
-use crate::contact::linear::strain_energy;
-use crate::contact::parallel_bond::{self, Increment};
-use crate::contact::store::NO_BOND;
-use crate::energy::EnergyReport;
+use crate::dem::contacts::NO_BOND;
+use crate::dem::energy::EnergyReport;
+use crate::dem::motion::ball_step;
+use crate::dem::world::ball::NO_BODY;
+use crate::dem::world::clump::{ClumpLoad, gather_loads, place_pebbles};
+use crate::dem::world::material::{ball_ball_params, ball_wall_params};
+use crate::dem::world::wall::WallShape;
+use crate::dem::world::{Crack, TimeStep, World};
 use crate::error::{Error, Result};
-use crate::motion::ball_step;
-use crate::world::ball::NO_BODY;
-use crate::world::clump::{ClumpLoad, gather_loads, place_pebbles};
-use crate::world::material::{ball_ball_params, ball_wall_params};
-use crate::world::wall::WallShape;
-use crate::world::{Crack, TimeStep, World};
+use crate::laws::geometry::{PlaneRotation, same_bits};
+use crate::laws::linear::strain_energy;
+use crate::laws::parallel_bond::{self, Increment};
 use glam::DVec3;
 
 impl World {
@@ -52,7 +52,7 @@ impl World {
             self.prepare()?;
         }
         if !self.servos.is_empty() {
-            crate::servo::apply_servos(
+            crate::dem::servo::apply_servos(
                 &mut self.servos,
                 &mut self.walls,
                 &self.wall_contacts,
@@ -164,7 +164,7 @@ impl World {
         &'a self,
         kt: &'a [f64],
         kr: &'a [f64],
-    ) -> impl Iterator<Item = (f64, f64, &'a crate::world::clump::Clump)> + 'a {
+    ) -> impl Iterator<Item = (f64, f64, &'a crate::dem::world::clump::Clump)> + 'a {
         self.clumps.iter().map(move |c| {
             let (mut t, mut r) = (0.0, 0.0);
             for &p in &c.pebbles {
