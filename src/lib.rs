@@ -54,6 +54,7 @@ pub mod laws;
 pub mod monitor;
 pub mod packing;
 pub mod procedure;
+pub mod results;
 pub mod rng;
 pub mod specimen;
 pub mod study;

@@ -1,0 +1,1 @@
+//! (filled by the house move; see the room doc.)
