@@ -4,6 +4,10 @@
 
 use std::path::{Path, PathBuf};
 
+// The crate's one hash (src/hash.rs), shared with the build script.
+#[path = "src/hash.rs"]
+mod hash;
+
 fn files(dir: &Path, out: &mut Vec<PathBuf>) {
     let mut entries: Vec<PathBuf> = std::fs::read_dir(dir)
         .unwrap_or_else(|e| panic!("{}: {e}", dir.display()))
@@ -26,13 +30,8 @@ fn main() {
     list.push(root.join("Cargo.toml"));
     list.push(root.join("Cargo.lock"));
     // FNV-1a, 64 bit, over each file's relative path and bytes.
-    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
-    let mut eat = |bytes: &[u8]| {
-        for &b in bytes {
-            h ^= u64::from(b);
-            h = h.wrapping_mul(0x0100_0000_01b3);
-        }
-    };
+    let mut h = hash::Fnv1a::new();
+    let mut eat = |bytes: &[u8]| h.eat(bytes);
     for p in &list {
         let rel = p.strip_prefix(&root).unwrap_or(p);
         eat(rel.to_string_lossy().replace('\\', "/").as_bytes());
@@ -42,7 +41,10 @@ fn main() {
         }
         eat(&[0]);
     }
-    println!("cargo:rustc-env=BACKFILL_CREEP_SOURCE_HASH={h:016x}");
+    println!(
+        "cargo:rustc-env=BACKFILL_CREEP_SOURCE_HASH={:016x}",
+        h.value()
+    );
     println!("cargo:rerun-if-changed=src");
     println!("cargo:rerun-if-changed=Cargo.toml");
     println!("cargo:rerun-if-changed=Cargo.lock");

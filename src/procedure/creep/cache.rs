@@ -2,6 +2,7 @@
 //! description is unchanged (`specimen.json`, `ucs_cache.json`, keyed by an FNV-1a hash).
 
 use crate::error::{Error, Result};
+pub use crate::hash::{fnv1a, fnv1a_bytes};
 use crate::io::input::creep_scenario::CreepScenario;
 use crate::io::output::specimen::write_specimen;
 use crate::io::output::ucs::write_ucs;
@@ -11,21 +12,6 @@ use crate::procedure::ucs::{UcsResult, run_ucs};
 use crate::specimen::genesis::{self, Specimen};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
-
-/// 64-bit FNV-1a of `s`, hex.
-pub fn fnv1a(s: &str) -> String {
-    fnv1a_bytes(s.as_bytes())
-}
-
-/// 64-bit FNV-1a of `bytes`, hex.
-pub fn fnv1a_bytes(bytes: &[u8]) -> String {
-    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
-    for &b in bytes {
-        h ^= b as u64;
-        h = h.wrapping_mul(0x0000_0100_0000_01b3);
-    }
-    format!("{h:016x}")
-}
 
 /// The identity of a creep run: FNV-1a of the scenario's canonical TOML and of the
 /// specimen description it resolves to (preset and overrides), so that a change of a
@@ -138,13 +124,5 @@ mod tests {
         let preset = parse(DEFAULT_SCENARIO, "t.toml").unwrap();
         assert_ne!(scenario_hash(&preset, "t.toml"), one);
         std::fs::remove_dir_all(&dir).unwrap();
-    }
-
-    /// FNV-1a's published test vectors (64-bit): "" and "a".
-    #[test]
-    fn fnv1a_matches_the_reference_vectors() {
-        assert_eq!(fnv1a(""), "cbf29ce484222325");
-        assert_eq!(fnv1a("a"), "af63dc4c8601ec8c");
-        assert_eq!(fnv1a_bytes(b"foobar"), "85944171f73967e8");
     }
 }
