@@ -5,7 +5,7 @@
 //! `cargo bench --bench creep_run`
 
 use backfill_creep::io::input::creep_scenario::{CreepScenario, Progress};
-use backfill_creep::procedure::creep::run_creep_with;
+use backfill_creep::procedure::creep::CreepJob;
 use backfill_creep::procedure::ucs::run_ucs;
 use backfill_creep::specimen::genesis;
 use backfill_creep::specimen::spec::{Resolution, SpecimenSpec, SpecimenType};
@@ -26,7 +26,10 @@ fn main() {
     let u = run_ucs(&s, &sc.ucs).unwrap();
     let t2 = Instant::now();
     let out = std::env::temp_dir().join("backfill-creep-bench-creep-run");
-    let r = run_creep_with(&sc, "bench", &out, s.clone(), u).unwrap();
+    let r = CreepJob::new(&sc, "bench", &out)
+        .on(s.clone(), u)
+        .run()
+        .unwrap();
     let t3 = Instant::now();
     println!(
         "creep_run/type_I/test: {} balls; genesis {:.2} s, UCS {:.2} s, load + creep {:.2} s \

@@ -1,7 +1,6 @@
 //! The backfill-creep command line: parse, call the library, report.
 #![forbid(unsafe_code)]
 
-use backfill_creep::io::input::ucs::UcsSettings;
 use backfill_creep::io::input::{checkpoint, creep_scenario, scenario};
 use backfill_creep::io::output::specimen::summary_text;
 use backfill_creep::io::output::ucs::write_ucs;
@@ -9,6 +8,7 @@ use backfill_creep::io::peers::lammps;
 use backfill_creep::procedure::simulate::simulate;
 use backfill_creep::procedure::specimen;
 use backfill_creep::procedure::ucs::run_ucs;
+use backfill_creep::results::ucs::UcsSettings;
 use backfill_creep::specimen::spec::{
     HomogeneousMaterial, Resolution, RockModel, SpecimenSpec, SpecimenType,
 };
@@ -562,12 +562,9 @@ fn run(cli: Cli) -> Result<()> {
                     format!("{:?}", sc.specimen.resolution).to_lowercase()
                 ))
             });
-            let run = backfill_creep::procedure::creep::run_creep_controlled(
-                &sc,
-                &origin,
-                &out,
-                &sitting.control(),
-            )?;
+            let run = backfill_creep::procedure::creep::CreepJob::new(&sc, &origin, &out)
+                .control(sitting.control())
+                .run()?;
             let s = &run.summary;
             eprintln!(
                 "creep: {}; time to failure {} s (PSC time), stage {}, axial strain {:.4e}, \

@@ -27,11 +27,11 @@
 mod measured;
 
 use backfill_creep::io::input::creep_scenario::{CreepScenario, Progress, StageSpec, WaveFloor};
-use backfill_creep::io::input::ucs::UcsSettings;
-use backfill_creep::procedure::creep::{
-    CreepRun, RunControl, checkpoint, run_creep_with, run_creep_with_controlled,
-};
-use backfill_creep::procedure::ucs::{UcsResult, run_ucs};
+use backfill_creep::procedure::creep::{CreepJob, RunControl, checkpoint};
+use backfill_creep::procedure::ucs::run_ucs;
+use backfill_creep::results::creep::CreepRun;
+use backfill_creep::results::ucs::UcsResult;
+use backfill_creep::results::ucs::UcsSettings;
 use backfill_creep::specimen::genesis::{self, Specimen};
 use backfill_creep::specimen::spec::{Resolution, SpecimenSpec, SpecimenType};
 use serde_json::json;
@@ -87,7 +87,10 @@ fn run(t: SpecimenType, fraction: f64, name: &str, post: bool) -> CreepRun {
     if !post {
         sc.creep.post_failure_strain = 0.0;
     }
-    run_creep_with(&sc, name, &out_dir(name), s.clone(), u.clone()).unwrap()
+    CreepJob::new(&sc, name, &out_dir(name))
+        .on(s.clone(), u.clone())
+        .run()
+        .unwrap()
 }
 
 fn run_i() -> &'static CreepRun {
@@ -173,7 +176,7 @@ fn binned_rates(r: &CreepRun) -> Vec<f64> {
     let creep: Vec<_> = r
         .history
         .iter()
-        .filter(|h| h.phase == backfill_creep::procedure::creep::Phase::Creep)
+        .filter(|h| h.phase == backfill_creep::results::creep::Phase::Creep)
         .collect();
     let n = creep.len() - usize::from(r.summary.failure_time_s.is_some());
     let mut pts: Vec<(f64, f64)> = Vec::new();
@@ -255,14 +258,10 @@ fn halved_load_ramp_changes_ln_tf_within_the_ensemble_scatter() {
     let mut sc = scenario(SpecimenType::I, 0.8);
     sc.creep.post_failure_strain = 0.0;
     sc.creep.load_strain_rate_per_s *= 0.5;
-    let slow = run_creep_with(
-        &sc,
-        "ramp_half",
-        &out_dir("ramp_half"),
-        s.clone(),
-        u.clone(),
-    )
-    .unwrap();
+    let slow = CreepJob::new(&sc, "ramp_half", &out_dir("ramp_half"))
+        .on(s.clone(), u.clone())
+        .run()
+        .unwrap();
     let def = run_i();
     let d = slow.summary.failure_time_s.expect("failed").ln()
         - def.summary.failure_time_s.expect("failed").ln();
@@ -298,7 +297,7 @@ fn check_after_crack_floor(r: &CreepRun) -> usize {
     let creep: Vec<_> = r
         .history
         .iter()
-        .filter(|h| h.phase == backfill_creep::procedure::creep::Phase::Creep)
+        .filter(|h| h.phase == backfill_creep::results::creep::Phase::Creep)
         .collect();
     let mut after_crack = 0;
     // The last creep row is the lost equilibrium, not a reached one.
@@ -332,7 +331,7 @@ fn creep_cycles(r: &CreepRun) -> u64 {
     let mut c = r
         .history
         .iter()
-        .filter(|h| h.phase == backfill_creep::procedure::creep::Phase::Creep);
+        .filter(|h| h.phase == backfill_creep::results::creep::Phase::Creep);
     let first = c.next().unwrap().step;
     c.next_back().map_or(0, |h| h.step - first)
 }
@@ -350,14 +349,10 @@ fn after_crack_floor_waits_a_crossing_after_every_break() {
     sc.creep.post_failure_strain = 0.0;
     sc.creep.eq_wave_floor = WaveFloor::AfterCrack;
     sc.creep.psc.criterion = backfill_creep::dem::equilibrium::Criterion::Both;
-    let fast = run_creep_with(
-        &sc,
-        "after_crack",
-        &out_dir("after_crack"),
-        s.clone(),
-        u.clone(),
-    )
-    .unwrap();
+    let fast = CreepJob::new(&sc, "after_crack", &out_dir("after_crack"))
+        .on(s.clone(), u.clone())
+        .run()
+        .unwrap();
     let n = check_after_crack_floor(&fast);
     let def = run_i();
     let d = fast.summary.failure_time_s.expect("failed").ln()
@@ -432,14 +427,10 @@ fn graded_run() -> &'static CreepRun {
     static R: OnceLock<CreepRun> = OnceLock::new();
     R.get_or_init(|| {
         let (s, u) = prepared(SpecimenType::I);
-        run_creep_with(
-            &graded_scenario(),
-            "graded",
-            &out_dir("graded"),
-            s.clone(),
-            u.clone(),
-        )
-        .unwrap()
+        CreepJob::new(&graded_scenario(), "graded", &out_dir("graded"))
+            .on(s.clone(), u.clone())
+            .run()
+            .unwrap()
     })
 }
 
@@ -572,7 +563,10 @@ fn a_run_stopped_and_resumed_twice_ends_as_the_run_not_stopped() {
     };
     let mut stopped_at = Vec::new();
     for k in [n / 3, 2 * n / 3] {
-        let e = run_creep_with_controlled(&sc, "resumed", &dir, s.clone(), u.clone(), &stop_at(k))
+        let e = CreepJob::new(&sc, "resumed", &dir)
+            .on(s.clone(), u.clone())
+            .control(stop_at(k))
+            .run()
             .expect_err("stops before failure");
         let backfill_creep::Error::Interrupted { psc_time_s, .. } = e else {
             panic!("not an interruption: {e}");
@@ -594,15 +588,11 @@ fn a_run_stopped_and_resumed_twice_ends_as_the_run_not_stopped() {
     let other = out_dir("type_i_0.85_from_foreign_checkpoint");
     std::fs::create_dir_all(&other).unwrap();
     std::fs::copy(&ckpt, other.join("checkpoint.json")).unwrap();
-    let e = run_creep_with_controlled(
-        &scenario(SpecimenType::I, 0.85),
-        "other",
-        &other,
-        s.clone(),
-        u.clone(),
-        &stop_at(0),
-    )
-    .expect_err("stops at once");
+    let e = CreepJob::new(&scenario(SpecimenType::I, 0.85), "other", &other)
+        .on(s.clone(), u.clone())
+        .control(stop_at(0))
+        .run()
+        .expect_err("stops at once");
     assert!(
         matches!(e, backfill_creep::Error::Interrupted { psc_time_s, .. } if psc_time_s == 0.0),
         "{e}"
@@ -622,7 +612,10 @@ fn a_run_stopped_and_resumed_twice_ends_as_the_run_not_stopped() {
             accept_other_build: accept,
             ..stop_at(0)
         };
-        let e = run_creep_with_controlled(&sc, "resumed", &foreign, s.clone(), u.clone(), &control)
+        let e = CreepJob::new(&sc, "resumed", &foreign)
+            .on(s.clone(), u.clone())
+            .control(control.clone())
+            .run()
             .expect_err("stops at once");
         let backfill_creep::Error::Interrupted { psc_time_s, .. } = e else {
             panic!("not an interruption: {e}");
@@ -634,15 +627,11 @@ fn a_run_stopped_and_resumed_twice_ends_as_the_run_not_stopped() {
         }
     }
 
-    let r = run_creep_with_controlled(
-        &sc,
-        "resumed",
-        &dir,
-        s.clone(),
-        u.clone(),
-        &stop_at(u64::MAX),
-    )
-    .unwrap();
+    let r = CreepJob::new(&sc, "resumed", &dir)
+        .on(s.clone(), u.clone())
+        .control(stop_at(u64::MAX))
+        .run()
+        .unwrap();
     assert_eq!(r.summary.sittings, 3);
     assert!(!ckpt.exists(), "a finished run removes its checkpoint");
     let common = r.history.len().min(whole.history.len());
@@ -689,7 +678,7 @@ fn a_graded_run_stopped_in_each_stage_and_resumed_ends_as_the_run_not_stopped() 
         whole
             .history
             .iter()
-            .filter(|h| h.stage == k && h.phase == backfill_creep::procedure::creep::Phase::Creep)
+            .filter(|h| h.stage == k && h.phase == backfill_creep::results::creep::Phase::Creep)
             .count() as u64
     };
     let (n1, n2) = (rows_in(1), rows_in(2));
@@ -706,7 +695,10 @@ fn a_graded_run_stopped_in_each_stage_and_resumed_ends_as_the_run_not_stopped() 
             accept_other_build: false,
             status: None,
         };
-        let e = run_creep_with_controlled(&sc, "graded", &dir, s.clone(), u.clone(), &control)
+        let e = CreepJob::new(&sc, "graded", &dir)
+            .on(s.clone(), u.clone())
+            .control(control.clone())
+            .run()
             .expect_err("stops before failure");
         let backfill_creep::Error::Interrupted { psc_time_s, .. } = e else {
             panic!("not an interruption: {e}");
@@ -714,7 +706,10 @@ fn a_graded_run_stopped_in_each_stage_and_resumed_ends_as_the_run_not_stopped() 
         stages_stopped.push(1 + usize::from(psc_time_s >= whole.summary.stages[0].end_s));
     }
     assert_eq!(stages_stopped, [1, 2], "one stop in each stage");
-    let r = run_creep_with(&sc, "graded", &dir, s.clone(), u.clone()).unwrap();
+    let r = CreepJob::new(&sc, "graded", &dir)
+        .on(s.clone(), u.clone())
+        .run()
+        .unwrap();
     assert_eq!(r.summary.sittings, 3);
     assert!(
         js(&r.history) == js(&whole.history),
@@ -849,7 +844,9 @@ fn bad_input_names_the_field() {
         stress_fraction_of_ucs: None,
         duration_s: None,
     };
-    let e = run_creep_with(&sc, "bad.toml", &out_dir("bad"), s.clone(), u.clone())
+    let e = CreepJob::new(&sc, "bad.toml", &out_dir("bad"))
+        .on(s.clone(), u.clone())
+        .run()
         .unwrap_err()
         .to_string();
     assert!(
@@ -903,7 +900,7 @@ fn bad_input_names_the_field() {
 /// the rows are marked post-failure after every creep row.
 #[test]
 fn post_failure_stage_reaches_its_strain_target() {
-    use backfill_creep::procedure::creep::Phase;
+    use backfill_creep::results::creep::Phase;
     for r in [run_i(), run_ii()] {
         let s = &r.summary;
         let p = s

@@ -49,10 +49,12 @@ mod measured;
 
 use backfill_creep::dem::equilibrium::Criterion;
 use backfill_creep::io::input::creep_scenario::{CreepScenario, Progress, StageSpec, WaveFloor};
-use backfill_creep::io::input::ucs::UcsSettings;
-use backfill_creep::procedure::creep::{CreepRun, Phase, run_creep_with};
+use backfill_creep::procedure::creep::CreepJob;
 use backfill_creep::procedure::parallel::map;
-use backfill_creep::procedure::ucs::{UcsResult, run_ucs};
+use backfill_creep::procedure::ucs::run_ucs;
+use backfill_creep::results::creep::{CreepRun, Phase};
+use backfill_creep::results::ucs::UcsResult;
+use backfill_creep::results::ucs::UcsSettings;
 use backfill_creep::specimen::genesis::{self, Specimen};
 use backfill_creep::specimen::spec::{Resolution, SpecimenSpec, SpecimenType};
 use std::io::Write;
@@ -274,14 +276,10 @@ fn creep_ensemble_converges() {
         let (s, u) = &specimens[ki];
         let c = if change == "noise" { "default" } else { change };
         let name = format!("{}-{change}-{seed}", t.label());
-        let r = run_creep_with(
-            &scenario(base, t, seed, c),
-            &name,
-            &dir.join(&name),
-            s.clone(),
-            u.clone(),
-        )
-        .unwrap();
+        let r = CreepJob::new(&scenario(base, t, seed, c), &name, &dir.join(&name))
+            .on(s.clone(), u.clone())
+            .run()
+            .unwrap();
         let q = quantities(&r);
         eprintln!(
             "[{:6.0} s] type {} {change} seed {seed}: {q:?} ({}, {:.0} s)",

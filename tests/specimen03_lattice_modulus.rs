@@ -215,8 +215,8 @@ fn slope(points: &[(f64, f64)]) -> f64 {
 /// 0.1/s) to an axial strain of 1e-4 (no bond breaks), least-squares slopes of stress
 /// and lateral strain over 3e-5 to 1e-4 (the same window as L7).
 fn initial_moduli(s: &backfill_creep::specimen::genesis::Specimen) -> (f64, f64) {
-    use backfill_creep::io::input::ucs::UcsSettings;
     use backfill_creep::procedure::ucs::run_ucs;
+    use backfill_creep::results::ucs::UcsSettings;
     let e0 = s.axial_strain();
     let r = run_ucs(
         s,
@@ -228,7 +228,7 @@ fn initial_moduli(s: &backfill_creep::specimen::genesis::Specimen) -> (f64, f64)
     )
     .expect("UCS");
     assert_eq!(r.cracks_tension + r.cracks_shear, 0, "elastic range");
-    let sel = |f: &dyn Fn(&backfill_creep::procedure::ucs::UcsPoint) -> f64| -> Vec<(f64, f64)> {
+    let sel = |f: &dyn Fn(&backfill_creep::results::ucs::UcsPoint) -> f64| -> Vec<(f64, f64)> {
         r.curve
             .iter()
             .filter(|p| p.axial_strain - e0 >= 3e-5)

@@ -36,8 +36,8 @@
 mod measured;
 
 use backfill_creep::dem::world::order::mean_storage_neighbour_distance;
-use backfill_creep::io::input::ucs::UcsSettings;
 use backfill_creep::procedure::ucs::run_ucs;
+use backfill_creep::results::ucs::UcsSettings;
 use backfill_creep::specimen::genesis::{self, Specimen};
 use backfill_creep::specimen::spec::{BallOrder, Resolution, SpecimenSpec, SpecimenType};
 use std::collections::BTreeMap;

@@ -18,8 +18,8 @@
 
 mod measured;
 
-use backfill_creep::io::input::ucs::UcsSettings;
 use backfill_creep::procedure::ucs::run_ucs;
+use backfill_creep::results::ucs::UcsSettings;
 use backfill_creep::specimen::genesis;
 use backfill_creep::specimen::spec::{HomogeneousMaterial, Resolution, SpecimenSpec, SpecimenType};
 

@@ -6,8 +6,8 @@
 //! that was exported, bit for bit.
 
 mod measured;
-use backfill_creep::io::input::ucs::UcsSettings;
 use backfill_creep::procedure::ucs::run_ucs;
+use backfill_creep::results::ucs::UcsSettings;
 use backfill_creep::specimen::genesis::build;
 use backfill_creep::specimen::spec::{Resolution, SpecimenSpec, SpecimenType};
 use std::f64::consts::PI;

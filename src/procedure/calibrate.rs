@@ -39,9 +39,9 @@
 use crate::error::{Error, Result};
 use crate::io::input::creep_scenario::{CreepScenario, Progress, StageSpec};
 use crate::io::output::calibration::write_outputs;
-use crate::procedure::creep::{obtain_specimen, obtain_ucs, run_creep_with};
+use crate::procedure::creep::{CreepJob, obtain_specimen, obtain_ucs};
 use crate::procedure::parallel::map;
-use crate::procedure::ucs::UcsResult;
+use crate::results::ucs::UcsResult;
 use crate::specimen::genesis::Specimen;
 use crate::specimen::spec::SpecimenType;
 use crate::validate::{MAX_ITEMS, Range};
@@ -482,7 +482,9 @@ impl Job<'_> {
             let dir = out
                 .join("trials")
                 .join(format!("{}-beta2-{b}-seed-{seed}", type_dir(t)));
-            let run = run_creep_with(&sc, origin, &dir, specimen, p.ucs.clone())?;
+            let run = CreepJob::new(&sc, origin, &dir)
+                .on(specimen, p.ucs.clone())
+                .run()?;
             let s = &run.summary;
             let trial = Trial {
                 role: role.into(),
@@ -490,7 +492,7 @@ impl Job<'_> {
                 beta2: b,
                 seed,
                 failure_time_s: s.failure_time_s,
-                status: s.status.clone(),
+                status: s.status.to_string(),
                 stress_pa: set.stress_fraction * p.ucs.peak_stress_pa,
                 ucs_pa: p.ucs.peak_stress_pa,
                 corrosion_steps: s.corrosion_steps,

@@ -12,50 +12,9 @@
 //! starting stress), or at `max_strain`.
 
 use crate::error::Result;
-use crate::io::input::ucs::UcsSettings;
+use crate::results::ucs::{UcsPoint, UcsResult, UcsSettings};
 use crate::specimen::genesis::{BOTTOM, Specimen, TOP};
 use glam::DVec3;
-use serde::{Deserialize, Serialize};
-
-/// One point of the curve.
-#[derive(Clone, Copy, Debug, Serialize, Deserialize, PartialEq)]
-pub struct UcsPoint {
-    /// Step.
-    pub step: u64,
-    /// Axial strain, shortening positive.
-    pub axial_strain: f64,
-    /// Lateral strain, expansion positive.
-    pub lateral_strain: f64,
-    /// Axial stress, Pa, compression positive.
-    pub axial_stress_pa: f64,
-    /// Tension cracks so far.
-    pub cracks_tension: usize,
-    /// Shear cracks so far.
-    pub cracks_shear: usize,
-}
-
-/// The result of a UCS test.
-#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
-pub struct UcsResult {
-    /// Settings used.
-    pub settings: UcsSettings,
-    /// Peak axial stress, Pa.
-    pub peak_stress_pa: f64,
-    /// Axial strain at the peak.
-    pub strain_at_peak: f64,
-    /// Young's modulus, Pa.
-    pub youngs_modulus_pa: f64,
-    /// Poisson's ratio.
-    pub poisson_ratio: f64,
-    /// Tension cracks at the end.
-    pub cracks_tension: usize,
-    /// Shear cracks at the end.
-    pub cracks_shear: usize,
-    /// Steps taken.
-    pub steps: u64,
-    /// The curve.
-    pub curve: Vec<UcsPoint>,
-}
 
 /// Run a UCS test on a copy of `specimen`.
 pub fn run_ucs(specimen: &Specimen, settings: &UcsSettings) -> Result<UcsResult> {

@@ -15,15 +15,14 @@
 //! * **Shared specimens.** Cases with the same specimen and UCS settings (they differ
 //!   only in stress or creep settings) share one genesis and UCS, built once (under
 //!   `DIR/specimens/<key>/`, reused on resume through the creep job's caches) and
-//!   handed to [`crate::procedure::creep::run_creep_with`].
+//!   handed to [`crate::procedure::creep::CreepJob::on`].
 
 use super::spec::{Case, Study};
 use super::table;
 use crate::error::{Error, Result};
-use crate::procedure::creep::{
-    HistoryRow, RunControl, StatusSlot, obtain_specimen, obtain_ucs, run_creep_with_controlled,
-};
-use crate::procedure::ucs::UcsResult;
+use crate::procedure::creep::{CreepJob, RunControl, StatusSlot, obtain_specimen, obtain_ucs};
+use crate::results::creep::HistoryRow;
+use crate::results::ucs::UcsResult;
 use crate::specimen::genesis::Specimen;
 use std::collections::BTreeMap;
 use std::path::Path;
@@ -269,18 +268,14 @@ fn run_case(
         toml::to_string(&c.scenario).expect("a scenario serialises"),
     )
     .map_err(|e| Error::io(&p, e))?;
-    let run = run_creep_with_controlled(
-        &c.scenario,
-        &origin,
-        &dir,
-        prepared.0.clone(),
-        prepared.1.clone(),
-        control,
-    )?;
+    let run = CreepJob::new(&c.scenario, &origin, &dir)
+        .on(prepared.0.clone(), prepared.1.clone())
+        .control(control.clone())
+        .run()?;
     write_done(&dir, &run.summary.scenario_hash)?;
     let _ = std::fs::remove_file(dir.join("error.txt"));
     Ok(match run.summary.failure_time_s {
         Some(t) => format!("failed at {t:.4e} s PSC time"),
-        None => run.summary.status.clone(),
+        None => run.summary.status.to_string(),
     })
 }

@@ -10,7 +10,8 @@
 
 use crate::dem::corrosion::PscSettings;
 use crate::error::{Error, Result};
-use crate::io::input::ucs::UcsSettings;
+pub use crate::results::creep::WaveFloor;
+use crate::results::ucs::UcsSettings;
 use crate::specimen::spec::{Resolution, RockModel, SpecimenSpec, SpecimenType};
 use crate::validate::{self, MAX_ITEMS, MAX_STEPS, Range, Validator, deserialize_toml};
 use serde::{Deserialize, Serialize};
@@ -90,24 +91,6 @@ pub struct StageSpec {
     /// Duration in PSC time, s; none (last stage only) means until failure.
     #[serde(default)]
     pub duration_s: Option<f64>,
-}
-
-/// Which equilibria of the creep stage must run `eq_min_wave_crossings` stress-wave
-/// crossings.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum WaveFloor {
-    /// Every equilibrium runs the crossings before its first check. The default (C14
-    /// in VALIDATION.md).
-    #[default]
-    Every,
-    /// Only an equilibrium in which (or in whose corrosion step) a bond broke: it
-    /// cannot pass until the crossings have run since the last break. The others are
-    /// checked from `psc.min_eq_steps` on, and are left to the ratio test, so pair this
-    /// with `psc.criterion = "both"` (the maximum ratio sees a body left unbalanced).
-    /// About three times faster; its seed means agree with the default's, but single
-    /// seeds can take another branch (C14).
-    AfterCrack,
 }
 
 /// Loading and corrosion.

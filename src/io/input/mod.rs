@@ -4,7 +4,6 @@
 //! * [`scenario`]: `simulate` scenario files (serde schema, world building, `[psc]`);
 //! * [`creep_scenario`]: the creep TOML (with its specimen description) and its
 //!   embedded default;
-//! * [`ucs`]: the settings of a UCS test (the creep TOML's `[ucs]`, the `ucs` command);
 //! * [`checkpoint`]: the exact JSON state a run resumes from. It is written too (by
 //!   `simulate --checkpoint`), but it is the state file read back to resume, so its
 //!   writer and reader sit together here, on the input side.
@@ -12,4 +11,3 @@
 pub mod checkpoint;
 pub mod creep_scenario;
 pub mod scenario;
-pub mod ucs;

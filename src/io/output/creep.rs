@@ -9,8 +9,7 @@ use crate::io::output::figures::{
 };
 use crate::io::output::{csv_err, num};
 use crate::monitor::RockDisplacement;
-use crate::procedure::creep::fits::creep_record;
-use crate::procedure::creep::{CreepRun, HistoryRow, Phase};
+use crate::results::creep::{CreepRun, HistoryRow, Phase, creep_record};
 use std::io::Write;
 use std::path::Path;
 

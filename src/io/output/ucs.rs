@@ -2,7 +2,7 @@
 
 use crate::error::{Error, Result};
 use crate::io::output::{csv_err, num};
-use crate::procedure::ucs::UcsResult;
+use crate::results::ucs::UcsResult;
 
 /// Write ucs.csv (the curve) and ucs.json (the result with its curve) into `out`.
 pub fn write_ucs(r: &UcsResult, out: &std::path::Path) -> Result<()> {

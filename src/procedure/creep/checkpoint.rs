@@ -24,11 +24,11 @@
 
 use super::load::Loaded;
 use super::monitoring::MonitorState;
-use super::{PhaseTimes, StageRun};
 use crate::dem::corrosion::PscState;
 use crate::dem::equilibrium::Ratios;
 use crate::dem::world::World;
 use crate::error::{Error, Result};
+use crate::results::creep::{PhaseTimes, StageRun};
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};

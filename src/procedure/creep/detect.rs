@@ -1,23 +1,6 @@
 //! Creep-stage detection from the strain rate of the creep curve.
 
-use super::HistoryRow;
-use serde::{Deserialize, Serialize};
-
-/// Creep-stage boundaries detected from the strain rate (PSC time, s; see
-/// [`detect_stages`]).
-#[derive(Clone, Debug, Default, Serialize, Deserialize, PartialEq)]
-pub struct CreepStages {
-    /// End of decelerating (primary) creep.
-    pub primary_end_s: Option<f64>,
-    /// Start of accelerating (tertiary) creep.
-    pub tertiary_start_s: Option<f64>,
-    /// The smallest strain rate (steady creep), 1/s.
-    pub min_rate_per_s: Option<f64>,
-    /// Mean strain rate over the first fifth of the creep time, 1/s.
-    pub early_rate_per_s: Option<f64>,
-    /// Mean strain rate over the last fifth before failure, 1/s.
-    pub late_rate_per_s: Option<f64>,
-}
+use crate::results::creep::{CreepStages, HistoryRow};
 
 /// Creep stages from the strain rate of the creep rows: the creep time (end of
 /// loading to the last equilibrium) is cut into 20 equal bins, the strain interpolated

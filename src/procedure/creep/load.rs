@@ -5,18 +5,20 @@
 //! passes (a failure during loading). The servo's speed limit is the load strain rate
 //! times the specimen height (see [`platen_speed`]).
 
-use super::{Phase, Sinks};
+use super::Sinks;
 use crate::dem::world::World;
 use crate::error::Result;
 use crate::io::input::creep_scenario::CreepScenario;
+use crate::results::creep::{Phase, RunStatus};
 use crate::specimen::genesis::TOP;
 use serde::{Deserialize, Serialize};
 
 /// What the load stage leaves for the creep stages.
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub(super) struct Loaded {
-    /// Empty, or why loading failed.
-    pub status: String,
+    /// None, or why loading failed (the checkpoint keeps the sentence, "" for none).
+    #[serde(with = "crate::results::creep::optional_status")]
+    pub status: Option<RunStatus>,
     /// Axial strain at the end of loading.
     pub after_load: f64,
     /// Intact bonds at the end of loading.
@@ -42,7 +44,7 @@ pub(super) fn load_stage(
     let load_start = w.step;
     let cracks_before = w.cracks.len();
     let test = sc.creep.psc.equilibrium_test();
-    let mut status = String::new();
+    let mut status = None;
     loop {
         w.run(100)?;
         let f = w.wall_compression(TOP);
@@ -55,11 +57,10 @@ pub(super) fn load_stage(
             break;
         }
         if w.step - load_start >= sc.creep.max_load_steps {
-            status = format!(
-                "failed during loading: no equilibrium at {:.3} MPa within {} cycles",
-                stress / 1e6,
-                sc.creep.max_load_steps
-            );
+            status = Some(RunStatus::LoadingFailed {
+                stress_pa: stress,
+                max_cycles: sc.creep.max_load_steps,
+            });
             break;
         }
     }

@@ -48,10 +48,9 @@ pub mod stages;
 
 pub use cache::{fnv1a, obtain_specimen, obtain_ucs};
 pub use checkpoint::{RunControl, StatusSlot};
-pub use detect::{CreepStages, detect_stages};
+pub use detect::detect_stages;
 
-use crate::dem::energy::EnergyReport;
-use crate::dem::equilibrium::{Criterion, Ratios};
+use crate::dem::equilibrium::Ratios;
 use crate::dem::world::World;
 use crate::dem::world::servo::Servo;
 use crate::error::{Error, Result};
@@ -59,278 +58,103 @@ use crate::io::input::creep_scenario::{CreepScenario, WaveFloor};
 use crate::io::output::creep::write_outputs;
 use crate::io::output::simulate::Outputs;
 use crate::io::output::vtu::{PvdWriter, rock_id_per_ball, write_balls_vtu};
-use crate::monitor::RockDisplacement;
-use crate::procedure::ucs::UcsResult;
+use crate::results::creep::{
+    CrackSummary, CreepRun, CreepSummary, EquilibriumSummary, HistoryRow, Kinematics, Phase,
+    PhaseTimes,
+};
+use crate::results::ucs::UcsResult;
 use crate::specimen::genesis::Specimen;
 use crate::specimen::genesis::TOP;
 use glam::DVec3;
 use progress::Reporter;
-use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-/// One history row (one equilibrium).
-#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
-pub struct HistoryRow {
-    /// PSC time, s.
-    pub psc_time_s: f64,
-    /// DEM step.
-    pub step: u64,
-    /// Stage: 0 for the instantaneous load, then 1, 2, ... for the creep stages, and
-    /// one more for the post-failure stage.
-    pub stage: usize,
-    /// What the row belongs to: load, creep or post-failure.
-    pub phase: Phase,
-    /// Axial stress on the platens, Pa, compression positive.
-    pub axial_stress_pa: f64,
-    /// Axial strain, shortening positive (from the specimen's reference state).
-    pub axial_strain: f64,
-    /// Lateral strain, expansion positive.
-    pub lateral_strain: f64,
-    /// Volumetric strain `ε_a − 2 ε_lat`, compaction positive.
-    pub volumetric_strain: f64,
-    /// Tension cracks so far.
-    pub cracks_tension: usize,
-    /// Shear cracks so far.
-    pub cracks_shear: usize,
-    /// Cracks in cement-cement bonds outside the joint band.
-    pub cracks_matrix: usize,
-    /// Cracks in rock-cement bonds.
-    pub cracks_interface: usize,
-    /// Cracks in rock-rock bonds (bonded clusters).
-    pub cracks_rock: usize,
-    /// Cracks in cement-cement bonds inside the joint band (not in `cracks_matrix`).
-    pub cracks_joint_band: usize,
-    /// Slip of the rocks above the joint relative to those below, down the dip, m
-    /// ([`crate::monitor::joint_kinematics`]).
-    pub joint_slip_m: f64,
-    /// Opening of the joint (relative centroid displacement along its normal), m.
-    pub joint_opening_m: f64,
-    /// Mean outward radial displacement of all rocks in the lower half, m.
-    pub lower_rocks_radial_m: f64,
-    /// Mean outward radial displacement of the lateral surface (gauge balls), m.
-    pub surface_radial_m: f64,
-    /// The energy ledger.
-    pub energy: EnergyReport,
+/// One creep run: the one entry point of the creep experiment.
+///
+/// A job names its scenario (`origin` names the scenario's source in errors) and its
+/// output folder; by default it builds the specimen and measures its UCS (or reads both
+/// from the folder's cache, [`cache`]), checkpoints every 10 min of wall time and
+/// resumes from a checkpoint of the same scenario in the folder ([`checkpoint`]).
+/// [`CreepJob::on`] gives it a specimen and its UCS instead (callers that share one
+/// specimen between runs: studies, calibrations, tests; the scenario's specimen and UCS
+/// sections are then not used), [`CreepJob::control`] its checkpoint interval, stop
+/// deadline and status slot.
+///
+/// ```no_run
+/// # use backfill_creep::procedure::creep::CreepJob;
+/// # use backfill_creep::io::input::creep_scenario::{parse, DEFAULT_SCENARIO};
+/// let sc = parse(DEFAULT_SCENARIO, "default.toml")?;
+/// let run = CreepJob::new(&sc, "default.toml", "out/creep".as_ref()).run()?;
+/// println!("{}", run.summary.status);
+/// # Ok::<(), backfill_creep::Error>(())
+/// ```
+#[derive(Clone, Debug)]
+pub struct CreepJob<'a> {
+    sc: &'a CreepScenario,
+    origin: &'a str,
+    out: &'a Path,
+    given: Option<(Specimen, UcsResult)>,
+    control: RunControl,
 }
 
-/// The part of the experiment a row belongs to.
-#[derive(Clone, Copy, Debug, Serialize, Deserialize, PartialEq, Eq)]
-#[serde(rename_all = "snake_case")]
-pub enum Phase {
-    /// The instantaneous load.
-    Load,
-    /// Creep with corrosion (equilibria).
-    Creep,
-    /// After failure: corrosion frozen, platen under displacement control.
-    PostFailure,
-}
-
-impl Phase {
-    /// The label written in the CSV files.
-    pub fn label(self) -> &'static str {
-        match self {
-            Phase::Load => "load",
-            Phase::Creep => "creep",
-            Phase::PostFailure => "post_failure",
+impl<'a> CreepJob<'a> {
+    /// The creep experiment of `sc` (from `origin`) into folder `out`.
+    pub fn new(sc: &'a CreepScenario, origin: &'a str, out: &'a Path) -> Self {
+        CreepJob {
+            sc,
+            origin,
+            out,
+            given: None,
+            control: RunControl::default(),
         }
     }
-}
 
-/// A stage as run.
-#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
-pub struct StageRun {
-    /// Axial stress, Pa.
-    pub stress_pa: f64,
-    /// PSC time at the start, s.
-    pub start_s: f64,
-    /// PSC time at the end, s.
-    pub end_s: f64,
-    /// How it ended.
-    pub end: String,
-}
+    /// Run on `specimen` with its UCS `ucs` instead of building them.
+    pub fn on(mut self, specimen: Specimen, ucs: UcsResult) -> Self {
+        self.given = Some((specimen, ucs));
+        self
+    }
 
-/// summary.json.
-#[derive(Clone, Debug, Serialize)]
-pub struct CreepSummary {
-    /// Crate version.
-    pub version: String,
-    /// `failed`, `no failure` (stages ended) or the error that stopped the run.
-    pub status: String,
-    /// Specimen type.
-    pub specimen_type: String,
-    /// Seed.
-    pub seed: u64,
-    /// FNV-1a hash of the scenario's canonical TOML and its resolved specimen
-    /// description ([`cache::scenario_hash`]).
-    pub scenario_hash: String,
-    /// Time to failure in PSC time, s (none if it did not fail).
-    pub failure_time_s: Option<f64>,
-    /// Stage reached (1-based).
-    pub stage_reached: usize,
-    /// Stages as run.
-    pub stages: Vec<StageRun>,
-    /// Axial strain at the last equilibrium before failure (or at the end).
-    pub axial_strain_at_end: f64,
-    /// Lateral strain at the same point.
-    pub lateral_strain_at_end: f64,
-    /// Volumetric strain at the same point.
-    pub volumetric_strain_at_end: f64,
-    /// Axial strain at the end of loading.
-    pub axial_strain_after_load: f64,
-    /// Creep stages from the strain rate.
-    pub creep_stages: CreepStages,
-    /// UCS of the specimen, Pa.
-    pub ucs_pa: f64,
-    /// Monitored rocks and their displacement at the last equilibrium.
-    pub monitored_rocks: Vec<RockDisplacement>,
-    /// Mean outward lateral displacement of the monitored rocks, m.
-    pub monitored_mean_lateral_m: f64,
-    /// Mean axial displacement of the monitored rocks, m.
-    pub monitored_mean_axial_m: f64,
-    /// Tension and shear cracks at the end.
-    pub cracks: (usize, usize),
-    /// Balls.
-    pub balls: usize,
-    /// Bonds at the start of creep.
-    pub bonds: usize,
-    /// Corrosion steps.
-    pub corrosion_steps: u64,
-    /// DEM steps of loading and creep.
-    pub dem_steps: u64,
-    /// Strain rate of the load stage (platen speed limit over the height), 1/s.
-    pub load_strain_rate_per_s: f64,
-    /// Bonds broken during the load stage.
-    pub bonds_broken_in_loading: usize,
-    /// Failure-mode kinematics at the last equilibrium before failure.
-    pub kinematics_at_last_equilibrium: Kinematics,
-    /// Failure-mode kinematics at the end of the run (after the post-failure stage).
-    pub kinematics_at_end: Kinematics,
-    /// Cracks by place and by angle to the joint, per phase.
-    pub crack_classes: CrackSummary,
-    /// The post-failure stage, if one ran.
-    pub post_failure: Option<post_failure::PostFailure>,
-    /// The equilibria between corrosion steps: cycles and ratios reached.
-    pub equilibrium: EquilibriumSummary,
-    /// Wall time of the whole run, s (up to summary.json; the files follow), summed
-    /// over its sittings.
-    pub wall_time_s: f64,
-    /// Command runs the creep run took: 1, or more when it was stopped and resumed
-    /// from a checkpoint ([`checkpoint`]).
-    pub sittings: u32,
-    /// Source hashes of the builds that ran it (build.rs): one, unless a checkpoint
-    /// was resumed by another build (`--resume-other-build`).
-    pub builds: Vec<String>,
-    /// Wall time per phase, s.
-    pub phase_wall_times_s: PhaseTimes,
-    /// Eq (2) and eq (7) fitted to the creep curve
-    /// ([`crate::creep_law::record::fit_creep_record`]), with the reason for any fit that
-    /// failed; none if fitting is switched off.
-    pub fits: Option<crate::creep_law::record::CreepFitReport>,
-}
+    /// Checkpoints, stop and status as `control` sets them.
+    pub fn control(mut self, control: RunControl) -> Self {
+        self.control = control;
+        self
+    }
 
-/// Wall time per phase of a creep run, s (0 for a phase that did not run or was read
-/// from the cache: a cached specimen or UCS costs only its reading).
-#[derive(Clone, Copy, Debug, Default, Serialize, Deserialize)]
-pub struct PhaseTimes {
-    /// Genesis (or reading the cached specimen).
-    pub specimen: f64,
-    /// The UCS test (or reading its cache).
-    pub ucs: f64,
-    /// The instantaneous load stage.
-    pub load: f64,
-    /// The creep stages to failure.
-    pub creep: f64,
-    /// The post-failure stage and its snapshots.
-    pub post_failure: f64,
-    /// The final snapshot and energy row, stage detection and the creep-law fits.
-    pub fits: f64,
-}
-
-/// Everything a creep run produced (also written to its folder).
-#[derive(Clone, Debug)]
-pub struct CreepRun {
-    /// The specimen it started from.
-    pub specimen: Specimen,
-    /// The UCS result.
-    pub ucs: UcsResult,
-    /// History rows, one per equilibrium.
-    pub history: Vec<HistoryRow>,
-    /// Rock displacements at each history row (same order), by ascending rock id.
-    pub rocks: Vec<Vec<RockDisplacement>>,
-    /// Every crack with its place and angle to the joint.
-    pub crack_classes: Vec<monitoring::CrackClass>,
-    /// Summary.
-    pub summary: CreepSummary,
-    /// The final state.
-    pub world: World,
-}
-
-/// Run the creep experiment of `sc` into folder `out` (checkpointing every 10 min of
-/// wall time, resuming from a checkpoint of the same scenario in `out`).
-pub fn run_creep(sc: &CreepScenario, origin: &str, out: &Path) -> Result<CreepRun> {
-    run_creep_controlled(sc, origin, out, &RunControl::default())
-}
-
-/// [`run_creep`] with its checkpoints and stop set by `control` ([`checkpoint`]).
-pub fn run_creep_controlled(
-    sc: &CreepScenario,
-    origin: &str,
-    out: &Path,
-    control: &RunControl,
-) -> Result<CreepRun> {
-    let t0 = Instant::now();
-    sc.validate(origin)?;
-    std::fs::create_dir_all(out).map_err(|e| Error::io(out, e))?;
-    let mut rep = Reporter::new(sc.output.progress);
-    rep.line("creep: building the specimen (or reading it from the cache)");
-    let mut times = PhaseTimes::default();
-    let specimen = obtain_specimen(sc, origin, out)?;
-    times.specimen = t0.elapsed().as_secs_f64();
-    rep.line(&crate::io::output::specimen::summary_text(&specimen));
-    rep.line("creep: measuring the UCS (or reading it from the cache)");
-    let ucs = obtain_ucs(sc, &specimen, out)?;
-    times.ucs = t0.elapsed().as_secs_f64() - times.specimen;
-    run_creep_on(sc, origin, out, specimen, ucs, rep, t0, times, control)
-}
-
-/// Run the creep stages of `sc` on a given specimen and its UCS (for callers that
-/// share one specimen between runs, such as tests). The specimen and UCS sections of
-/// `sc` are not used.
-pub fn run_creep_with(
-    sc: &CreepScenario,
-    origin: &str,
-    out: &Path,
-    specimen: Specimen,
-    ucs: UcsResult,
-) -> Result<CreepRun> {
-    run_creep_with_controlled(sc, origin, out, specimen, ucs, &RunControl::default())
-}
-
-/// [`run_creep_with`] with its checkpoints and stop set by `control` ([`checkpoint`]).
-pub fn run_creep_with_controlled(
-    sc: &CreepScenario,
-    origin: &str,
-    out: &Path,
-    specimen: Specimen,
-    ucs: UcsResult,
-    control: &RunControl,
-) -> Result<CreepRun> {
-    sc.validate(origin)?;
-    std::fs::create_dir_all(out).map_err(|e| Error::io(out, e))?;
-    let rep = Reporter::new(sc.output.progress);
-    run_creep_on(
-        sc,
-        origin,
-        out,
-        specimen,
-        ucs,
-        rep,
-        Instant::now(),
-        PhaseTimes::default(),
-        control,
-    )
+    /// Run it: the specimen and UCS (unless given), the load, the creep stages to
+    /// failure, the post-failure stage, the fits and every output.
+    pub fn run(self) -> Result<CreepRun> {
+        let t0 = Instant::now();
+        let (sc, origin, out) = (self.sc, self.origin, self.out);
+        sc.validate(origin)?;
+        std::fs::create_dir_all(out).map_err(|e| Error::io(out, e))?;
+        let mut rep = Reporter::new(sc.output.progress);
+        let mut times = PhaseTimes::default();
+        let (specimen, ucs) = match self.given {
+            Some(given) => given,
+            None => {
+                rep.line("creep: building the specimen (or reading it from the cache)");
+                let specimen = obtain_specimen(sc, origin, out)?;
+                times.specimen = t0.elapsed().as_secs_f64();
+                rep.line(&crate::io::output::specimen::summary_text(&specimen));
+                rep.line("creep: measuring the UCS (or reading it from the cache)");
+                let ucs = obtain_ucs(sc, &specimen, out)?;
+                times.ucs = t0.elapsed().as_secs_f64() - times.specimen;
+                (specimen, ucs)
+            }
+        };
+        let job = Job {
+            sc,
+            origin,
+            out,
+            specimen: &specimen,
+            control: &self.control,
+            t0,
+        };
+        job.run(&ucs, rep, times)
+    }
 }
 
 /// Where a run's rows, progress, snapshots and simulate-style outputs go.
@@ -384,203 +208,283 @@ fn stage_stresses(sc: &CreepScenario, origin: &str, ucs: &UcsResult) -> Result<V
     Ok(stresses)
 }
 
-#[allow(clippy::too_many_arguments)]
-fn run_creep_on(
-    sc: &CreepScenario,
-    origin: &str,
-    out: &Path,
-    specimen: Specimen,
-    ucs: UcsResult,
-    mut rep: Reporter,
+/// A creep run under way: what every phase reads.
+struct Job<'j> {
+    sc: &'j CreepScenario,
+    origin: &'j str,
+    out: &'j Path,
+    specimen: &'j Specimen,
+    control: &'j RunControl,
+    /// The start of this sitting.
     t0: Instant,
-    mut times: PhaseTimes,
-    control: &RunControl,
-) -> Result<CreepRun> {
-    rep.status = control.status.clone();
-    rep.line(&format!(
-        "creep: UCS {:.3} MPa, E {:.2} GPa",
-        ucs.peak_stress_pa / 1e6,
-        ucs.youngs_modulus_pa / 1e9
-    ));
-    let stresses = stage_stresses(sc, origin, &ucs)?;
+}
 
-    let hash = cache::scenario_hash(sc, origin);
-    let ckpt_path = out.join(checkpoint::FILE);
-    let (saved, ignored) = checkpoint::read(&ckpt_path, &hash, control.accept_other_build)?;
-    if let Some(why) = ignored {
-        rep.line(&format!(
-            "creep: ignoring {} ({why}); starting afresh",
-            ckpt_path.display()
-        ));
-    }
-    let vtu_dir = out.join("vtu");
-    std::fs::create_dir_all(&vtu_dir).map_err(|e| Error::io(&vtu_dir, e))?;
-    let area = PI * specimen.spec.radius_m.powi(2);
-    let fail_strain = sc.creep.failure_strain_factor * ucs.strain_at_peak;
-    let (mut w, mut sinks, state, resume) = match saved {
-        Some(saved) => resume_from(saved, &specimen, out, rep, vtu_dir, &ckpt_path)?,
-        None => start_fresh(
-            sc, &specimen, &ucs, &stresses, area, out, rep, vtu_dir, times,
-        )?,
-    };
-    let (eq_floor, wave_cycles) = (state.eq_floor, state.wave_cycles);
-    let after_load = state.loaded.after_load;
-    let phase = Instant::now();
-    let mut ckpt = checkpoint::Checkpointer {
-        path: ckpt_path.clone(),
-        control: control.clone(),
-        hash: hash.clone(),
-        last: Instant::now(),
-        run: state.clone(),
-        sitting_start: t0,
-        creep_start: phase,
-        stopped: false,
-    };
-    let loaded = state.loaded;
-    times = state.times;
-    let run = if loaded.status.is_empty() {
-        stages::run_stages(
-            sc,
-            &mut w,
-            &stresses,
-            area,
-            after_load,
-            fail_strain,
-            eq_floor,
-            &mut sinks,
-            resume,
-            &mut ckpt,
-        )?
-    } else {
-        stages::StagesRun {
-            stage_runs: Vec::new(),
-            failure_time: None,
-            stage_reached: 0,
-            corrosion_steps: 0,
-            status: loaded.status.clone(),
-            equilibria: Vec::new(),
-        }
-    };
-    times.creep += phase.elapsed().as_secs_f64();
-    let sittings = state.sittings;
-    let builds = state.builds.clone();
-    let phase = Instant::now();
-    // The last creep row: a failed run's last creep row is the lost equilibrium.
-    let creep_rows_end = sinks.mon.history.len();
-    let post = if run.failure_time.is_some() && sc.creep.post_failure_strain > 0.0 {
-        sinks.snap(&w, "failure")?;
-        Some(post_failure::post_failure_stage(
-            sc,
-            &specimen,
-            &mut w,
-            run.stage_reached + 1,
-            &mut sinks,
-        )?)
-    } else {
-        None
-    };
-    times.post_failure = phase.elapsed().as_secs_f64();
-    let phase = Instant::now();
-    sinks.snap(&w, "final")?;
-    sinks.outputs.write(&w, &w.energy())?;
-    sinks.outputs.flush()?;
-    sinks.rep.finish();
-    let mon = sinks.mon;
+/// A run after its start or resume: the world, the sinks, the run state, the loop
+/// states to resume, and what the stages need.
+struct Begun<'j> {
+    w: World,
+    sinks: Sinks<'j>,
+    state: checkpoint::RunState,
+    resume: Option<(checkpoint::StagesState, crate::dem::corrosion::PscState)>,
+    stresses: Vec<f64>,
+    hash: String,
+    ckpt_path: PathBuf,
+    area: f64,
+    fail_strain: f64,
+}
 
-    // The last equilibrium before failure: a failed run's last row is the lost one.
-    let failure_time = run.failure_time;
-    let last_eq = if failure_time.is_some() && creep_rows_end >= 2 {
-        creep_rows_end - 2
-    } else {
-        creep_rows_end - 1
-    };
-    let monitored = monitoring::choose_monitored(sc, &specimen, &mon.rocks[last_eq]);
-    // Up to the last equilibrium: the lost one is not a point of the creep curve.
-    let creep_rows: Vec<&HistoryRow> = mon.history[..=last_eq]
-        .iter()
-        .filter(|r| r.phase == Phase::Creep)
-        .collect();
-    let stages_found = detect_stages(&creep_rows, after_load);
-    let fits = if sc.output.fit_creep_laws {
-        let f = fits::fit_laws(&creep_rows, &run.stage_runs, &stages_found);
-        for law in &f.laws {
-            if let Some(w) = &law.whole {
-                sinks.rep.line(&format!(
-                    "creep: {} fitted to the creep curve: R² {:.4}, RMSE {:.3e}, AIC {:.1}",
-                    law.label, w.r2, w.rmse, w.aic
-                ));
+impl<'j> Job<'j> {
+    /// Run the load, the creep stages, the post-failure stage and the fits, write the
+    /// outputs and remove the spent checkpoint.
+    fn run(&self, ucs: &UcsResult, rep: Reporter, times: PhaseTimes) -> Result<CreepRun> {
+        let mut b = self.begin(ucs, rep, times)?;
+        let phase = Instant::now();
+        let run = self.creep(&mut b, phase)?;
+        let mut times = b.state.times;
+        times.creep += phase.elapsed().as_secs_f64();
+        let phase = Instant::now();
+        // The last creep row: a failed run's last creep row is the lost equilibrium.
+        let creep_rows_end = b.sinks.mon.history.len();
+        let post = if run.failure_time.is_some() && self.sc.creep.post_failure_strain > 0.0 {
+            b.sinks.snap(&b.w, "failure")?;
+            Some(post_failure::post_failure_stage(
+                self.sc,
+                self.specimen,
+                &mut b.w,
+                run.stage_reached + 1,
+                &mut b.sinks,
+            )?)
+        } else {
+            None
+        };
+        times.post_failure = phase.elapsed().as_secs_f64();
+        let phase = Instant::now();
+        b.sinks.snap(&b.w, "final")?;
+        b.sinks.outputs.write(&b.w, &b.w.energy())?;
+        b.sinks.outputs.flush()?;
+        b.sinks.rep.finish();
+        let ckpt_path = b.ckpt_path.clone();
+        let run = self.finish(ucs, b, run, post, creep_rows_end, (times, phase))?;
+        write_outputs(&run, self.sc, self.out)?;
+        // The run is complete: its checkpoint is spent.
+        match std::fs::remove_file(&ckpt_path) {
+            Err(e) if e.kind() != std::io::ErrorKind::NotFound => {
+                return Err(Error::io(&ckpt_path, e));
             }
+            _ => {}
         }
-        for m in f.failures() {
-            sinks.rep.line(&format!("creep: {m}"));
-        }
-        if let Some(v) = &f.accelerating_verdict {
-            sinks.rep.line(&format!("creep: {v}"));
-        }
-        Some(f)
-    } else {
-        None
-    };
-    let row = &mon.history[last_eq];
-    let n_mon = monitored.len().max(1) as f64;
-    let summary = CreepSummary {
-        version: env!("CARGO_PKG_VERSION").into(),
-        status: run.status,
-        specimen_type: specimen.spec.specimen_type.label().into(),
-        seed: specimen.spec.seed,
-        scenario_hash: hash,
-        failure_time_s: failure_time,
-        stage_reached: run.stage_reached,
-        stages: run.stage_runs,
-        axial_strain_at_end: row.axial_strain,
-        lateral_strain_at_end: row.lateral_strain,
-        volumetric_strain_at_end: row.volumetric_strain,
-        axial_strain_after_load: after_load,
-        creep_stages: stages_found,
-        ucs_pa: ucs.peak_stress_pa,
-        monitored_mean_lateral_m: monitored.iter().map(|r| r.lateral).sum::<f64>() / n_mon,
-        monitored_mean_axial_m: monitored.iter().map(|r| r.axial).sum::<f64>() / n_mon,
-        monitored_rocks: monitored,
-        cracks: w.crack_counts(),
-        balls: w.balls.len(),
-        bonds: loaded.bonds_at_start,
-        corrosion_steps: run.corrosion_steps,
-        dem_steps: w.step - loaded.load_start,
-        load_strain_rate_per_s: load::platen_speed(sc, specimen.height_ref_m)
-            / specimen.height_ref_m,
-        bonds_broken_in_loading: loaded.bonds_broken,
-        post_failure: post,
-        kinematics_at_last_equilibrium: Kinematics::of(&mon.history[last_eq], "last equilibrium"),
-        kinematics_at_end: Kinematics::of(mon.history.last().expect("rows"), "end of the run"),
-        crack_classes: CrackSummary::of(&mon.crack_classes),
-        equilibrium: EquilibriumSummary::of(sc, &run.equilibria, eq_floor, wave_cycles),
-        wall_time_s: state.wall_s + t0.elapsed().as_secs_f64(),
-        sittings,
-        builds,
-        phase_wall_times_s: PhaseTimes {
-            fits: phase.elapsed().as_secs_f64(),
-            ..times
-        },
-        fits,
-    };
-    let run = CreepRun {
-        specimen: specimen.clone(),
-        ucs,
-        history: mon.history,
-        rocks: mon.rocks,
-        crack_classes: mon.crack_classes,
-        summary,
-        world: w,
-    };
-    write_outputs(&run, sc, out)?;
-    // The run is complete: its checkpoint is spent.
-    match std::fs::remove_file(&ckpt_path) {
-        Err(e) if e.kind() != std::io::ErrorKind::NotFound => {
-            return Err(Error::io(&ckpt_path, e));
-        }
-        _ => {}
+        Ok(run)
     }
-    Ok(run)
+
+    /// The stage stresses, the checkpoint read (or ignored, with its reason), then a
+    /// resume from it or a fresh start through the load stage.
+    fn begin(&self, ucs: &UcsResult, mut rep: Reporter, times: PhaseTimes) -> Result<Begun<'j>> {
+        let (sc, out) = (self.sc, self.out);
+        rep.status = self.control.status.clone();
+        rep.line(&format!(
+            "creep: UCS {:.3} MPa, E {:.2} GPa",
+            ucs.peak_stress_pa / 1e6,
+            ucs.youngs_modulus_pa / 1e9
+        ));
+        let stresses = stage_stresses(sc, self.origin, ucs)?;
+        let hash = cache::scenario_hash(sc, self.origin);
+        let ckpt_path = out.join(checkpoint::FILE);
+        let (saved, ignored) =
+            checkpoint::read(&ckpt_path, &hash, self.control.accept_other_build)?;
+        if let Some(why) = ignored {
+            rep.line(&format!(
+                "creep: ignoring {} ({why}); starting afresh",
+                ckpt_path.display()
+            ));
+        }
+        let vtu_dir = out.join("vtu");
+        std::fs::create_dir_all(&vtu_dir).map_err(|e| Error::io(&vtu_dir, e))?;
+        let area = PI * self.specimen.spec.radius_m.powi(2);
+        let fail_strain = sc.creep.failure_strain_factor * ucs.strain_at_peak;
+        let (w, sinks, state, resume) = match saved {
+            Some(saved) => resume_from(saved, self.specimen, out, rep, vtu_dir, &ckpt_path)?,
+            None => {
+                let sinks = Fresh {
+                    rep,
+                    vtu_dir,
+                    times,
+                };
+                start_fresh(sc, self.specimen, ucs, &stresses, area, out, sinks)?
+            }
+        };
+        Ok(Begun {
+            w,
+            sinks,
+            state,
+            resume,
+            stresses,
+            hash,
+            ckpt_path,
+            area,
+            fail_strain,
+        })
+    }
+
+    /// The creep stages (none if loading failed), checkpointed from `creep_start` on.
+    fn creep(&self, b: &mut Begun<'j>, creep_start: Instant) -> Result<stages::StagesRun> {
+        let mut ckpt = checkpoint::Checkpointer {
+            path: b.ckpt_path.clone(),
+            control: self.control.clone(),
+            hash: b.hash.clone(),
+            last: Instant::now(),
+            run: b.state.clone(),
+            sitting_start: self.t0,
+            creep_start,
+            stopped: false,
+        };
+        let loaded = &b.state.loaded;
+        if loaded.status.is_some() {
+            return Ok(stages::StagesRun {
+                stage_runs: Vec::new(),
+                failure_time: None,
+                stage_reached: 0,
+                corrosion_steps: 0,
+                status: loaded.status.clone().expect("loading failed"),
+                equilibria: Vec::new(),
+            });
+        }
+        let plan = stages::StagePlan {
+            sc: self.sc,
+            stresses: &b.stresses,
+            area: b.area,
+            after_load: loaded.after_load,
+            fail_strain: b.fail_strain,
+            eq_floor: b.state.eq_floor,
+        };
+        stages::run_stages(&plan, &mut b.w, &mut b.sinks, b.resume.take(), &mut ckpt)
+    }
+
+    /// After the run: the monitored rocks, the creep stages and fits up to the last
+    /// equilibrium, and the run's record with summary.json's content. `times` and the
+    /// start of this last phase give the wall times.
+    fn finish(
+        &self,
+        ucs: &UcsResult,
+        b: Begun<'j>,
+        run: stages::StagesRun,
+        post: Option<crate::results::creep::PostFailure>,
+        creep_rows_end: usize,
+        (times, phase): (PhaseTimes, Instant),
+    ) -> Result<CreepRun> {
+        let (sc, specimen) = (self.sc, self.specimen);
+        let mut sinks = b.sinks;
+        let mon = sinks.mon;
+        // The last equilibrium before failure: a failed run's last row is the lost one.
+        let failure_time = run.failure_time;
+        let last_eq = if failure_time.is_some() && creep_rows_end >= 2 {
+            creep_rows_end - 2
+        } else {
+            creep_rows_end - 1
+        };
+        let monitored = monitoring::choose_monitored(sc, specimen, &mon.rocks[last_eq]);
+        // Up to the last equilibrium: the lost one is not a point of the creep curve.
+        let creep_rows: Vec<&HistoryRow> = mon.history[..=last_eq]
+            .iter()
+            .filter(|r| r.phase == Phase::Creep)
+            .collect();
+        let after_load = b.state.loaded.after_load;
+        let stages_found = detect_stages(&creep_rows, after_load);
+        let fits = if sc.output.fit_creep_laws {
+            let f = fits::fit_laws(&creep_rows, &run.stage_runs, &stages_found);
+            report_fits(&mut sinks.rep, &f);
+            Some(f)
+        } else {
+            None
+        };
+        let w = b.w;
+        let row = &mon.history[last_eq];
+        let n_mon = monitored.len().max(1) as f64;
+        let loaded = &b.state.loaded;
+        let summary = CreepSummary {
+            version: env!("CARGO_PKG_VERSION").into(),
+            status: run.status,
+            specimen_type: specimen.spec.specimen_type.label().into(),
+            seed: specimen.spec.seed,
+            scenario_hash: b.hash,
+            failure_time_s: failure_time,
+            stage_reached: run.stage_reached,
+            stages: run.stage_runs,
+            axial_strain_at_end: row.axial_strain,
+            lateral_strain_at_end: row.lateral_strain,
+            volumetric_strain_at_end: row.volumetric_strain,
+            axial_strain_after_load: after_load,
+            creep_stages: stages_found,
+            ucs_pa: ucs.peak_stress_pa,
+            monitored_mean_lateral_m: monitored.iter().map(|r| r.lateral).sum::<f64>() / n_mon,
+            monitored_mean_axial_m: monitored.iter().map(|r| r.axial).sum::<f64>() / n_mon,
+            monitored_rocks: monitored,
+            cracks: w.crack_counts(),
+            balls: w.balls.len(),
+            bonds: loaded.bonds_at_start,
+            corrosion_steps: run.corrosion_steps,
+            dem_steps: w.step - loaded.load_start,
+            load_strain_rate_per_s: load::platen_speed(sc, specimen.height_ref_m)
+                / specimen.height_ref_m,
+            bonds_broken_in_loading: loaded.bonds_broken,
+            post_failure: post,
+            kinematics_at_last_equilibrium: Kinematics::of(
+                &mon.history[last_eq],
+                "last equilibrium",
+            ),
+            kinematics_at_end: Kinematics::of(mon.history.last().expect("rows"), "end of the run"),
+            crack_classes: CrackSummary::of(&mon.crack_classes),
+            equilibrium: EquilibriumSummary::of(
+                sc,
+                &run.equilibria,
+                b.state.eq_floor,
+                b.state.wave_cycles,
+            ),
+            wall_time_s: b.state.wall_s + self.t0.elapsed().as_secs_f64(),
+            sittings: b.state.sittings,
+            builds: b.state.builds,
+            phase_wall_times_s: PhaseTimes {
+                fits: phase.elapsed().as_secs_f64(),
+                ..times
+            },
+            fits,
+        };
+        Ok(CreepRun {
+            specimen: specimen.clone(),
+            ucs: ucs.clone(),
+            history: mon.history,
+            rocks: mon.rocks,
+            crack_classes: mon.crack_classes,
+            summary,
+            world: w,
+        })
+    }
+}
+
+/// Report the fits of the creep curve on the terminal: each law's whole-curve R², RMSE
+/// and AIC, every fit that failed, and the verdict over the accelerating stage.
+fn report_fits(rep: &mut Reporter, f: &crate::creep_law::record::CreepFitReport) {
+    for law in &f.laws {
+        if let Some(w) = &law.whole {
+            rep.line(&format!(
+                "creep: {} fitted to the creep curve: R² {:.4}, RMSE {:.3e}, AIC {:.1}",
+                law.label, w.r2, w.rmse, w.aic
+            ));
+        }
+    }
+    for m in f.failures() {
+        rep.line(&format!("creep: {m}"));
+    }
+    if let Some(v) = &f.accelerating_verdict {
+        rep.line(&format!("creep: {v}"));
+    }
+}
+
+/// What a fresh start is handed: the terminal, the snapshot folder and the wall times
+/// of the phases before it.
+struct Fresh {
+    rep: Reporter,
+    vtu_dir: PathBuf,
+    times: PhaseTimes,
 }
 
 /// A run's world, sinks, run state and, when resumed, the stage and PSC loops' states.
@@ -631,7 +535,6 @@ fn resume_from<'a>(
 
 /// A fresh start: the creep world from the specimen, then the instantaneous load stage
 /// and the equilibrium floor the stage loop will use.
-#[allow(clippy::too_many_arguments)]
 fn start_fresh<'a>(
     sc: &CreepScenario,
     specimen: &'a Specimen,
@@ -639,10 +542,13 @@ fn start_fresh<'a>(
     stresses: &[f64],
     area: f64,
     out: &Path,
-    rep: Reporter,
-    vtu_dir: PathBuf,
-    mut times: PhaseTimes,
+    fresh: Fresh,
 ) -> Result<Started<'a>> {
+    let Fresh {
+        rep,
+        vtu_dir,
+        mut times,
+    } = fresh;
     let mut w = specimen.world.clone();
     w.settings.damping = sc.creep.damping;
     for wall in &mut w.walls {
@@ -678,7 +584,7 @@ fn start_fresh<'a>(
     let mut wave_cycles = 0.0;
     // (cycles before an equilibrium's first check, cycles it runs after a break)
     let mut eq_floor = (sc.creep.psc.min_eq_steps, 0);
-    if loaded.status.is_empty() {
+    if loaded.status.is_none() {
         if sc.creep.psc.density_scaling {
             // As run_psc_until will (idempotent): the crossing time needs the
             // inertial masses it cycles with.
@@ -701,49 +607,6 @@ fn start_fresh<'a>(
         builds: vec![checkpoint::source_hash().into()],
     };
     Ok((w, sinks, state, None))
-}
-
-/// The equilibria of a run (summary.json): criterion, cycles per equilibrium and the
-/// ratios reached.
-#[derive(Clone, Debug, Default, Serialize)]
-pub struct EquilibriumSummary {
-    /// The criterion and its limits.
-    pub criterion: Criterion,
-    /// Limit of the average ratio.
-    pub average_limit: f64,
-    /// Limit of the maximum ratio.
-    pub maximum_limit: f64,
-    /// Cycles before the first check: under `eq_wave_floor = "every"` the larger of
-    /// `psc.min_eq_steps` and the wave-crossing minimum, under `"after_crack"`
-    /// `psc.min_eq_steps`.
-    pub min_cycles: u64,
-    /// One stress-wave crossing of the specimen, in cycles.
-    pub wave_crossing_cycles: f64,
-    /// Which equilibria run the wave-crossing minimum (`creep.eq_wave_floor`).
-    pub wave_floor: WaveFloor,
-    /// Cycles an equilibrium runs after a bond breaks before it can pass (0: none;
-    /// the wave-crossing minimum under `eq_wave_floor = "after_crack"`).
-    pub settle_after_crack_cycles: u64,
-    /// Cap: no equilibrium within it is failure.
-    pub max_cycles: u64,
-    /// Equilibria reached.
-    pub count: usize,
-    /// Cycles per equilibrium: smallest, median, largest.
-    pub cycles_min: u64,
-    /// Median cycles per equilibrium.
-    pub cycles_median: u64,
-    /// Largest cycles per equilibrium.
-    pub cycles_max: u64,
-    /// Equilibria that passed at the first check.
-    pub at_first_check: usize,
-    /// Average ratio reached: median and largest over the equilibria.
-    pub average_ratio_median: f64,
-    /// Largest average ratio reached.
-    pub average_ratio_max: f64,
-    /// Maximum ratio reached: median and largest over the equilibria.
-    pub maximum_ratio_median: f64,
-    /// Largest maximum ratio reached.
-    pub maximum_ratio_max: f64,
 }
 
 impl EquilibriumSummary {
@@ -810,116 +673,4 @@ pub fn wave_crossing_cycles(w: &World, specimen: &Specimen, youngs_modulus_pa: f
         return 0.0;
     }
     h / (youngs_modulus_pa / rho).sqrt() / w.dt
-}
-
-/// The failure-mode kinematics of one row (summary.json): the relative movement of the
-/// rock groups on either side of the joint, and two measures that do not depend on
-/// which rocks moved most.
-#[derive(Clone, Debug, Default, Serialize)]
-pub struct Kinematics {
-    /// Which row.
-    pub at: String,
-    /// Axial strain there.
-    pub axial_strain: f64,
-    /// Slip of the upper group down the joint's dip relative to the lower, m.
-    pub slip_m: f64,
-    /// Opening along the joint normal, m.
-    pub opening_m: f64,
-    /// `opening / slip` (none when there is no slip).
-    pub opening_over_slip: Option<f64>,
-    /// Dilatancy angle `atan2(opening, |slip|)`, degrees.
-    pub dilatancy_angle_deg: f64,
-    /// `slip`, `opening` or `closing`, by [`Kinematics::RULE`].
-    pub mode: String,
-    /// The classification rule.
-    pub rule: String,
-    /// Mean outward radial displacement of all lower-half rocks, m.
-    pub lower_rocks_radial_m: f64,
-    /// Mean outward radial displacement of the lateral surface, m.
-    pub surface_radial_m: f64,
-}
-
-impl Kinematics {
-    /// The rule that names the failure mode.
-    pub const RULE: &str = "slip if |slip| >= |opening| (|dilatancy angle| <= 45 deg), else \
-                            opening if the joint opens, closing if it closes";
-
-    fn of(r: &HistoryRow, at: &str) -> Self {
-        let k = crate::monitor::JointKinematics {
-            relative: glam::DVec3::ZERO,
-            slip: r.joint_slip_m,
-            opening: r.joint_opening_m,
-        };
-        Kinematics {
-            at: at.into(),
-            axial_strain: r.axial_strain,
-            slip_m: k.slip,
-            opening_m: k.opening,
-            opening_over_slip: (k.slip != 0.0).then(|| k.opening / k.slip),
-            dilatancy_angle_deg: k.dilatancy_angle_deg(),
-            mode: k.mode().into(),
-            rule: Self::RULE.into(),
-            lower_rocks_radial_m: r.lower_rocks_radial_m,
-            surface_radial_m: r.surface_radial_m,
-        }
-    }
-}
-
-/// Crack counts of one phase by place and by the angle of the crack plane to the joint.
-#[derive(Clone, Debug, Default, Serialize)]
-pub struct CrackCounts {
-    /// Cracks in the joint band.
-    pub joint_band: usize,
-    /// At a rock-matrix interface.
-    pub interface: usize,
-    /// In the matrix elsewhere.
-    pub matrix: usize,
-    /// Inside a clustered rock.
-    pub rock: usize,
-    /// Counts by the angle of the crack plane to the joint in 15° bins: 0-15, ..., 75-90.
-    pub angle_bins_15deg: [usize; 6],
-    /// Mean angle of the crack plane to the joint, degrees.
-    pub mean_angle_deg: Option<f64>,
-}
-
-/// Crack classes of a run per phase (summary.json).
-#[derive(Clone, Debug, Default, Serialize)]
-pub struct CrackSummary {
-    /// During loading.
-    pub load: CrackCounts,
-    /// During creep.
-    pub creep: CrackCounts,
-    /// During the post-failure stage.
-    pub post_failure: CrackCounts,
-}
-
-impl CrackSummary {
-    fn of(cracks: &[monitoring::CrackClass]) -> Self {
-        use crate::monitor::CrackPlace;
-        let mut s = CrackSummary::default();
-        let mut sums = [0.0f64; 3];
-        for c in cracks {
-            let (k, t) = match c.phase {
-                Phase::Load => (0, &mut s.load),
-                Phase::Creep => (1, &mut s.creep),
-                Phase::PostFailure => (2, &mut s.post_failure),
-            };
-            match c.place {
-                CrackPlace::JointBand => t.joint_band += 1,
-                CrackPlace::Interface => t.interface += 1,
-                CrackPlace::Matrix => t.matrix += 1,
-                CrackPlace::Rock => t.rock += 1,
-            }
-            t.angle_bins_15deg[((c.angle_to_joint_deg / 15.0) as usize).min(5)] += 1;
-            sums[k] += c.angle_to_joint_deg;
-        }
-        for (k, t) in [&mut s.load, &mut s.creep, &mut s.post_failure]
-            .into_iter()
-            .enumerate()
-        {
-            let n = t.joint_band + t.interface + t.matrix + t.rock;
-            t.mean_angle_deg = (n > 0).then(|| sums[k] / n as f64);
-        }
-        s
-    }
 }

@@ -2,7 +2,6 @@
 //! energy) and every rock's displacement at each equilibrium; the choice of the
 //! monitored rocks (paper §2.3, Fig. 5).
 
-use super::{HistoryRow, Phase};
 use crate::dem::world::World;
 use crate::dem::world::ball::NO_ROCK;
 use crate::io::input::creep_scenario::CreepScenario;
@@ -10,27 +9,11 @@ use crate::laws::parallel_bond::FailureMode;
 use crate::monitor::{
     CrackPlace, RockDisplacement, crack_angle_to_joint_deg, joint_kinematics, rock_displacements,
 };
+use crate::results::creep::{CrackClass, HistoryRow, Phase};
 use crate::specimen::genesis::Specimen;
 use crate::specimen::rocks::JointGeometry;
 use glam::DVec3;
 use serde::{Deserialize, Serialize};
-
-/// One classified crack (crack_classes.csv).
-#[derive(Clone, Copy, Debug, Serialize, Deserialize, PartialEq)]
-pub struct CrackClass {
-    /// DEM step of the break.
-    pub step: u64,
-    /// PSC time of the break, s.
-    pub psc_time_s: f64,
-    /// Load, creep or post-failure.
-    pub phase: Phase,
-    /// Where it is.
-    pub place: CrackPlace,
-    /// Angle of the crack plane to the joint plane, degrees.
-    pub angle_to_joint_deg: f64,
-    /// Tension (true) or shear.
-    pub tension: bool,
-}
 
 /// The joint plane of a specimen as genesis laid it out: through `(0, 0, H/2)` of the
 /// vessel, at the spec's angle from the axis, normal azimuth 0

@@ -15,35 +15,12 @@
 //! physical dynamics of collapse; the kinematics it records (slip and opening on the
 //! joint, outward rock movement) are those of the failure mechanism.
 
-use super::{Phase, Sinks};
+use super::Sinks;
 use crate::dem::world::World;
 use crate::error::Result;
 use crate::io::input::creep_scenario::CreepScenario;
+use crate::results::creep::{Phase, PostFailure};
 use crate::specimen::genesis::{Specimen, TOP};
-use serde::Serialize;
-
-/// How the post-failure stage went (summary.json).
-#[derive(Clone, Debug, Default, Serialize)]
-pub struct PostFailure {
-    /// DEM step at its start (the boundary between creep and post-failure).
-    pub start_step: u64,
-    /// History row index of its first row.
-    pub start_row: usize,
-    /// Axial strain at its start.
-    pub start_axial_strain: f64,
-    /// Platen speed, m/s.
-    pub platen_speed_m_s: f64,
-    /// Extra axial strain reached.
-    pub extra_axial_strain: f64,
-    /// Cycles run.
-    pub cycles: u64,
-    /// DEM time the stage ran, s.
-    pub dem_time_s: f64,
-    /// Cracks during the stage.
-    pub cracks: usize,
-    /// `strain target reached` or `cycle cap reached`.
-    pub end: String,
-}
 
 /// Run the post-failure stage on `w` (see the module doc); rows are marked `stage`.
 pub(super) fn post_failure_stage(

@@ -1,9 +1,9 @@
 //! Progress reporting to the terminal (a bar on a terminal, log lines otherwise), and
 //! to a caller's status slot.
 
-use super::HistoryRow;
 use super::checkpoint::StatusSlot;
 use crate::io::input::creep_scenario::Progress;
+use crate::results::creep::HistoryRow;
 use std::time::Instant;
 
 /// Progress reporting to the terminal.
