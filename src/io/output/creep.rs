@@ -13,8 +13,24 @@ use crate::results::creep::{CreepRun, HistoryRow, Phase, creep_record};
 use std::io::Write;
 use std::path::Path;
 
-/// Write history.csv, rocks.csv, the plots and summary.json of `run` into `out`.
+/// Write history.csv, rocks.csv, crack_classes.csv, the plots and summary.json of `run`
+/// into `out`.
 pub fn write_outputs(run: &CreepRun, sc: &CreepScenario, out: &Path) -> Result<()> {
+    write_history(run, out)?;
+    write_rocks(run, out)?;
+    write_crack_classes(run, out)?;
+    if sc.output.plots {
+        plots(run, out)?;
+    }
+    let p = out.join("summary.json");
+    let text = serde_json::to_string_pretty(&run.summary).expect("summary serialises");
+    let mut f = std::fs::File::create(&p).map_err(|e| Error::io(&p, e))?;
+    f.write_all(text.as_bytes()).map_err(|e| Error::io(&p, e))?;
+    Ok(())
+}
+
+/// history.csv: one row per history row, the energy ledger's columns last.
+fn write_history(run: &CreepRun, out: &Path) -> Result<()> {
     let p = out.join("history.csv");
     let mut w = csv::Writer::from_path(&p).map_err(|e| csv_err(&p, e))?;
     let mut head: Vec<&str> = vec![
@@ -63,8 +79,11 @@ pub fn write_outputs(run: &CreepRun, sc: &CreepScenario, out: &Path) -> Result<(
         rec.extend(r.energy.values().iter().map(|&x| num(x)));
         w.write_record(&rec).map_err(|e| csv_err(&p, e))?;
     }
-    w.flush().map_err(|e| Error::io(&p, e))?;
+    w.flush().map_err(|e| Error::io(&p, e))
+}
 
+/// rocks.csv: every rock's mean ball displacement at every history row.
+fn write_rocks(run: &CreepRun, out: &Path) -> Result<()> {
     let p = out.join("rocks.csv");
     let mut w = csv::Writer::from_path(&p).map_err(|e| csv_err(&p, e))?;
     w.write_record([
@@ -95,8 +114,11 @@ pub fn write_outputs(run: &CreepRun, sc: &CreepScenario, out: &Path) -> Result<(
             .map_err(|e| csv_err(&p, e))?;
         }
     }
-    w.flush().map_err(|e| Error::io(&p, e))?;
+    w.flush().map_err(|e| Error::io(&p, e))
+}
 
+/// crack_classes.csv: each crack's step, time, phase, place, angle to the joint, mode.
+fn write_crack_classes(run: &CreepRun, out: &Path) -> Result<()> {
     let p = out.join("crack_classes.csv");
     let mut w = csv::Writer::from_path(&p).map_err(|e| csv_err(&p, e))?;
     w.write_record([
@@ -119,19 +141,12 @@ pub fn write_outputs(run: &CreepRun, sc: &CreepScenario, out: &Path) -> Result<(
         ])
         .map_err(|e| csv_err(&p, e))?;
     }
-    w.flush().map_err(|e| Error::io(&p, e))?;
-
-    if sc.output.plots {
-        plots(run, out)?;
-    }
-    let p = out.join("summary.json");
-    let text = serde_json::to_string_pretty(&run.summary).expect("summary serialises");
-    let mut f = std::fs::File::create(&p).map_err(|e| Error::io(&p, e))?;
-    f.write_all(text.as_bytes()).map_err(|e| Error::io(&p, e))?;
-    Ok(())
+    w.flush().map_err(|e| Error::io(&p, e))
 }
 
-fn plots(run: &CreepRun, out: &Path) -> Result<()> {
+/// The creep rows of `run` up to the last equilibrium (a failed run's lost equilibrium
+/// is not a point of the creep curve) and that row's index.
+fn creep_rows(run: &CreepRun) -> (Vec<&HistoryRow>, usize) {
     let sm = &run.summary;
     // Creep rows end where the post-failure stage begins; the last of them is the lost
     // equilibrium when the run failed, which is not a point of the creep curve.
@@ -145,10 +160,17 @@ fn plots(run: &CreepRun, out: &Path) -> Result<()> {
     } else {
         creep_end.max(1) - 1
     };
-    let creep: Vec<&HistoryRow> = run.history[..=last_eq]
+    let creep = run.history[..=last_eq]
         .iter()
         .filter(|r| r.phase == Phase::Creep)
         .collect();
+    (creep, last_eq)
+}
+
+/// The time markers of the creep plots: stage starts, end of primary creep, onset of
+/// acceleration.
+fn creep_markers(run: &CreepRun) -> Vec<(f64, String)> {
+    let sm = &run.summary;
     let mut markers: Vec<(f64, String)> = sm
         .stages
         .iter()
@@ -163,12 +185,20 @@ fn plots(run: &CreepRun, out: &Path) -> Result<()> {
     if let Some(t) = cs.tertiary_start_s {
         markers.push((t, "accelerating".into()));
     }
-    let col = |f: fn(&HistoryRow) -> f64| -> Vec<f64> { creep.iter().map(|r| f(r)).collect() };
-    let times = col(|r| r.psc_time_s);
+    markers
+}
+
+/// The fitted laws' curves over the creep rows (on the PSC clock) and the notes of any
+/// fit that failed.
+type FitCurves = (Vec<(String, Vec<(f64, f64)>)>, Vec<String>);
+
+/// [`FitCurves`] of `run` over its creep rows `creep`.
+fn fit_curves(run: &CreepRun, creep: &[&HistoryRow]) -> FitCurves {
+    let sm = &run.summary;
     let mut fits = Vec::new();
     let mut notes = Vec::new();
     if let Some(f) = &sm.fits {
-        let (rt, _, history, _) = creep_record(&creep, &sm.stages, cs);
+        let (rt, _, history, _) = creep_record(creep, &sm.stages, &sm.creep_stages);
         let t0 = creep.first().map_or(0.0, |r| r.psc_time_s);
         if let Some(h) = history {
             for law in &f.laws {
@@ -182,6 +212,17 @@ fn plots(run: &CreepRun, out: &Path) -> Result<()> {
         }
         notes = f.failures();
     }
+    (fits, notes)
+}
+
+/// creep.svg, run.svg, rocks.svg and cracks.svg.
+fn plots(run: &CreepRun, out: &Path) -> Result<()> {
+    let sm = &run.summary;
+    let (creep, last_eq) = creep_rows(run);
+    let markers = creep_markers(run);
+    let col = |f: fn(&HistoryRow) -> f64| -> Vec<f64> { creep.iter().map(|r| f(r)).collect() };
+    let times = col(|r| r.psc_time_s);
+    let (fits, notes) = fit_curves(run, &creep);
     creep_figure(
         &out.join("creep.svg"),
         &CreepPlot {
@@ -198,8 +239,36 @@ fn plots(run: &CreepRun, out: &Path) -> Result<()> {
             notes,
         },
     )?;
-    // The whole run against the DEM step: load, creep, the lost equilibrium and the
-    // post-failure stage, with the boundaries marked.
+    whole_run_figure(run, last_eq, out)?;
+    // Fig. 5: monitored rocks, up to the last equilibrium.
+    let rocks = monitored_series(run, last_eq);
+    rocks_figure(
+        &out.join("rocks.svg"),
+        &[RockRun {
+            label: format!("Type {}", sm.specimen_type),
+            times_s: times.clone(),
+            rocks,
+        }],
+        &markers,
+    )?;
+    cracks_figure(
+        &out.join("cracks.svg"),
+        &CrackPlot {
+            times_s: times,
+            tension: col(|r| r.cracks_tension as f64),
+            shear: col(|r| r.cracks_shear as f64),
+            matrix: col(|r| r.cracks_matrix as f64),
+            interface: col(|r| r.cracks_interface as f64),
+            rock: col(|r| r.cracks_rock as f64),
+            markers,
+        },
+    )
+}
+
+/// run.svg: the whole run against the DEM step: load, creep, the lost equilibrium and the
+/// post-failure stage, with the boundaries marked.
+fn whole_run_figure(run: &CreepRun, last_eq: usize, out: &Path) -> Result<()> {
+    let sm = &run.summary;
     let all = &run.history;
     let mut run_markers = Vec::new();
     if let Some(r) = all.iter().rev().find(|r| r.phase == Phase::Load) {
@@ -226,13 +295,17 @@ fn plots(run: &CreepRun, out: &Path) -> Result<()> {
             volumetric: all_col(|r| r.volumetric_strain),
             markers: run_markers,
         },
-    )?;
-    // Fig. 5: monitored rocks, up to the last equilibrium.
+    )
+}
+
+/// Each monitored rock's axial and lateral displacement over the creep rows up to the
+/// last equilibrium `last_eq` (Fig. 5).
+fn monitored_series(run: &CreepRun, last_eq: usize) -> Vec<(u32, Vec<f64>, Vec<f64>)> {
+    let sm = &run.summary;
     let rows: Vec<usize> = (0..=last_eq)
         .filter(|&i| run.history[i].phase == Phase::Creep)
         .collect();
-    let rocks = sm
-        .monitored_rocks
+    sm.monitored_rocks
         .iter()
         .map(|m| {
             let pick = |f: fn(&RockDisplacement) -> f64| -> Vec<f64> {
@@ -247,26 +320,5 @@ fn plots(run: &CreepRun, out: &Path) -> Result<()> {
             };
             (m.rock, pick(|d| d.axial), pick(|d| d.lateral))
         })
-        .collect();
-    rocks_figure(
-        &out.join("rocks.svg"),
-        &[RockRun {
-            label: format!("Type {}", sm.specimen_type),
-            times_s: times.clone(),
-            rocks,
-        }],
-        &markers,
-    )?;
-    cracks_figure(
-        &out.join("cracks.svg"),
-        &CrackPlot {
-            times_s: times,
-            tension: col(|r| r.cracks_tension as f64),
-            shear: col(|r| r.cracks_shear as f64),
-            matrix: col(|r| r.cracks_matrix as f64),
-            interface: col(|r| r.cracks_interface as f64),
-            rock: col(|r| r.cracks_rock as f64),
-            markers,
-        },
-    )
+        .collect()
 }

@@ -362,6 +362,10 @@ impl<'j> Job<'j> {
     /// After the run: the monitored rocks, the creep stages and fits up to the last
     /// equilibrium, and the run's record with summary.json's content. `times` and the
     /// start of this last phase give the wall times.
+    ///
+    /// Over 80 lines because it is summary.json's one struct literal: every field of the
+    /// summary is filled here, in the file's order, so that what summary.json holds is
+    /// read in one place.
     fn finish(
         &self,
         ucs: &UcsResult,
@@ -373,29 +377,16 @@ impl<'j> Job<'j> {
     ) -> Result<CreepRun> {
         let (sc, specimen) = (self.sc, self.specimen);
         let mut sinks = b.sinks;
-        let mon = sinks.mon;
-        // The last equilibrium before failure: a failed run's last row is the lost one.
-        let failure_time = run.failure_time;
-        let last_eq = if failure_time.is_some() && creep_rows_end >= 2 {
-            creep_rows_end - 2
-        } else {
-            creep_rows_end - 1
-        };
-        let monitored = monitoring::choose_monitored(sc, specimen, &mon.rocks[last_eq]);
-        // Up to the last equilibrium: the lost one is not a point of the creep curve.
-        let creep_rows: Vec<&HistoryRow> = mon.history[..=last_eq]
-            .iter()
-            .filter(|r| r.phase == Phase::Creep)
-            .collect();
         let after_load = b.state.loaded.after_load;
-        let stages_found = detect_stages(&creep_rows, after_load);
-        let fits = if sc.output.fit_creep_laws {
-            let f = fits::fit_laws(&creep_rows, &run.stage_runs, &stages_found);
-            report_fits(&mut sinks.rep, &f);
-            Some(f)
-        } else {
-            None
-        };
+        let an = self.analyse(&sinks.mon, &run, creep_rows_end, after_load, &mut sinks.rep);
+        let Analysis {
+            last_eq,
+            monitored,
+            stages_found,
+            fits,
+        } = an;
+        let mon = sinks.mon;
+        let failure_time = run.failure_time;
         let w = b.w;
         let row = &mon.history[last_eq];
         let n_mon = monitored.len().max(1) as f64;
@@ -457,6 +448,56 @@ impl<'j> Job<'j> {
             summary,
             world: w,
         })
+    }
+}
+
+/// What the end of a run reads off its rows: the last equilibrium before failure, the
+/// monitored rocks there, the creep stages and the fits.
+struct Analysis {
+    last_eq: usize,
+    monitored: Vec<crate::monitor::RockDisplacement>,
+    stages_found: crate::results::creep::CreepStages,
+    fits: Option<crate::creep_law::record::CreepFitReport>,
+}
+
+impl Job<'_> {
+    /// [`Analysis`] of the rows `mon` of `run` (creep rows end at `creep_rows_end`;
+    /// `after_load` the axial strain at the end of loading), the fits reported on `rep`.
+    fn analyse(
+        &self,
+        mon: &monitoring::Monitor,
+        run: &stages::StagesRun,
+        creep_rows_end: usize,
+        after_load: f64,
+        rep: &mut Reporter,
+    ) -> Analysis {
+        let sc = self.sc;
+        // The last equilibrium before failure: a failed run's last row is the lost one.
+        let last_eq = if run.failure_time.is_some() && creep_rows_end >= 2 {
+            creep_rows_end - 2
+        } else {
+            creep_rows_end - 1
+        };
+        let monitored = monitoring::choose_monitored(sc, self.specimen, &mon.rocks[last_eq]);
+        // Up to the last equilibrium: the lost one is not a point of the creep curve.
+        let creep_rows: Vec<&HistoryRow> = mon.history[..=last_eq]
+            .iter()
+            .filter(|r| r.phase == Phase::Creep)
+            .collect();
+        let stages_found = detect_stages(&creep_rows, after_load);
+        let fits = if sc.output.fit_creep_laws {
+            let f = fits::fit_laws(&creep_rows, &run.stage_runs, &stages_found);
+            report_fits(rep, &f);
+            Some(f)
+        } else {
+            None
+        };
+        Analysis {
+            last_eq,
+            monitored,
+            stages_found,
+            fits,
+        }
     }
 }
 
