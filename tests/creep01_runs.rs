@@ -165,6 +165,39 @@ fn type_ii_run_is_pinned() {
     insta::assert_json_snapshot!("type_ii_creep_run", pinned(run_ii()));
 }
 
+/// The fits of the two pinned runs, as README quotes them (a record of these two
+/// single-seed runs, like the snapshots; the statistics over seeds are finding F5 of
+/// VALIDATION.md): both laws fitted over the whole creep curve and over the accelerating
+/// stage, their R² and AIC, the points of each window and the UCS. The oracle part: both
+/// laws fit both windows (a fit that fails is reported by name in summary.json instead),
+/// and the R² of each lies in [0, 1] and the AIC is finite.
+#[test]
+fn fits_of_the_pinned_runs_are_recorded() {
+    for r in [run_i(), run_ii()] {
+        let s = &r.summary;
+        let t = s.specimen_type.to_lowercase();
+        let f = s.fits.as_ref().expect("fitted");
+        measured::record(&format!("creep01_runs.fit_{t}_points"), f.n_points as f64);
+        measured::record(
+            &format!("creep01_runs.fit_{t}_points_acc"),
+            f.n_accelerating as f64,
+        );
+        measured::record(&format!("creep01_runs.ucs_{t}_mpa"), s.ucs_pa / 1e6);
+        for law in &f.laws {
+            let name = law.model.to_string().replace('-', "_");
+            for (part, rep) in [("whole", &law.whole), ("acc", &law.accelerating)] {
+                let rep = rep.as_ref().unwrap_or_else(|| {
+                    panic!("type {t}: {} not fitted over {part}", law.label)
+                });
+                assert!((0.0..=1.0).contains(&rep.r2), "{t} {name} {part}: R² {}", rep.r2);
+                assert!(rep.aic.is_finite(), "{t} {name} {part}: AIC {}", rep.aic);
+                measured::record(&format!("creep01_runs.fit_{t}_{name}_{part}_r2"), rep.r2);
+                measured::record(&format!("creep01_runs.fit_{t}_{name}_{part}_aic"), rep.aic);
+            }
+        }
+    }
+}
+
 /// Mean axial strain rates of the creep curve in 20 equal bins of PSC time, computed
 /// here from `r.history` (not from the library's stage detection): the creep rows are
 /// those after loading (stage > 0) up to the last equilibrium (a failed run's last row

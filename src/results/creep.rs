@@ -95,7 +95,7 @@ pub struct StageRun {
 }
 
 /// summary.json.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct CreepSummary {
     /// Crate version.
     pub version: String,
@@ -212,7 +212,7 @@ pub struct CreepRun {
 
 /// The equilibria of a run (summary.json): criterion, cycles per equilibrium and the
 /// ratios reached.
-#[derive(Clone, Debug, Default, Serialize)]
+#[derive(Clone, Debug, Default, Serialize, Deserialize)]
 pub struct EquilibriumSummary {
     /// The criterion and its limits.
     pub criterion: Criterion,
@@ -256,7 +256,7 @@ pub struct EquilibriumSummary {
 /// The failure-mode kinematics of one row (summary.json): the relative movement of the
 /// rock groups on either side of the joint, and two measures that do not depend on
 /// which rocks moved most.
-#[derive(Clone, Debug, Default, Serialize)]
+#[derive(Clone, Debug, Default, Serialize, Deserialize)]
 pub struct Kinematics {
     /// Which row.
     pub at: String,
@@ -308,7 +308,7 @@ impl Kinematics {
 }
 
 /// Crack counts of one phase by place and by the angle of the crack plane to the joint.
-#[derive(Clone, Debug, Default, Serialize)]
+#[derive(Clone, Debug, Default, Serialize, Deserialize)]
 pub struct CrackCounts {
     /// Cracks in the joint band.
     pub joint_band: usize,
@@ -325,7 +325,7 @@ pub struct CrackCounts {
 }
 
 /// Crack classes of a run per phase (summary.json).
-#[derive(Clone, Debug, Default, Serialize)]
+#[derive(Clone, Debug, Default, Serialize, Deserialize)]
 pub struct CrackSummary {
     /// During loading.
     pub load: CrackCounts,
@@ -383,7 +383,7 @@ pub struct CreepStages {
 }
 
 /// How the post-failure stage went (summary.json).
-#[derive(Clone, Debug, Default, Serialize)]
+#[derive(Clone, Debug, Default, Serialize, Deserialize)]
 pub struct PostFailure {
     /// DEM step at its start (the boundary between creep and post-failure).
     pub start_step: u64,

@@ -4,6 +4,7 @@
 
 use super::spec::{Case, reading_label, resolution_label};
 use crate::error::{Error, Result};
+use crate::results::creep::CreepSummary;
 use serde::{Deserialize, Serialize};
 use serde_json::Value;
 use std::path::Path;
@@ -169,41 +170,34 @@ pub fn three_stages(early_over_min: f64, late_over_min: f64) -> bool {
     early_over_min > 2.0 && late_over_min > 2.0
 }
 
-fn f(v: &Value, path: &[&str]) -> f64 {
-    let mut x = v;
-    for p in path {
-        match x.get(p) {
-            Some(y) => x = y,
-            None => return f64::NAN,
-        }
-    }
-    x.as_f64().unwrap_or(f64::NAN)
-}
-
-fn s(v: &Value, path: &[&str]) -> String {
-    let mut x = v;
-    for p in path {
-        match x.get(p) {
-            Some(y) => x = y,
-            None => return String::new(),
-        }
-    }
-    x.as_str().unwrap_or("").to_string()
-}
-
-/// The fit numbers of law `label` (`eq (2)`, `eq (7)`) in part `part`.
-fn fit(v: &Value, label: &str, part: &str, what: &str) -> f64 {
-    v.get("fits")
-        .and_then(|f| f.get("laws"))
-        .and_then(|l| l.as_array())
+/// The fit numbers of law `label` (`eq (2)`, `eq (7)`) over the whole creep curve
+/// (`accelerating` false) or its accelerating stage: (R², AIC), NaN where that fit is
+/// missing or failed.
+fn fit(sm: &CreepSummary, label: &str, accelerating: bool) -> (f64, f64) {
+    sm.fits
+        .as_ref()
+        .and_then(|f| f.laws.iter().find(|l| l.label == label))
         .and_then(|l| {
-            l.iter()
-                .find(|x| x.get("label").and_then(|s| s.as_str()) == Some(label))
+            if accelerating {
+                l.accelerating.as_ref()
+            } else {
+                l.whole.as_ref()
+            }
         })
-        .and_then(|x| x.get(part))
-        .and_then(|p| p.get(what))
-        .and_then(|w| w.as_f64())
-        .unwrap_or(f64::NAN)
+        .map_or((f64::NAN, f64::NAN), |r| (r.r2, r.aic))
+}
+
+/// Read a case's summary.json typed: a missing, renamed or mistyped field is an error
+/// naming its path (`fits.laws[1].whole.r2`, say), never a NaN in the row.
+pub fn read_summary(p: &Path) -> Result<CreepSummary> {
+    let text = std::fs::read_to_string(p).map_err(|e| Error::io(p, e))?;
+    let de = &mut serde_json::Deserializer::from_str(&text);
+    serde_path_to_error::deserialize(de).map_err(|e| {
+        data(
+            p,
+            format!("summary.json field `{}`: {}", e.path(), e.inner()),
+        )
+    })
 }
 
 /// Whether the case's folder holds a finished run of its scenario: `done.json` with its
@@ -290,52 +284,11 @@ fn data(p: &Path, e: impl std::fmt::Display) -> Error {
 
 /// The row of a finished case (its folder `dir`).
 pub fn case_row(case: &Case, dir: &Path) -> Result<CaseRow> {
-    let p = dir.join("summary.json");
-    let text = std::fs::read_to_string(&p).map_err(|e| Error::io(&p, e))?;
-    let v: Value = serde_json::from_str(&text).map_err(|e| data(&p, e))?;
-    let failed = v.get("failure_time_s").and_then(|x| x.as_f64()).is_some();
-    let ids: Vec<u64> = v
-        .get("monitored_rocks")
-        .and_then(|m| m.as_array())
-        .map(|m| {
-            m.iter()
-                .filter_map(|r| r.get("rock").and_then(|x| x.as_u64()))
-                .collect()
-        })
-        .unwrap_or_default();
+    let sm = read_summary(&dir.join("summary.json"))?;
+    let failed = sm.failure_time_s.is_some();
+    let ids: Vec<u64> = sm.monitored_rocks.iter().map(|r| u64::from(r.rock)).collect();
     let rocks = rock_series(dir, &ids, failed)?;
-    let tf = f(&v, &["failure_time_s"]);
-    let axial_on = f(&v, &["axial_strain_at_end"]);
-    let mon_lat = f(&v, &["monitored_mean_lateral_m"]);
-    let mon_ax = f(&v, &["monitored_mean_axial_m"]);
-    let min_rate = f(&v, &["creep_stages", "min_rate_per_s"]);
-    let early = f(&v, &["creep_stages", "early_rate_per_s"]) / min_rate;
-    let late = f(&v, &["creep_stages", "late_rate_per_s"]) / min_rate;
-    let k0 = ["kinematics_at_last_equilibrium"];
-    let k1 = ["kinematics_at_end"];
-    let kin = |k: &[&str; 1], w: &str| f(&v, &[k[0], w]);
-    let cc = |w: &str| f(&v, &["crack_classes", "creep", w]);
-    let pf: f64 = ["joint_band", "interface", "matrix", "rock"]
-        .iter()
-        .map(|w| f(&v, &["crack_classes", "post_failure", w]))
-        .sum();
-    let cracks = v.get("cracks").and_then(|c| c.as_array());
-    let crack = |i: usize| {
-        cracks
-            .and_then(|c| c.get(i))
-            .and_then(|x| x.as_f64())
-            .unwrap_or(f64::NAN)
-    };
-    let end_s = v
-        .get("stages")
-        .and_then(|s| s.as_array())
-        .and_then(|s| s.last())
-        .and_then(|s| s.get("end_s"))
-        .and_then(|x| x.as_f64())
-        .unwrap_or(f64::NAN);
-    let eq2a = fit(&v, "eq (2)", "accelerating", "aic");
-    let eq7a = fit(&v, "eq (7)", "accelerating", "aic");
-    Ok(CaseRow {
+    let mut row = CaseRow {
         case: case.name.clone(),
         specimen_type: case.specimen_type.label().into(),
         joint_angle_axis_deg: case.joint_angle_axis_deg,
@@ -348,75 +301,111 @@ pub fn case_row(case: &Case, dir: &Path) -> Result<CaseRow> {
         seed: case.seed,
         stress_fraction: case.stress_fraction.unwrap_or(f64::NAN),
         resolution: resolution_label(case.resolution).into(),
-        scenario_hash: s(&v, &["scenario_hash"]),
-        status: s(&v, &["status"]),
         failed: failed as u8,
-        failure_time_s: tf,
-        ln_failure_time: libm::log(tf),
-        psc_time_end_s: end_s,
-        ucs_pa: f(&v, &["ucs_pa"]),
-        stage_reached: f(&v, &["stage_reached"]),
-        axial_strain_onset: axial_on,
-        lateral_strain_onset: f(&v, &["lateral_strain_at_end"]),
-        volumetric_strain_onset: f(&v, &["volumetric_strain_at_end"]),
-        axial_strain_after_load: f(&v, &["axial_strain_after_load"]),
-        creep_strain: axial_on - f(&v, &["axial_strain_after_load"]),
-        monitored_lateral_onset_m: mon_lat,
-        monitored_axial_onset_m: mon_ax,
         monitored_lateral_end_m: rocks.end.1,
         monitored_axial_end_m: rocks.end.0,
-        axial_over_lateral_onset: mon_ax.abs() / mon_lat,
-        axial_over_shortening_onset: mon_ax.abs() / (axial_on * case.height_m),
-        lower_rocks_radial_onset_m: kin(&k0, "lower_rocks_radial_m"),
-        surface_radial_onset_m: kin(&k0, "surface_radial_m"),
-        slip_onset_m: kin(&k0, "slip_m"),
-        opening_onset_m: kin(&k0, "opening_m"),
-        dilatancy_onset_deg: kin(&k0, "dilatancy_angle_deg"),
-        mode_onset: s(&v, &[k0[0], "mode"]),
-        lower_rocks_radial_end_m: kin(&k1, "lower_rocks_radial_m"),
-        surface_radial_end_m: kin(&k1, "surface_radial_m"),
-        slip_end_m: kin(&k1, "slip_m"),
-        opening_end_m: kin(&k1, "opening_m"),
-        dilatancy_end_deg: kin(&k1, "dilatancy_angle_deg"),
-        mode_end: s(&v, &[k1[0], "mode"]),
-        axial_strain_end: kin(&k1, "axial_strain"),
-        cracks_tension: crack(0),
-        cracks_shear: crack(1),
-        cracks_creep_joint_band: cc("joint_band"),
-        cracks_creep_interface: cc("interface"),
-        cracks_creep_matrix: cc("matrix"),
-        cracks_creep_rock: cc("rock"),
-        cracks_post_failure: pf,
-        bonds_broken_in_loading: f(&v, &["bonds_broken_in_loading"]),
-        balls: f(&v, &["balls"]),
-        bonds: f(&v, &["bonds"]),
-        corrosion_steps: f(&v, &["corrosion_steps"]),
-        dem_steps: f(&v, &["dem_steps"]),
-        primary_end_s: f(&v, &["creep_stages", "primary_end_s"]),
-        tertiary_start_s: f(&v, &["creep_stages", "tertiary_start_s"]),
-        min_rate_per_s: min_rate,
-        early_over_min: early,
-        late_over_min: late,
-        three_stages: three_stages(early, late) as u8,
-        eq_count: f(&v, &["equilibrium", "count"]),
-        eq_cycles_min: f(&v, &["equilibrium", "cycles_min"]),
-        eq_cycles_median: f(&v, &["equilibrium", "cycles_median"]),
-        eq_cycles_max: f(&v, &["equilibrium", "cycles_max"]),
-        eq_wave_crossing_cycles: f(&v, &["equilibrium", "wave_crossing_cycles"]),
-        post_failure_cycles: f(&v, &["post_failure", "cycles"]),
-        fit_points: f(&v, &["fits", "n_points"]),
-        fit_points_accelerating: f(&v, &["fits", "n_accelerating"]),
-        eq2_acc_aic: eq2a,
-        eq2_acc_r2: fit(&v, "eq (2)", "accelerating", "r2"),
-        eq7_acc_aic: eq7a,
-        eq7_acc_r2: fit(&v, "eq (7)", "accelerating", "r2"),
-        delta_aic_acc: eq2a - eq7a,
-        eq2_whole_r2: fit(&v, "eq (2)", "whole", "r2"),
-        eq7_whole_r2: fit(&v, "eq (7)", "whole", "r2"),
-        eq2_whole_aic: fit(&v, "eq (2)", "whole", "aic"),
-        eq7_whole_aic: fit(&v, "eq (7)", "whole", "aic"),
-        wall_time_s: f(&v, &["wall_time_s"]),
-    })
+        ..CaseRow::default()
+    };
+    summary_columns(&mut row, &sm, case.height_m);
+    Ok(row)
+}
+
+/// The columns of a case row that summary.json gives: strains, rock displacements,
+/// kinematics at the onset and the end, cracks, creep stages, equilibria and fits.
+fn summary_columns(row: &mut CaseRow, sm: &CreepSummary, height_m: f64) {
+    let nan = f64::NAN;
+    let tf = sm.failure_time_s.unwrap_or(nan);
+    let axial_on = sm.axial_strain_at_end;
+    let (mon_lat, mon_ax) = (sm.monitored_mean_lateral_m, sm.monitored_mean_axial_m);
+    let cs = &sm.creep_stages;
+    let min_rate = cs.min_rate_per_s.unwrap_or(nan);
+    let early = cs.early_rate_per_s.unwrap_or(nan) / min_rate;
+    let late = cs.late_rate_per_s.unwrap_or(nan) / min_rate;
+    row.scenario_hash = sm.scenario_hash.clone();
+    row.status = sm.status.to_string();
+    row.failure_time_s = tf;
+    row.ln_failure_time = libm::log(tf);
+    row.psc_time_end_s = sm.stages.last().map_or(nan, |s| s.end_s);
+    row.ucs_pa = sm.ucs_pa;
+    row.stage_reached = sm.stage_reached as f64;
+    row.axial_strain_onset = axial_on;
+    row.lateral_strain_onset = sm.lateral_strain_at_end;
+    row.volumetric_strain_onset = sm.volumetric_strain_at_end;
+    row.axial_strain_after_load = sm.axial_strain_after_load;
+    row.creep_strain = axial_on - sm.axial_strain_after_load;
+    row.monitored_lateral_onset_m = mon_lat;
+    row.monitored_axial_onset_m = mon_ax;
+    row.axial_over_lateral_onset = mon_ax.abs() / mon_lat;
+    row.axial_over_shortening_onset = mon_ax.abs() / (axial_on * height_m);
+    kinematics_columns(row, sm);
+    crack_columns(row, sm);
+    row.bonds_broken_in_loading = sm.bonds_broken_in_loading as f64;
+    row.balls = sm.balls as f64;
+    row.bonds = sm.bonds as f64;
+    row.corrosion_steps = sm.corrosion_steps as f64;
+    row.dem_steps = sm.dem_steps as f64;
+    row.primary_end_s = cs.primary_end_s.unwrap_or(nan);
+    row.tertiary_start_s = cs.tertiary_start_s.unwrap_or(nan);
+    row.min_rate_per_s = min_rate;
+    row.early_over_min = early;
+    row.late_over_min = late;
+    row.three_stages = three_stages(early, late) as u8;
+    let eq = &sm.equilibrium;
+    row.eq_count = eq.count as f64;
+    row.eq_cycles_min = eq.cycles_min as f64;
+    row.eq_cycles_median = eq.cycles_median as f64;
+    row.eq_cycles_max = eq.cycles_max as f64;
+    row.eq_wave_crossing_cycles = eq.wave_crossing_cycles;
+    row.post_failure_cycles = sm.post_failure.as_ref().map_or(nan, |p| p.cycles as f64);
+    fit_columns(row, sm);
+    row.wall_time_s = sm.wall_time_s;
+}
+
+/// The failure-mode kinematics at the onset (the last equilibrium) and at the end.
+fn kinematics_columns(row: &mut CaseRow, sm: &CreepSummary) {
+    let k0 = &sm.kinematics_at_last_equilibrium;
+    row.lower_rocks_radial_onset_m = k0.lower_rocks_radial_m;
+    row.surface_radial_onset_m = k0.surface_radial_m;
+    row.slip_onset_m = k0.slip_m;
+    row.opening_onset_m = k0.opening_m;
+    row.dilatancy_onset_deg = k0.dilatancy_angle_deg;
+    row.mode_onset = k0.mode.clone();
+    let k1 = &sm.kinematics_at_end;
+    row.lower_rocks_radial_end_m = k1.lower_rocks_radial_m;
+    row.surface_radial_end_m = k1.surface_radial_m;
+    row.slip_end_m = k1.slip_m;
+    row.opening_end_m = k1.opening_m;
+    row.dilatancy_end_deg = k1.dilatancy_angle_deg;
+    row.mode_end = k1.mode.clone();
+    row.axial_strain_end = k1.axial_strain;
+}
+
+/// Cracks at the end by mode, in creep by place, and in the post-failure stage.
+fn crack_columns(row: &mut CaseRow, sm: &CreepSummary) {
+    row.cracks_tension = sm.cracks.0 as f64;
+    row.cracks_shear = sm.cracks.1 as f64;
+    let c = &sm.crack_classes.creep;
+    row.cracks_creep_joint_band = c.joint_band as f64;
+    row.cracks_creep_interface = c.interface as f64;
+    row.cracks_creep_matrix = c.matrix as f64;
+    row.cracks_creep_rock = c.rock as f64;
+    let p = &sm.crack_classes.post_failure;
+    row.cracks_post_failure = [p.joint_band, p.interface, p.matrix, p.rock]
+        .iter()
+        .map(|&n| n as f64)
+        .sum();
+}
+
+/// Fit points and both laws' R² and AIC over the whole curve and the accelerating stage.
+fn fit_columns(row: &mut CaseRow, sm: &CreepSummary) {
+    let nan = f64::NAN;
+    row.fit_points = sm.fits.as_ref().map_or(nan, |f| f.n_points as f64);
+    row.fit_points_accelerating = sm.fits.as_ref().map_or(nan, |f| f.n_accelerating as f64);
+    (row.eq2_acc_r2, row.eq2_acc_aic) = fit(sm, "eq (2)", true);
+    (row.eq7_acc_r2, row.eq7_acc_aic) = fit(sm, "eq (7)", true);
+    row.delta_aic_acc = row.eq2_acc_aic - row.eq7_acc_aic;
+    (row.eq2_whole_r2, row.eq2_whole_aic) = fit(sm, "eq (2)", false);
+    (row.eq7_whole_r2, row.eq7_whole_aic) = fit(sm, "eq (7)", false);
 }
 
 /// The rows of every finished case of `cases` under `dir/cases/`, sorted by name, and
