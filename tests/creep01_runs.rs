@@ -473,9 +473,7 @@ fn graded_creep_runs_its_stages_in_order() {
         "{}",
         fits.sigma_f_rule
     );
-    let eq7 = fits
-        .law(backfill_creep::creep_law::nishihara::Model::Eq7)
-        .unwrap();
+    let eq7 = fits.law(backfill_creep::creep_law::Model::Eq7).unwrap();
     let whole = eq7.whole.as_ref().unwrap_or_else(|| {
         panic!("eq (7) not fitted: {:?}", eq7.whole_failure);
     });

@@ -1,9 +1,11 @@
 //! The `creep-law` subcommand: `eval` prints CSV `t,strain,strain_rate`; `fit` prints JSON.
 
 use crate::creep_law::fit::{self, Curve, FitOptions, Weights};
-use crate::creep_law::graded::{self, StressHistory};
-use crate::creep_law::nishihara::{Model, Params};
+use crate::creep_law::graded;
+use crate::creep_law::history::{StressHistory, check_times};
+use crate::creep_law::models::{Model, Params};
 use crate::error::{Error, Result};
+use clap::builder::{PossibleValue, PossibleValuesParser, TypedValueParser};
 use std::path::PathBuf;
 
 /// `backfill-creep creep-law ...`
@@ -12,7 +14,7 @@ pub enum CreepLawCommand {
     /// Evaluate a creep law: prints CSV `t,strain,strain_rate` (17 significant digits).
     Eval {
         /// The model.
-        #[arg(long, value_enum)]
+        #[arg(long, value_parser = model_parser())]
         model: Model,
         /// A parameter, NAME=VALUE (repeat for every parameter of the model).
         #[arg(long = "param", value_name = "NAME=VALUE")]
@@ -32,7 +34,7 @@ pub enum CreepLawCommand {
         /// CSV file with columns `t` and `strain` (and optionally `stress`).
         data: PathBuf,
         /// The model.
-        #[arg(long, value_enum)]
+        #[arg(long, value_parser = model_parser())]
         model: Model,
         /// Constant stress of the record (not needed, and ignored, when the file has a `stress`
         /// column: its rows are grouped by stress level into curves).
@@ -42,12 +44,76 @@ pub enum CreepLawCommand {
         #[arg(long = "fix", value_name = "NAME=VALUE")]
         fix: Vec<String>,
         /// Residual weighting.
-        #[arg(long, value_enum, default_value_t = Weights::Relative)]
+        #[arg(long, value_parser = weights_parser(), default_value = Weights::Relative.name())]
         weights: Weights,
         /// Fit one graded record: S1@T1,S2@T2,...
         #[arg(long)]
         stages: Option<String>,
     },
+}
+
+/// A value parser accepting exactly the names of `values` (listed with their `help` lines in
+/// `--help` and in the error for any other value), each converted with `T`'s
+/// [`std::str::FromStr`].
+fn named<T>(
+    values: &[T],
+    name: fn(T) -> &'static str,
+    help: fn(T) -> &'static str,
+) -> impl TypedValueParser<Value = T>
+where
+    T: Copy + std::str::FromStr + Send + Sync + 'static,
+    T::Err: Into<Box<dyn std::error::Error + Send + Sync + 'static>>,
+{
+    PossibleValuesParser::new(
+        values
+            .iter()
+            .map(|&v| PossibleValue::new(name(v)).help(help(v))),
+    )
+    .try_map(|s| s.parse::<T>())
+}
+
+/// `--model`: the names of [`Model::name`].
+fn model_parser() -> impl TypedValueParser<Value = Model> {
+    named(&Model::ALL, Model::name, model_help)
+}
+
+/// `--weights`: the names of [`Weights::name`].
+fn weights_parser() -> impl TypedValueParser<Value = Weights> {
+    named(&Weights::ALL, Weights::name, weights_help)
+}
+
+/// One line on each model for `--help`.
+fn model_help(model: Model) -> &'static str {
+    match model {
+        Model::Eq2 => "Stationary Nishihara model, eq (2)",
+        Model::Eq7 => {
+            "Eq (7) with the `t^alpha` of eq (4) restored in the third term (consistent form; \
+             default)"
+        }
+        Model::Eq7Printed => {
+            "Eq (7) exactly as printed: third exponent `-E3 t / (eta30 alpha)`. For comparison \
+             only"
+        }
+        Model::Eq7Ode => {
+            "Both non-stationary elements solved from their differential equations (Kelvin \
+             element per eq (3)-(4); viscoplastic element from `de/dt = <s - s_f>/eta4(t)`, eq \
+             (5))"
+        }
+    }
+}
+
+/// One line on each weighting for `--help`.
+fn weights_help(weights: Weights) -> &'static str {
+    match weights {
+        Weights::Relative => "`w_i = 1/|y_i|`: relative residuals",
+        Weights::Absolute => "`w_i = 1`: absolute residuals",
+        Weights::Interval => {
+            "`w_i^2` = the time the point stands for (half the interval to each neighbour, the \
+             trapezoid rule), normalised to mean 1; a point at `t = 0` gets 1. chi2 is then the \
+             time integral of the squared residual (over the mean interval), however the curve is \
+             sampled. See [`interval_weights_squared`]"
+        }
+    }
 }
 
 fn number(name: &str, s: &str) -> Result<f64> {
@@ -246,7 +312,7 @@ pub fn read_curves(path: &std::path::Path, history: Option<StressHistory>) -> Re
                 ));
             }
         };
-        graded::check_times(&times).map_err(|e| data_err(format!("stress {sig}: {e}")))?;
+        check_times(&times).map_err(|e| data_err(format!("stress {sig}: {e}")))?;
         curves.push(Curve::new(hist, times, strains)?);
     }
     Ok(curves)

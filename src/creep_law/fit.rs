@@ -26,15 +26,24 @@
 //! * sigma_f cannot be separated from eta4/eta40 with a single stress level; it must then be
 //!   fixed. For `eq7-printed` only alpha*eta30 is identifiable, so alpha is held (at the fixed
 //!   value given, else 1) and a note says so.
+//!
+//! The driver ([`fit`]) is here; the start (grid and NNLS) is in `fit/start.rs` and
+//! `fit/nnls.rs`, Levenberg-Marquardt and the covariance in `fit/lm.rs`.
 
 // Index loops over the small dense systems read more clearly than iterator chains.
 #![allow(clippy::needless_range_loop)]
 
-use crate::creep_law::graded::{self, StressHistory};
-use crate::creep_law::nishihara::{Model, ParamKind, Params, Third, check_param};
+mod lm;
+mod nnls;
+mod start;
+
+use crate::creep_law::history::{StressHistory, check_times};
+use crate::creep_law::kernel;
+use crate::creep_law::models::{Model, Params, check_param};
 use crate::error::{Error, Result};
 use faer::Mat;
-use faer::linalg::solvers::{DenseSolveCore, Solve};
+use lm::Problem;
+use start::start_values;
 
 /// One creep record: a stress history and its measured strains.
 #[derive(Clone, Debug, PartialEq)]
@@ -50,7 +59,7 @@ pub struct Curve {
 impl Curve {
     /// A checked curve.
     pub fn new(history: StressHistory, times: Vec<f64>, strains: Vec<f64>) -> Result<Curve> {
-        graded::check_times(&times)?;
+        check_times(&times)?;
         if strains.len() != times.len() {
             return Err(Error::argument(
                 "strain",
@@ -72,17 +81,7 @@ impl Curve {
 }
 
 /// Weighting of the residuals.
-#[derive(
-    Clone,
-    Copy,
-    Debug,
-    PartialEq,
-    Eq,
-    Default,
-    serde::Serialize,
-    serde::Deserialize,
-    clap::ValueEnum,
-)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum Weights {
     /// `w_i = 1/|y_i|`: relative residuals.
@@ -95,6 +94,37 @@ pub enum Weights {
     /// time integral of the squared residual (over the mean interval), however the curve is
     /// sampled. See [`interval_weights_squared`].
     Interval,
+}
+
+impl Weights {
+    /// Every weighting, in the order the CLI lists them.
+    pub const ALL: [Weights; 3] = [Weights::Relative, Weights::Absolute, Weights::Interval];
+
+    /// The weighting's CLI / JSON name.
+    pub fn name(self) -> &'static str {
+        match self {
+            Weights::Relative => "relative",
+            Weights::Absolute => "absolute",
+            Weights::Interval => "interval",
+        }
+    }
+}
+
+/// The CLI / JSON names ([`Weights::name`]).
+impl std::str::FromStr for Weights {
+    type Err = Error;
+
+    fn from_str(s: &str) -> Result<Weights> {
+        Weights::ALL
+            .into_iter()
+            .find(|w| w.name() == s)
+            .ok_or_else(|| {
+                Error::argument(
+                    "weights",
+                    format!("unknown weighting `{s}`; accepted: relative, absolute, interval"),
+                )
+            })
+    }
 }
 
 /// The squared weights of [`Weights::Interval`] for one curve's `times` (strictly
@@ -247,16 +277,54 @@ pub fn fit(model: Model, curves: &[Curve], options: &FitOptions) -> Result<FitRe
     let (theta, converged, iterations) = problem.minimise(&starts, options.max_iterations)?;
     let (theta, values, chi2, jac) = order_kelvin(&problem, theta, &held, &mut notes);
     let cov = problem.covariance(&theta, &values, chi2, &jac, &mut notes);
+    let (stderr, correlation) = stderr_and_correlation(names, &problem.free, &cov);
+    let params = Params::new(model, &values)?;
+    let (r2, rmse) = statistics(&params, &points, chi2);
+    let nf = n as f64;
+    Ok(FitReport {
+        model,
+        params: NamedValues(
+            names
+                .iter()
+                .zip(&values)
+                .map(|(n, v)| (n.to_string(), *v))
+                .collect(),
+        ),
+        stderr,
+        correlation,
+        chi2,
+        r2,
+        rmse,
+        aic: nf * libm::log(chi2 / nf) + 2.0 * p as f64,
+        n,
+        n_free: p,
+        fixed: (0..np)
+            .filter(|&i| held[i].is_some())
+            .map(|i| names[i].to_string())
+            .collect(),
+        weights: options.weights,
+        iterations,
+        converged,
+        notes,
+    })
+}
 
+/// Standard errors of every parameter (0 for held ones) and the correlation matrix of the
+/// free ones, from their covariance `cov` (module doc).
+fn stderr_and_correlation(
+    names: &[&str],
+    free: &[usize],
+    cov: &Mat<f64>,
+) -> (NamedValues<f64>, NamedValues<NamedValues<f64>>) {
+    let np = names.len();
     let mut stderr = Vec::with_capacity(np);
     for i in 0..np {
-        let se = match problem.free.iter().position(|&f| f == i) {
+        let se = match free.iter().position(|&f| f == i) {
             Some(j) => cov[(j, j)].sqrt(),
             None => 0.0,
         };
         stderr.push((names[i].to_string(), se));
     }
-    let free = &problem.free;
     let correlation = NamedValues(
         free.iter()
             .enumerate()
@@ -276,35 +344,7 @@ pub fn fit(model: Model, curves: &[Curve], options: &FitOptions) -> Result<FitRe
             })
             .collect(),
     );
-    let params = Params::new(model, &values)?;
-    let (r2, rmse) = statistics(&params, &points, chi2);
-    let nf = n as f64;
-    Ok(FitReport {
-        model,
-        params: NamedValues(
-            names
-                .iter()
-                .zip(&values)
-                .map(|(n, v)| (n.to_string(), *v))
-                .collect(),
-        ),
-        stderr: NamedValues(stderr),
-        correlation,
-        chi2,
-        r2,
-        rmse,
-        aic: nf * libm::log(chi2 / nf) + 2.0 * p as f64,
-        n,
-        n_free: p,
-        fixed: (0..np)
-            .filter(|&i| held[i].is_some())
-            .map(|i| names[i].to_string())
-            .collect(),
-        weights: options.weights,
-        iterations,
-        converged,
-        notes,
-    })
+    (NamedValues(stderr), correlation)
 }
 
 /// The parameters the user holds (checked against their ranges); for `eq7-printed` alpha
@@ -344,7 +384,7 @@ fn held_by_user(
 fn stack_points(curves: &[Curve], weights: Weights) -> Result<Vec<Point<'_>>> {
     let mut points = Vec::new();
     for (c, curve) in curves.iter().enumerate() {
-        graded::check_times(&curve.times)?;
+        check_times(&curve.times)?;
         if curve.times.len() != curve.strains.len() {
             return Err(Error::argument(
                 "strain",
@@ -445,233 +485,6 @@ fn check_sigma_f(
     Ok(vp_idle)
 }
 
-/// The least-squares problem in the fitted variables `theta` (transformed free parameters).
-struct Problem<'a> {
-    model: Model,
-    points: &'a [Point<'a>],
-    kinds: Vec<ParamKind>,
-    /// Indices of the free parameters.
-    free: Vec<usize>,
-    /// Values of every parameter; the held ones are used as they are.
-    base: Vec<f64>,
-}
-
-impl<'a> Problem<'a> {
-    /// Parameters held where `held` says, free elsewhere; `start` fills the base values.
-    fn new(
-        model: Model,
-        points: &'a [Point<'a>],
-        held: &[Option<f64>],
-        start: &[f64],
-    ) -> Result<Problem<'a>> {
-        let np = held.len();
-        let free: Vec<usize> = (0..np).filter(|&i| held[i].is_none()).collect();
-        let (n, p) = (points.len(), free.len());
-        if n <= p {
-            return Err(Error::argument(
-                "data",
-                format!("{n} data points cannot determine {p} free parameters (need n > p)"),
-            ));
-        }
-        let mut base = start.to_vec();
-        for i in 0..np {
-            if let Some(v) = held[i] {
-                base[i] = v;
-            }
-        }
-        Ok(Problem {
-            model,
-            points,
-            kinds: (0..np).map(|i| model.param_kind(i)).collect(),
-            free,
-            base,
-        })
-    }
-
-    fn theta_of(&self, values: &[f64]) -> Vec<f64> {
-        self.free
-            .iter()
-            .map(|&i| to_theta(self.kinds[i], values[i]))
-            .collect()
-    }
-
-    fn full(&self, theta: &[f64]) -> Vec<f64> {
-        let mut v = self.base.clone();
-        for (j, &i) in self.free.iter().enumerate() {
-            v[i] = from_theta(self.kinds[i], theta[j]);
-        }
-        v
-    }
-
-    /// Weighted residuals and chi2 at `theta`, and optionally the weighted Jacobian of the
-    /// model in theta; `None` where the model or a derivative is not finite.
-    fn evaluate(&self, theta: &[f64], jac: Option<&mut Mat<f64>>) -> Option<(Vec<f64>, f64)> {
-        let v = self.full(theta);
-        let params = Params::new(self.model, &v).ok()?;
-        let core = params.core();
-        let slots = self.model.core_slots();
-        let dpdt: Vec<f64> = self
-            .free
-            .iter()
-            .zip(theta)
-            .map(|(&i, &th)| dp_dtheta(self.kinds[i], v[i], th))
-            .collect();
-        let mut r = Vec::with_capacity(self.points.len());
-        let mut chi2 = 0.0;
-        let mut jac = jac;
-        for (row, pt) in self.points.iter().enumerate() {
-            let (m, g) = graded::strain_gradient(&core, pt.history, pt.t);
-            if !m.is_finite() {
-                return None;
-            }
-            let ri = pt.w * (pt.y - m);
-            chi2 += ri * ri;
-            r.push(ri);
-            if let Some(j) = jac.as_deref_mut() {
-                for (col, &i) in self.free.iter().enumerate() {
-                    let d = pt.w * g[slots[i]] * dpdt[col];
-                    if !d.is_finite() {
-                        return None;
-                    }
-                    j[(row, col)] = d;
-                }
-            }
-        }
-        Some((r, chi2))
-    }
-
-    /// LM from every start; the lowest chi2 wins (ties: the earlier start). Returns theta,
-    /// whether the winner converged, and the iterations summed over all starts.
-    fn minimise(
-        &self,
-        starts: &[Vec<f64>],
-        max_iterations: usize,
-    ) -> Result<(Vec<f64>, bool, usize)> {
-        let mut best: Option<(Vec<f64>, f64, usize, bool)> = None;
-        let mut iterations = 0;
-        for st in starts {
-            if let Some(res) = self.levenberg_marquardt(&self.theta_of(st), max_iterations) {
-                iterations += res.2;
-                if best.as_ref().is_none_or(|b| res.1 < b.1) {
-                    best = Some(res);
-                }
-            }
-        }
-        let Some((theta, _, _, converged)) = best else {
-            return Err(Error::argument(
-                "data",
-                "the model is not finite at the start values (times too large for exp(k t)?)",
-            ));
-        };
-        Ok((theta, converged, iterations))
-    }
-
-    /// One LM run from `theta0`: `(theta, chi2, iterations, converged)`.
-    fn levenberg_marquardt(
-        &self,
-        theta0: &[f64],
-        max_iterations: usize,
-    ) -> Option<(Vec<f64>, f64, usize, bool)> {
-        let (n, p) = (self.points.len(), self.free.len());
-        let mut theta = theta0.to_vec();
-        let mut jac = Mat::<f64>::zeros(n, p);
-        let mut jac_trial = Mat::<f64>::zeros(n, p);
-        let (mut r, mut chi2) = self.evaluate(&theta, Some(&mut jac))?;
-        let mut mu = 1e-3;
-        let mut iterations = 0;
-        let mut converged = p == 0;
-        while iterations < max_iterations && p > 0 {
-            iterations += 1;
-            let a = jac.transpose() * &jac;
-            let g = jac.transpose() * Mat::from_fn(n, 1, |i, _| r[i]);
-            let dmax = (0..p).map(|i| a[(i, i)]).fold(0.0, f64::max);
-            let mut accepted = None;
-            while mu < 1e20 {
-                let damped = Mat::from_fn(p, p, |i, j| {
-                    if i == j {
-                        a[(i, i)] + mu * a[(i, i)].max(1e-12 * dmax).max(f64::MIN_POSITIVE)
-                    } else {
-                        a[(i, j)]
-                    }
-                });
-                let Ok(llt) = damped.llt(faer::Side::Lower) else {
-                    mu *= 4.0;
-                    continue;
-                };
-                let delta = llt.solve(&g);
-                let trial: Vec<f64> = (0..p).map(|j| theta[j] + delta[(j, 0)]).collect();
-                let step = (0..p).map(|j| delta[(j, 0)].abs()).fold(0.0, f64::max);
-                // A trial is taken only where the Jacobian is finite too: the next
-                // iteration needs it (an exp(k t) near overflow has a finite value and
-                // an infinite derivative in k).
-                match self.evaluate(&trial, Some(&mut jac_trial)) {
-                    Some((rt, c)) if c < chi2 => {
-                        accepted = Some((trial, rt, c, step));
-                        break;
-                    }
-                    _ => {
-                        if step < 1e-14 {
-                            break;
-                        }
-                        mu *= 4.0;
-                    }
-                }
-            }
-            let Some((trial, rt, c, step)) = accepted else {
-                converged = true; // no step decreases chi2: at a (numerical) minimum
-                break;
-            };
-            let decrease = chi2 - c;
-            theta = trial;
-            (r, chi2) = (rt, c);
-            std::mem::swap(&mut jac, &mut jac_trial);
-            mu = (mu / 3.0).max(1e-15);
-            if step < 1e-12 || decrease <= 1e-15 * chi2 || chi2 == 0.0 {
-                converged = true;
-                break;
-            }
-        }
-        Some((theta, chi2, iterations, converged))
-    }
-
-    /// Covariance of the free physical parameters: `(J^T J)^-1 chi2/(n - p)` in theta,
-    /// mapped by the delta method (module doc); NaN with a note where `J^T J` is singular.
-    fn covariance(
-        &self,
-        theta: &[f64],
-        values: &[f64],
-        chi2: f64,
-        jac: &Mat<f64>,
-        notes: &mut Vec<String>,
-    ) -> Mat<f64> {
-        let p = self.free.len();
-        let dof = (self.points.len() - p) as f64;
-        let s2 = chi2 / dof;
-        let mut cov = Mat::<f64>::from_fn(p, p, |_, _| f64::NAN);
-        if p > 0 {
-            let a = jac.transpose() * jac;
-            match a.llt(faer::Side::Lower) {
-                Ok(llt) => {
-                    let inv = llt.inverse();
-                    let d: Vec<f64> = self
-                        .free
-                        .iter()
-                        .zip(theta)
-                        .map(|(&i, &th)| dp_dtheta(self.kinds[i], values[i], th))
-                        .collect();
-                    cov = Mat::from_fn(p, p, |i, j| inv[(i, j)] * s2 * d[i] * d[j]);
-                }
-                Err(_) => notes.push(
-                    "J^T J is singular: some parameters are not determined by the data; their \
-                     standard errors and correlations are null"
-                        .into(),
-                ),
-            }
-        }
-        cov
-    }
-}
-
 /// Report the two Kelvin elements with eta2/E2 the shorter time constant: swapped where the
 /// model is symmetric under the exchange (and all four of their parameters are free), else a
 /// note. Returns theta, the values, chi2 and the weighted Jacobian at the reported point.
@@ -729,386 +542,16 @@ fn statistics(params: &Params, points: &[Point<'_>], chi2: f64) -> (f64, f64) {
     let sstot: f64 = points.iter().map(|pt| (pt.w * (pt.y - ybar)).powi(2)).sum();
     let mut ss = 0.0;
     for pt in points {
-        let m = graded::eval_unchecked(&core, pt.history, pt.t).0;
+        let m = kernel::eval_unchecked(&core, pt.history, pt.t).0;
         ss += (pt.y - m).powi(2);
     }
     (1.0 - chi2 / sstot, (ss / points.len() as f64).sqrt())
 }
 
-fn to_theta(kind: ParamKind, v: f64) -> f64 {
-    match kind {
-        ParamKind::Exponent => {
-            let a = v.clamp(1e-6, 1.0 - 1e-9);
-            libm::log(a / (1.0 - a))
-        }
-        _ => libm::log(v.max(1e-300)),
-    }
-}
-
-fn from_theta(kind: ParamKind, th: f64) -> f64 {
-    match kind {
-        ParamKind::Exponent => 1.0 / (1.0 + libm::exp(-th)),
-        _ => libm::exp(th),
-    }
-}
-
-fn dp_dtheta(kind: ParamKind, v: f64, _th: f64) -> f64 {
-    match kind {
-        ParamKind::Exponent => v * (1.0 - v),
-        _ => v,
-    }
-}
-
-/// Log-spaced grid of `m` points from `lo` to `hi`.
-fn logspace(lo: f64, hi: f64, m: usize) -> Vec<f64> {
-    (0..m)
-        .map(|i| lo * libm::pow(hi / lo, i as f64 / (m - 1) as f64))
-        .collect()
-}
-
-/// Deterministic start values: grid over the nonlinear quantities with an exact non-negative
-/// least-squares solve for the linear coefficients at each grid point.
-fn start_values(
-    model: Model,
-    points: &[Point<'_>],
-    levels: &[f64],
-    fixed: &[Option<f64>],
-) -> Result<Vec<Vec<f64>>> {
-    let np = model.param_names().len();
-    let ix = |name: &str| model.param_index(name);
-    let fx = |name: &str| ix(name).and_then(|i| fixed[i]);
-    let t_hi = points.iter().map(|p| p.t).fold(0.0, f64::max);
-    let t_lo = points
-        .iter()
-        .map(|p| p.t)
-        .filter(|&t| t > 0.0)
-        .fold(f64::INFINITY, f64::min);
-    if t_hi <= 0.0 || !t_lo.is_finite() {
-        return Err(Error::argument(
-            "times",
-            "the data need at least one positive time",
-        ));
-    }
-    let core = Params::new(model, &default_values(model))?.core();
-    let third = core.third;
-    let vp = core.vp;
-    let eta3_name = if model == Model::Eq2 { "eta3" } else { "eta30" };
-    let eta4_name = if model == Model::Eq2 { "eta4" } else { "eta40" };
-    let taus = logspace(t_lo / 2.0, 2.0 * t_hi, 20);
-    // tau2 grid
-    let tau2s = match (fx("E2"), fx("eta2")) {
-        (Some(e), Some(eta)) => vec![eta / e],
-        _ => taus.clone(),
-    };
-    let alphas: Vec<f64> = match (third, fx("alpha")) {
-        (Third::Power, None) => vec![0.15, 0.3, 0.45, 0.6, 0.75, 0.9, 1.0],
-        (_, Some(a)) => vec![a],
-        _ => vec![1.0],
-    };
-    // tau3 grid (per alpha: the time at which the third exponent reaches 1)
-    let tau3_fixed = |a: f64| -> Option<f64> {
-        let (e3, eta) = (fx("E3")?, fx(eta3_name)?);
-        Some(match third {
-            Third::Stationary => eta / e3,
-            Third::Printed => eta * a / e3,
-            Third::Power => libm::pow(eta * a / e3, 1.0 / a),
-        })
-    };
-    let ks: Vec<f64> = match (model, fx("k")) {
-        (Model::Eq2, _) => vec![0.0],
-        (_, Some(k)) => vec![k],
-        _ => [0.0, 0.03, 0.1, 0.3, 1.0, 2.0, 3.0, 5.0]
-            .iter()
-            .map(|x| x / t_hi)
-            .collect(),
-    };
-    let sfs: Vec<f64> = match fx("sigma_f") {
-        Some(s) => vec![s],
-        None => {
-            let pos: Vec<f64> = levels.iter().copied().filter(|&l| l > 0.0).collect();
-            let mut v = vec![0.0, 0.5 * pos[0]];
-            for w in pos.windows(2) {
-                for f in [0.25, 0.5, 0.75] {
-                    v.push(w[0] + f * (w[1] - w[0]));
-                }
-            }
-            v
-        }
-    };
-    let n = points.len();
-    let col =
-        |f: &dyn Fn(&Point<'_>) -> f64| -> Vec<f64> { points.iter().map(|p| p.w * f(p)).collect() };
-    let dot = |a: &[f64], b: &[f64]| -> f64 { a.iter().zip(b).map(|(x, y)| x * y).sum() };
-    let y: Vec<f64> = points.iter().map(|p| p.w * p.y).collect();
-    let c1 = col(&|p| p.history.stress_at(p.t));
-    let c2: Vec<Vec<f64>> = tau2s
-        .iter()
-        .map(|&tau| col(&|p| graded::unit_kelvin_t(p.history, p.t, tau)))
-        .collect();
-    // third element columns: index (alpha, tau3)
-    let mut c3 = Vec::new();
-    let mut c3key = Vec::new();
-    for (ia, &a) in alphas.iter().enumerate() {
-        let list = match tau3_fixed(a) {
-            Some(t) => vec![t],
-            None => taus.clone(),
-        };
-        for tau in list {
-            c3.push(col(&|p| match third {
-                Third::Power => graded::unit_kelvin_pow(p.history, p.t, tau, a),
-                _ => graded::unit_kelvin_t(p.history, p.t, tau),
-            }));
-            c3key.push((ia, a, tau));
-        }
-    }
-    let mut c4 = Vec::new();
-    let mut c4key = Vec::new();
-    for &k in &ks {
-        for &sf in &sfs {
-            c4.push(col(&|p| graded::unit_vp(vp, p.history, p.t, k, sf)));
-            c4key.push((k, sf));
-        }
-    }
-    // fixed linear coefficients
-    let lin_fixed = [
-        fx("E1").map(|e| 1.0 / e),
-        fx("E2").map(|e| 1.0 / e),
-        fx("E3").map(|e| 1.0 / e),
-        fx(eta4_name).map(|e| 1.0 / e),
-    ];
-    // Gram blocks
-    let yy = dot(&y, &y);
-    let g11 = dot(&c1, &c1);
-    let y1 = dot(&y, &c1);
-    let y2: Vec<f64> = c2.iter().map(|c| dot(&y, c)).collect();
-    let y3: Vec<f64> = c3.iter().map(|c| dot(&y, c)).collect();
-    let y4: Vec<f64> = c4.iter().map(|c| dot(&y, c)).collect();
-    let g12: Vec<f64> = c2.iter().map(|c| dot(&c1, c)).collect();
-    let g13: Vec<f64> = c3.iter().map(|c| dot(&c1, c)).collect();
-    let g14: Vec<f64> = c4.iter().map(|c| dot(&c1, c)).collect();
-    let g22: Vec<f64> = c2.iter().map(|c| dot(c, c)).collect();
-    let g33: Vec<f64> = c3.iter().map(|c| dot(c, c)).collect();
-    let g44: Vec<f64> = c4.iter().map(|c| dot(c, c)).collect();
-    let g23: Vec<Vec<f64>> = c2
-        .iter()
-        .map(|a| c3.iter().map(|b| dot(a, b)).collect())
-        .collect();
-    let g24: Vec<Vec<f64>> = c2
-        .iter()
-        .map(|a| c4.iter().map(|b| dot(a, b)).collect())
-        .collect();
-    let g34: Vec<Vec<f64>> = c3
-        .iter()
-        .map(|a| c4.iter().map(|b| dot(a, b)).collect())
-        .collect();
-    let _ = n;
-    let order = tau2s.len() > 1 && c3.len() > 1;
-    // best grid point overall, per k value and per alpha value: LM is started from each
-    // (k -> 0 and alpha are where single starts get trapped: in log k the curve is flat once
-    // k t << 1), and the lowest final chi2 wins
-    type Cand = Option<(f64, [usize; 3], [f64; 4])>;
-    let nsf = sfs.len();
-    let mut best: Cand = None;
-    let mut best_k: Vec<Cand> = vec![None; ks.len()];
-    let mut best_a: Vec<Cand> = vec![None; alphas.len()];
-    let better = |slot: &Cand, chi2: f64| slot.is_none_or(|(bc, _, _)| chi2 < bc);
-    for (i2, &tau2) in tau2s.iter().enumerate() {
-        for (i3, &(ia, _, tau3)) in c3key.iter().enumerate() {
-            if order && tau2 >= tau3 {
-                continue;
-            }
-            for i4 in 0..c4.len() {
-                let g = [
-                    [g11, g12[i2], g13[i3], g14[i4]],
-                    [g12[i2], g22[i2], g23[i2][i3], g24[i2][i4]],
-                    [g13[i3], g23[i2][i3], g33[i3], g34[i3][i4]],
-                    [g14[i4], g24[i2][i4], g34[i3][i4], g44[i4]],
-                ];
-                let b = [y1, y2[i2], y3[i3], y4[i4]];
-                if let Some((chi2, c)) = nnls4(&g, &b, yy, &lin_fixed) {
-                    let cand = Some((chi2, [i2, i3, i4], c));
-                    if better(&best, chi2) {
-                        best = cand;
-                    }
-                    if better(&best_k[i4 / nsf], chi2) {
-                        best_k[i4 / nsf] = cand;
-                    }
-                    if better(&best_a[ia], chi2) {
-                        best_a[ia] = cand;
-                    }
-                }
-            }
-        }
-    }
-    // zero coefficients (active constraints) are replaced by small positive ones
-    let start_from = |i2: usize, i3: usize, i4: usize, c: [f64; 4]| -> Vec<f64> {
-        let csum = c[0] + c[1] + c[2];
-        let floor_c = if csum > 0.0 { 1e-3 * csum } else { 1.0 };
-        // A coefficient at (or rounding to) zero is an active constraint: below 1e-9 of
-        // its floor its reciprocal (a modulus or viscosity) could overflow to inf, which
-        // no start may hold.
-        let cc = |x: f64| if x > 1e-9 * floor_c { x } else { floor_c };
-        let d_floor = 1e-3 * floor_c / t_hi;
-        let d = if c[3] > 1e-9 * d_floor { c[3] } else { d_floor };
-        let tau2 = tau2s[i2];
-        let (_, alpha, tau3) = c3key[i3];
-        let (k, sf) = c4key[i4];
-        let (e1, e2, e3) = (1.0 / cc(c[0]), 1.0 / cc(c[1]), 1.0 / cc(c[2]));
-        let eta3 = match third {
-            Third::Stationary => tau3 * e3,
-            Third::Printed => tau3 * e3 / alpha,
-            Third::Power => e3 * libm::pow(tau3, alpha) / alpha,
-        };
-        let k = if k > 0.0 { k } else { 1e-3 / t_hi };
-        let sf = if sf > 0.0 {
-            sf
-        } else {
-            1e-3 * levels
-                .iter()
-                .copied()
-                .fold(0.0, f64::max)
-                .max(f64::MIN_POSITIVE)
-        };
-        let mut v = vec![0.0; np];
-        let set = |v: &mut Vec<f64>, name: &str, x: f64| {
-            if let Some(i) = ix(name) {
-                v[i] = fx(name).unwrap_or(x);
-            }
-        };
-        set(&mut v, "E1", e1);
-        set(&mut v, "E2", e2);
-        set(&mut v, "eta2", tau2 * e2);
-        set(&mut v, "E3", e3);
-        set(&mut v, eta3_name, eta3);
-        set(&mut v, "alpha", alpha);
-        set(&mut v, eta4_name, 1.0 / d);
-        set(&mut v, "k", k);
-        set(&mut v, "sigma_f", sf);
-        v
-    };
-    if best.is_none() {
-        return Err(Error::argument(
-            "data",
-            "no start values found (the data are degenerate)",
-        ));
-    }
-    let mut starts: Vec<Vec<f64>> = Vec::new();
-    for (_, [i2, i3, i4], c) in std::iter::once(best).chain(best_k).chain(best_a).flatten() {
-        let v = start_from(i2, i3, i4, c);
-        if !starts.contains(&v) {
-            starts.push(v);
-        }
-    }
-    Ok(starts)
-}
-// zero coefficients (active constraints) are replaced by small positive ones
-
-fn default_values(model: Model) -> Vec<f64> {
-    match model {
-        Model::Eq2 => vec![1.0; 7],
-        _ => vec![1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 0.0, 0.0],
-    }
-}
-
-/// Exact non-negative least squares for 4 coefficients via their active sets: minimise
-/// `|y - sum c_j col_j|^2` given the Gram matrix `g`, `b_j = <y, col_j>` and `yy = <y, y>`,
-/// with `fixed[j]` coefficients held. Returns `(chi2, c)`.
-fn nnls4(
-    g: &[[f64; 4]; 4],
-    b: &[f64; 4],
-    yy: f64,
-    fixed: &[Option<f64>; 4],
-) -> Option<(f64, [f64; 4])> {
-    // move the fixed columns to the right-hand side
-    let mut bb = *b;
-    let mut yy2 = yy;
-    for j in 0..4 {
-        if let Some(cj) = fixed[j] {
-            yy2 += -2.0 * cj * b[j];
-            for l in 0..4 {
-                if let Some(cl) = fixed[l] {
-                    yy2 += cj * cl * g[j][l];
-                }
-            }
-            for (i, bi) in bb.iter_mut().enumerate() {
-                *bi -= cj * g[i][j];
-            }
-        }
-    }
-    let free: Vec<usize> = (0..4).filter(|&j| fixed[j].is_none()).collect();
-    let mut best: Option<(f64, [f64; 4])> = None;
-    for mask in 0u32..(1 << free.len()) {
-        let s: Vec<usize> = free
-            .iter()
-            .enumerate()
-            .filter(|(q, _)| mask & (1 << q) != 0)
-            .map(|(_, &j)| j)
-            .collect();
-        let m = s.len();
-        let mut a = [[0.0; 5]; 4];
-        for (r, &i) in s.iter().enumerate() {
-            for (q, &j) in s.iter().enumerate() {
-                a[r][q] = g[i][j];
-            }
-            a[r][m] = bb[i];
-        }
-        // a singular subset (e.g. an all-zero viscoplastic column below sigma_f) is skipped
-        let Some(x) = solve_small(&mut a, m) else {
-            continue;
-        };
-        if x.iter().take(m).any(|&v| v < 0.0) {
-            continue;
-        }
-        let mut c = [0.0; 4];
-        for j in 0..4 {
-            if let Some(cj) = fixed[j] {
-                c[j] = cj;
-            }
-        }
-        let mut chi2 = yy2;
-        for (r, &i) in s.iter().enumerate() {
-            c[i] = x[r];
-            chi2 -= x[r] * bb[i];
-        }
-        if best.is_none_or(|(bc, _)| chi2 < bc) {
-            best = Some((chi2, c));
-        }
-    }
-    best
-}
-
-/// Gaussian elimination with partial pivoting on an `m x (m+1)` augmented system; `None` if
-/// (numerically) singular.
-fn solve_small(a: &mut [[f64; 5]; 4], m: usize) -> Option<[f64; 4]> {
-    let scale = (0..m).map(|i| a[i][i].abs()).fold(0.0, f64::max);
-    for c in 0..m {
-        let piv = (c..m).max_by(|&i, &j| a[i][c].abs().total_cmp(&a[j][c].abs()))?;
-        if a[piv][c].abs() <= 1e-13 * scale || !a[piv][c].is_finite() {
-            return None;
-        }
-        a.swap(c, piv);
-        for r in c + 1..m {
-            let f = a[r][c] / a[c][c];
-            for q in c..=m {
-                a[r][q] -= f * a[c][q];
-            }
-        }
-    }
-    let mut x = [0.0; 4];
-    for r in (0..m).rev() {
-        let mut s = a[r][m];
-        for q in r + 1..m {
-            s -= a[r][q] * x[q];
-        }
-        x[r] = s / a[r][r];
-    }
-    Some(x)
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::creep_law::nishihara::EQ7_NAMES;
+    use crate::creep_law::models::{EQ7_NAMES, ParamKind};
 
     /// The analytic gradient matches central finite differences. Relative step 1e-5: the
     /// truncation error is ~1e-10 relative; rounding in the two strains (~1e-16 |f| each)
@@ -1136,7 +579,7 @@ mod tests {
             };
             let params = Params::new(model, &vals).unwrap();
             for &t in &[0.5, 20.0, 60.0, 150.0] {
-                let (_, g) = graded::strain_gradient(&params.core(), &hist, t);
+                let (_, g) = kernel::strain_gradient(&params.core(), &hist, t);
                 for (i, &slot) in model.core_slots().iter().enumerate() {
                     let h = 1e-5 * vals[i];
                     let (mut up, mut dn) = (vals.clone(), vals.clone());
@@ -1146,7 +589,7 @@ mod tests {
                         up[i] = up[i].min(1.0);
                     }
                     let f = |v: &[f64]| {
-                        graded::eval_unchecked(&Params::new(model, v).unwrap().core(), &hist, t).0
+                        kernel::eval_unchecked(&Params::new(model, v).unwrap().core(), &hist, t).0
                     };
                     let fd = (f(&up) - f(&dn)) / (up[i] - dn[i]);
                     let tol = 1e-7 * g[slot].abs() + 1e-14 * f(&vals).abs() / h;

@@ -62,20 +62,30 @@
 //!
 //! # API
 //!
-//! * [`nishihara::Params`], [`nishihara::Model`]: validated parameters.
-//! * [`nishihara::strain`], [`nishihara::strain_rate`]: constant stress.
-//! * [`graded::StressHistory`], [`graded::response`], [`graded::responses`]: graded loading.
+//! * [`models::Params`], [`models::Model`]: validated parameters.
+//! * [`models::strain`], [`models::strain_rate`]: constant stress.
+//! * [`history::StressHistory`], [`graded::response`], [`graded::responses`]: graded loading.
 //! * [`fit::fit`]: Levenberg-Marquardt fit returning a serialisable [`fit::FitReport`].
 //! * [`record::fit_creep_record`]: both laws fitted to one creep record (whole curve and
 //!   accelerating stage), reasons for any failure in words; what the creep job reports.
+//!
+//! # Layout
+//!
+//! Each file imports only from the ones above it in this list: [`history`] (the stress
+//! staircase), `kernel` (crate-internal: the element laws in one form, their evaluation and
+//! gradient), [`models`] (the four models and their parameters, mapped onto the kernel),
+//! [`graded`] (checked evaluation), [`fit`], [`record`], [`cli`].
 
 pub mod cli;
 pub mod fit;
 pub mod graded;
-pub mod nishihara;
+pub mod history;
+mod kernel;
+pub mod models;
 pub mod record;
 
 pub use fit::{Curve, FitOptions, FitReport, Weights, fit};
-pub use graded::{Response, Stage, StressHistory, response, responses};
-pub use nishihara::{Model, Params, strain, strain_rate};
+pub use graded::{Response, response, responses};
+pub use history::{Stage, StressHistory};
+pub use models::{Model, Params, strain, strain_rate};
 pub use record::{CreepFitReport, LawFit, StageBounds, fit_creep_record};

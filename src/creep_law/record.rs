@@ -34,8 +34,9 @@
 //!   no accelerating stage before failure").
 
 use crate::creep_law::fit::{Curve, FitOptions, FitReport, Weights, fit};
-use crate::creep_law::graded::{self, StressHistory};
-use crate::creep_law::nishihara::Model;
+use crate::creep_law::graded;
+use crate::creep_law::history::StressHistory;
+use crate::creep_law::models::Model;
 
 /// Creep-stage boundaries on the record's clock (`t = 0` at the end of loading), from the
 /// creep job's stage detection.
@@ -165,34 +166,95 @@ pub fn fit_creep_record(
     loading: &StressHistory,
     stages: &StageBounds,
 ) -> CreepFitReport {
-    let positive_levels = loading.levels().iter().filter(|&&l| l > 0.0).count();
-    let sigma_f_free = positive_levels >= 2;
-    let sigma_f_rule = if sigma_f_free {
-        format!("fitted: the record has {positive_levels} stress levels")
-    } else {
-        "held at 0: one stress level identifies only (sigma - sigma_f)/eta4 (eq 2) and \
-         (sigma - sigma_f)/eta40 (eq 7), reported as viscoplastic_rate; eta4 and eta40 are \
-         conditional on the rule"
-            .to_string()
-    };
-    let fixed_sf: Vec<(String, f64)> = if sigma_f_free {
-        Vec::new()
-    } else {
-        vec![("sigma_f".into(), 0.0)]
-    };
-    let acc_start = stages.tertiary_start;
-    let window: Vec<usize> = match acc_start {
-        Some(t0) => (0..times.len()).filter(|&i| times[i] >= t0).collect(),
-        None => Vec::new(),
-    };
-    let whole_curve = Curve::new(loading.clone(), times.to_vec(), strains.to_vec());
-    let window_curve = Curve::new(
-        loading.clone(),
-        window.iter().map(|&i| times[i]).collect(),
-        window.iter().map(|&i| strains[i]).collect(),
-    );
-    let mut laws = Vec::new();
-    for model in [Model::Eq2, Model::Eq7] {
+    let record = Record::new(times, strains, loading, stages);
+    let laws: Vec<LawFit> = [Model::Eq2, Model::Eq7]
+        .into_iter()
+        .map(|model| record.fit_law(model))
+        .collect();
+    let verdict = accelerating_verdict(&laws);
+    CreepFitReport {
+        data: "t = 0 at the end of loading; the total axial strain, so sigma/E1 is the strain \
+               at the end of loading"
+            .into(),
+        weights: "interval: each point weighs by the time it stands for (trapezoid rule); the \
+                  load point at t = 0 by the mean"
+            .into(),
+        sigma_f_rule: record.sigma_f_rule,
+        n_points: times.len(),
+        accelerating_start: record.acc_start,
+        n_accelerating: record.window.len(),
+        laws,
+        accelerating_verdict: verdict,
+    }
+}
+
+/// One creep record prepared for the fits: the sigma_f rule, the accelerating-stage window
+/// and the two curves (whole record, window).
+struct Record<'a> {
+    times: &'a [f64],
+    loading: &'a StressHistory,
+    /// Whether sigma_f is fitted (two or more positive stress levels).
+    sigma_f_free: bool,
+    /// How sigma_f is treated, in words.
+    sigma_f_rule: String,
+    /// `sigma_f = 0` where it is held, else nothing.
+    fixed_sf: Vec<(String, f64)>,
+    /// Start of the accelerating stage, if detected.
+    acc_start: Option<f64>,
+    /// Indices of the points from that start on.
+    window: Vec<usize>,
+    whole_curve: crate::error::Result<Curve>,
+    window_curve: crate::error::Result<Curve>,
+}
+
+impl<'a> Record<'a> {
+    fn new(
+        times: &'a [f64],
+        strains: &[f64],
+        loading: &'a StressHistory,
+        stages: &StageBounds,
+    ) -> Record<'a> {
+        let positive_levels = loading.levels().iter().filter(|&&l| l > 0.0).count();
+        let sigma_f_free = positive_levels >= 2;
+        let sigma_f_rule = if sigma_f_free {
+            format!("fitted: the record has {positive_levels} stress levels")
+        } else {
+            "held at 0: one stress level identifies only (sigma - sigma_f)/eta4 (eq 2) and \
+             (sigma - sigma_f)/eta40 (eq 7), reported as viscoplastic_rate; eta4 and eta40 are \
+             conditional on the rule"
+                .to_string()
+        };
+        let fixed_sf: Vec<(String, f64)> = if sigma_f_free {
+            Vec::new()
+        } else {
+            vec![("sigma_f".into(), 0.0)]
+        };
+        let acc_start = stages.tertiary_start;
+        let window: Vec<usize> = match acc_start {
+            Some(t0) => (0..times.len()).filter(|&i| times[i] >= t0).collect(),
+            None => Vec::new(),
+        };
+        let whole_curve = Curve::new(loading.clone(), times.to_vec(), strains.to_vec());
+        let window_curve = Curve::new(
+            loading.clone(),
+            window.iter().map(|&i| times[i]).collect(),
+            window.iter().map(|&i| strains[i]).collect(),
+        );
+        Record {
+            times,
+            loading,
+            sigma_f_free,
+            sigma_f_rule,
+            fixed_sf,
+            acc_start,
+            window,
+            whole_curve,
+            window_curve,
+        }
+    }
+
+    /// Both fits of one law (whole curve, then accelerating stage), failures as sentences.
+    fn fit_law(&self, model: Model) -> LawFit {
         let name = label(model);
         let mut law = LawFit {
             model,
@@ -205,9 +267,34 @@ pub fn fit_creep_record(
             accelerating_failure: None,
             warnings: Vec::new(),
         };
-        // whole curve
-        let n_free = model.param_names().len() - usize::from(!sigma_f_free);
-        let whole = match &whole_curve {
+        match self.fit_whole(model, name) {
+            Ok(rep) => {
+                warn(&mut law.warnings, name, "whole-curve", &rep);
+                law.viscoplastic_rate = viscoplastic_rate(&rep, self.loading);
+                if let Ok(w) = &self.window_curve
+                    && !self.window.is_empty()
+                {
+                    law.whole_on_accelerating = window_stats(&rep, w);
+                }
+                law.whole = Some(rep);
+            }
+            Err(m) => law.whole_failure = Some(m),
+        }
+        match self.fit_accelerating(model, name, law.whole.as_ref()) {
+            Ok(rep) => {
+                warn(&mut law.warnings, name, "accelerating-stage", &rep);
+                law.accelerating = Some(rep);
+            }
+            Err(m) => law.accelerating_failure = Some(m),
+        }
+        law
+    }
+
+    /// The whole-curve fit of `model` (`name` its label), or why there is none.
+    fn fit_whole(&self, model: Model, name: &str) -> Result<FitReport, String> {
+        let times = self.times;
+        let n_free = model.param_names().len() - usize::from(!self.sigma_f_free);
+        match &self.whole_curve {
             Err(e) => Err(format!(
                 "{name} not fitted: the creep record is unusable ({e})"
             )),
@@ -225,41 +312,37 @@ pub fn fit_creep_record(
                 model,
                 std::slice::from_ref(c),
                 &FitOptions {
-                    fixed: fixed_sf.clone(),
+                    fixed: self.fixed_sf.clone(),
                     weights: Weights::Interval,
                     ..FitOptions::default()
                 },
             )
             .map_err(|e| format!("{name} not fitted: {}", plain(&e))),
-        };
-        match whole {
-            Ok(rep) => {
-                warn(&mut law.warnings, name, "whole-curve", &rep);
-                law.viscoplastic_rate = viscoplastic_rate(&rep, loading);
-                if let Ok(w) = &window_curve
-                    && !window.is_empty()
-                {
-                    law.whole_on_accelerating = window_stats(&rep, w);
-                }
-                law.whole = Some(rep);
-            }
-            Err(m) => law.whole_failure = Some(m),
         }
-        // accelerating stage
+    }
+
+    /// The accelerating-stage fit of `model` (module doc: E1 and the viscoplastic parameters
+    /// free, the rest held at the whole-curve fit `whole`), or why there is none.
+    fn fit_accelerating(
+        &self,
+        model: Model,
+        name: &str,
+        whole: Option<&FitReport>,
+    ) -> Result<FitReport, String> {
         let n_acc_free = if model == Model::Eq2 { 2 } else { 3 };
-        let acc = if acc_start.is_none() {
+        if self.acc_start.is_none() {
             Err(format!(
                 "{name} not fitted to the accelerating stage: the stage detection found no \
                  accelerating stage before failure"
             ))
-        } else if window.len() < n_acc_free + 3 {
+        } else if self.window.len() < n_acc_free + 3 {
             Err(format!(
                 "{name} not fitted to the accelerating stage: only {} points lie in it, and \
                  {n_acc_free} free parameters need at least {}",
-                window.len(),
+                self.window.len(),
                 n_acc_free + 3
             ))
-        } else if let Some(whole) = &law.whole {
+        } else if let Some(whole) = whole {
             let free: &[&str] = match model {
                 Model::Eq2 => &["E1", "eta4"],
                 _ => &["E1", "eta40", "k"],
@@ -271,7 +354,7 @@ pub fn fit_creep_record(
                 .filter(|(n, _)| !free.contains(&n.as_str()))
                 .map(|(n, v)| (n.clone(), *v))
                 .collect();
-            match &window_curve {
+            match &self.window_curve {
                 Ok(c) => fit(
                     model,
                     std::slice::from_ref(c),
@@ -291,17 +374,14 @@ pub fn fit_creep_record(
                 "{name} not fitted to the accelerating stage: the whole-curve fit, whose \
                  Kelvin elements it keeps, failed"
             ))
-        };
-        match acc {
-            Ok(rep) => {
-                warn(&mut law.warnings, name, "accelerating-stage", &rep);
-                law.accelerating = Some(rep);
-            }
-            Err(m) => law.accelerating_failure = Some(m),
         }
-        laws.push(law);
     }
-    let verdict = match (&laws[0].accelerating, &laws[1].accelerating) {
+}
+
+/// Which law describes the accelerating stage better, by AIC (none unless both
+/// accelerating-stage fits succeeded); `laws` is eq (2), then eq (7).
+fn accelerating_verdict(laws: &[LawFit]) -> Option<String> {
+    match (&laws[0].accelerating, &laws[1].accelerating) {
         (Some(a2), Some(a7)) => {
             let d = a7.aic - a2.aic;
             let better = if d < -2.0 {
@@ -317,20 +397,6 @@ pub fn fit_creep_record(
             ))
         }
         _ => None,
-    };
-    CreepFitReport {
-        data: "t = 0 at the end of loading; the total axial strain, so sigma/E1 is the strain \
-               at the end of loading"
-            .into(),
-        weights: "interval: each point weighs by the time it stands for (trapezoid rule); the \
-                  load point at t = 0 by the mean"
-            .into(),
-        sigma_f_rule,
-        n_points: times.len(),
-        accelerating_start: acc_start,
-        n_accelerating: window.len(),
-        laws,
-        accelerating_verdict: verdict,
     }
 }
 

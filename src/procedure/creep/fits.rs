@@ -2,7 +2,7 @@
 //! the record as [`fit_creep_record`] takes it, and the fit.
 
 use super::{CreepStages, HistoryRow, StageRun};
-use crate::creep_law::graded::StressHistory;
+use crate::creep_law::history::StressHistory;
 use crate::creep_law::record::{CreepFitReport, StageBounds, fit_creep_record};
 
 /// The creep curve as [`fit_creep_record`] takes it: time from the end of loading, total

@@ -1,17 +1,23 @@
-//! The four creep models of the paper's section 3 and their parameters.
+//! The four creep models of the paper's section 3 and their parameters:
 //!
-//! See the module documentation of [`crate::creep_law`] for the derivations.
-//! Constant-stress evaluation lives here ([`strain`], [`strain_rate`]); it is
-//! the one-stage case of the graded-loading evaluation in
-//! [`crate::creep_law::graded`], so the two can never disagree.
+//! * `eq2`, the stationary Nishihara model, eq (2): parameters [`EQ2_NAMES`];
+//! * `eq7`, eq (7) with the third term of eq (4) (`t^alpha` restored) and the viscoplastic
+//!   compliance of eq (6): parameters [`EQ7_NAMES`], like the next two;
+//! * `eq7-printed`, eq (7) as printed (third exponent `-E3 t/(eta30 alpha)`), eq (6);
+//! * `eq7-ode`, eq (4) and the viscoplastic element solved from its ODE with eq (5).
+//!
+//! See the module documentation of [`crate::creep_law`] for the table of terms and the
+//! derivations. Each model is mapped onto the common kernel form ([`Params::core`]), so all
+//! four are evaluated by the same code ([`crate::creep_law::kernel`]). Constant-stress
+//! evaluation lives here ([`strain`], [`strain_rate`]); it is the one-stage case of the
+//! graded-loading evaluation in [`crate::creep_law::graded`], so the two can never disagree.
 
-use crate::creep_law::graded::{self, StressHistory};
+use crate::creep_law::history::StressHistory;
+use crate::creep_law::kernel::{self, Core, Third, Vp, slot};
 use crate::error::{Error, Result};
 
 /// Which creep law.
-#[derive(
-    Clone, Copy, Debug, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize, clap::ValueEnum,
-)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum Model {
     /// Stationary Nishihara model, eq (2).
@@ -48,6 +54,9 @@ pub enum ParamKind {
 }
 
 impl Model {
+    /// Every model, in the order the CLI lists them.
+    pub const ALL: [Model; 4] = [Model::Eq2, Model::Eq7, Model::Eq7Printed, Model::Eq7Ode];
+
     /// The model's CLI / JSON name.
     pub fn name(self) -> &'static str {
         match self {
@@ -96,12 +105,13 @@ impl Model {
         self.param_names().iter().position(|n| *n == name)
     }
 
-    /// Position of each of the model's parameters in the common 9-slot core layout
-    /// `[E1, E2, eta2, E3, eta3|eta30, alpha, eta4|eta40, k, sigma_f]`.
+    /// Position of each of the model's parameters in the gradient of the kernel
+    /// ([`kernel::strain_gradient`], indexed by [`slot`]).
     pub(crate) fn core_slots(self) -> &'static [usize] {
+        use slot::*;
         match self {
-            Model::Eq2 => &[0, 1, 2, 3, 4, 6, 8],
-            _ => &[0, 1, 2, 3, 4, 5, 6, 7, 8],
+            Model::Eq2 => &[E1, E2, ETA2, E3, ETA3, ETA4, SIGMA_F],
+            _ => &[E1, E2, ETA2, E3, ETA3, ALPHA, ETA4, K, SIGMA_F],
         }
     }
 }
@@ -109,6 +119,15 @@ impl Model {
 impl std::fmt::Display for Model {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.write_str(self.name())
+    }
+}
+
+/// The CLI / JSON names ([`Model::name`]), as [`Model::from_name`] accepts them.
+impl std::str::FromStr for Model {
+    type Err = Error;
+
+    fn from_str(s: &str) -> Result<Model> {
+        Model::from_name(s)
     }
 }
 
@@ -227,14 +246,16 @@ impl Params {
             .collect()
     }
 
-    /// The common 9-slot core (eq (2) is eq (7)-ode with alpha = 1 and k = 0, which is exact:
+    /// The common kernel form (eq (2) is eq (7)-ode with alpha = 1 and k = 0, which is exact:
     /// `t^1 = t` and the k -> 0 limits are taken analytically).
     pub(crate) fn core(&self) -> Core {
-        let mut c = [0.0; 9];
-        c[5] = 1.0; // alpha of eq (2)
-        for (&slot, &v) in self.model.core_slots().iter().zip(&self.values) {
-            c[slot] = v;
-        }
+        let v = &self.values;
+        // eq (2): [E1, E2, eta2, E3, eta3, eta4, sigma_f], alpha = 1, k = 0;
+        // eq (7): [E1, E2, eta2, E3, eta30, alpha, eta40, k, sigma_f]
+        let (alpha, eta4, k, sigma_f) = match self.model {
+            Model::Eq2 => (1.0, v[5], 0.0, v[6]),
+            _ => (v[5], v[6], v[7], v[8]),
+        };
         let third = match self.model {
             Model::Eq2 => Third::Stationary,
             Model::Eq7 | Model::Eq7Ode => Third::Power,
@@ -245,45 +266,27 @@ impl Params {
             Model::Eq7 | Model::Eq7Printed => Vp::Eq6,
             Model::Eq7Ode => Vp::Ode,
         };
-        Core { p: c, third, vp }
+        Core {
+            e1: v[0],
+            e2: v[1],
+            eta2: v[2],
+            e3: v[3],
+            eta3: v[4],
+            alpha,
+            eta4,
+            k,
+            sigma_f,
+            third,
+            vp,
+        }
     }
 }
 
-/// How the third (waste-rock) Kelvin element is formed.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub(crate) enum Third {
-    /// Constant viscosity eta3 (eq 2).
-    Stationary,
-    /// eta3(t) = eta30 t^(1-alpha), solved exactly: eq (4).
-    Power,
-    /// Exponent -E3 t/(eta30 alpha) as printed in eq (7): a stationary Kelvin element with
-    /// viscosity eta30*alpha.
-    Printed,
-}
-
-/// How the viscoplastic element is formed.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub(crate) enum Vp {
-    /// Constant viscosity eta4: rate <s - s_f>/eta4 (eq 2).
-    Constant,
-    /// Compliance eq (6), t e^(kt)/eta40; rate <s - s_f>(1 + k t)e^(k t)/eta40.
-    Eq6,
-    /// ODE de/dt = <s - s_f> e^(k t)/eta40 with eta4(t) of eq (5).
-    Ode,
-}
-
-/// Common internal form: `p = [E1, E2, eta2, E3, eta3|eta30, alpha, eta4|eta40, k, sigma_f]`.
-#[derive(Clone, Copy, Debug)]
-pub(crate) struct Core {
-    pub p: [f64; 9],
-    pub third: Third,
-    pub vp: Vp,
-}
-
 /// Strain under constant stress `stress` applied at t = 0 (a one-stage [`StressHistory`]).
-/// Unchecked: `t` must be finite and non-negative (use [`graded::response`] to check it).
+/// Unchecked: `t` must be finite and non-negative (use [`crate::creep_law::graded::response`]
+/// to check it).
 pub fn strain(params: &Params, stress: f64, t: f64) -> f64 {
-    graded::eval_unchecked(
+    kernel::eval_unchecked(
         &params.core(),
         &StressHistory::constant_unchecked(stress),
         t,
@@ -294,28 +297,10 @@ pub fn strain(params: &Params, stress: f64, t: f64) -> f64 {
 /// Strain rate under constant stress (the right-hand rate at t = 0, which is infinite for
 /// the power-law Kelvin element with alpha < 1).
 pub fn strain_rate(params: &Params, stress: f64, t: f64) -> f64 {
-    graded::eval_unchecked(
+    kernel::eval_unchecked(
         &params.core(),
         &StressHistory::constant_unchecked(stress),
         t,
     )
     .1
-}
-
-/// `expm1(x)/x`, accurate also for tiny and zero `x` (limit 1).
-pub(crate) fn phi1(x: f64) -> f64 {
-    if x.abs() < 1e-5 {
-        1.0 + x * (0.5 + x / 6.0)
-    } else {
-        libm::expm1(x) / x
-    }
-}
-
-/// `(e^x (x - 1) + 1)/x^2 = int_0^1 y e^(x y) dy`, limit 1/2 at x = 0.
-pub(crate) fn phi2(x: f64) -> f64 {
-    if x.abs() < 1e-3 {
-        0.5 + x * (1.0 / 3.0 + x * (1.0 / 8.0 + x / 30.0))
-    } else {
-        (libm::exp(x) * (x - 1.0) + 1.0) / (x * x)
-    }
 }
