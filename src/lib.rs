@@ -53,6 +53,7 @@ pub mod hash;
 pub mod io;
 pub mod laws;
 pub mod monitor;
+pub mod nullable;
 pub mod packing;
 pub mod procedure;
 pub mod results;

@@ -186,10 +186,14 @@ fn fits_of_the_pinned_runs_are_recorded() {
         for law in &f.laws {
             let name = law.model.to_string().replace('-', "_");
             for (part, rep) in [("whole", &law.whole), ("acc", &law.accelerating)] {
-                let rep = rep.as_ref().unwrap_or_else(|| {
-                    panic!("type {t}: {} not fitted over {part}", law.label)
-                });
-                assert!((0.0..=1.0).contains(&rep.r2), "{t} {name} {part}: R² {}", rep.r2);
+                let rep = rep
+                    .as_ref()
+                    .unwrap_or_else(|| panic!("type {t}: {} not fitted over {part}", law.label));
+                assert!(
+                    (0.0..=1.0).contains(&rep.r2),
+                    "{t} {name} {part}: R² {}",
+                    rep.r2
+                );
                 assert!(rep.aic.is_finite(), "{t} {name} {part}: AIC {}", rep.aic);
                 measured::record(&format!("creep01_runs.fit_{t}_{name}_{part}_r2"), rep.r2);
                 measured::record(&format!("creep01_runs.fit_{t}_{name}_{part}_aic"), rep.aic);
@@ -497,9 +501,7 @@ fn graded_creep_runs_its_stages_in_order() {
         "{}",
         fits.sigma_f_rule
     );
-    let eq7 = fits
-        .law(backfill_creep::creep_law::nishihara::Model::Eq7)
-        .unwrap();
+    let eq7 = fits.law(backfill_creep::creep_law::Model::Eq7).unwrap();
     let whole = eq7.whole.as_ref().unwrap_or_else(|| {
         panic!("eq (7) not fitted: {:?}", eq7.whole_failure);
     });

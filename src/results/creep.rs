@@ -3,7 +3,7 @@
 //! crack classes, the failure-mode kinematics, and summary.json ([`CreepSummary`], which
 //! reads back typed: a missing or renamed field is an error naming it).
 
-use crate::creep_law::graded::StressHistory;
+use crate::creep_law::history::StressHistory;
 use crate::creep_law::record::StageBounds;
 use crate::dem::energy::EnergyReport;
 use crate::dem::equilibrium::Criterion;

@@ -286,7 +286,11 @@ fn data(p: &Path, e: impl std::fmt::Display) -> Error {
 pub fn case_row(case: &Case, dir: &Path) -> Result<CaseRow> {
     let sm = read_summary(&dir.join("summary.json"))?;
     let failed = sm.failure_time_s.is_some();
-    let ids: Vec<u64> = sm.monitored_rocks.iter().map(|r| u64::from(r.rock)).collect();
+    let ids: Vec<u64> = sm
+        .monitored_rocks
+        .iter()
+        .map(|r| u64::from(r.rock))
+        .collect();
     let rocks = rock_series(dir, &ids, failed)?;
     let mut row = CaseRow {
         case: case.name.clone(),

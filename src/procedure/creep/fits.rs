@@ -1,7 +1,7 @@
 //! Creep-law fits of the creep curve (paper eq (2) and eq (7), [`crate::creep_law`]):
 //! the record as [`fit_creep_record`] takes it, and the fit.
 
-use crate::creep_law::graded::StressHistory;
+use crate::creep_law::history::StressHistory;
 use crate::creep_law::record::{CreepFitReport, fit_creep_record};
 use crate::results::creep::{CreepStages, HistoryRow, StageRun, creep_record};
 
