@@ -86,11 +86,129 @@ impl Neighbor {
         self.wall_ref_point.extend(walls.iter().map(|w| w.point));
         self.keys_bb.clear();
         self.keys_bw.clear();
-        let n = balls.len();
-        if n == 0 {
+        if balls.is_empty() {
             return;
         }
-        // Bounding box and cell layout.
+        let grid = Grid::layout(balls, skin);
+        self.bin_balls(balls, &grid);
+        self.ball_pairs(balls, &grid, skin, extra);
+        for i in 0..balls.len() {
+            let (x, r) = (balls.pos[i], balls.radius[i]);
+            for (w, wall) in walls.iter().enumerate() {
+                if wall.geometry(x).1 - r < skin {
+                    self.keys_bw.push((i as u32, w as u32));
+                }
+            }
+        }
+    }
+
+    /// Counting sort of the balls into the cells of `grid`: `cell_of` each ball's
+    /// cell, `cell_items[cell_start[c]..cell_start[c + 1]]` the balls of cell `c` in
+    /// index order.
+    fn bin_balls(&mut self, balls: &Balls, grid: &Grid) {
+        let n = balls.len();
+        let ncell = grid.count();
+        self.cell_start.clear();
+        self.cell_start.resize(ncell + 1, 0);
+        self.cell_of.clear();
+        for x in &balls.pos {
+            let idx = grid.index(grid.coords(*x));
+            self.cell_of.push(idx as u32);
+            self.cell_start[idx + 1] += 1;
+        }
+        for k in 0..ncell {
+            self.cell_start[k + 1] += self.cell_start[k];
+        }
+        self.cell_items.clear();
+        self.cell_items.resize(n, 0);
+        // Fill using a running cursor per cell (reuse `partners` as cursor storage).
+        self.partners.clear();
+        self.partners.extend_from_slice(&self.cell_start[..ncell]);
+        for i in 0..n {
+            let c = self.cell_of[i] as usize;
+            self.cell_items[self.partners[c] as usize] = i as u32;
+            self.partners[c] += 1;
+        }
+    }
+
+    /// The ball-ball keys: for each ball `i` in index order, its partners `j > i`
+    /// within the skin in the 27 cells around it, with its forced pairs from `extra`,
+    /// sorted and unique.
+    fn ball_pairs(&mut self, balls: &Balls, grid: &Grid, skin: f64, extra: &[(u32, u32)]) {
+        let mut extra_k = 0usize;
+        for i in 0..balls.len() {
+            self.partners.clear();
+            self.near_partners(balls, grid, skin, i);
+            // Forced pairs of ball i.
+            while extra_k < extra.len() && extra[extra_k].0 as usize == i {
+                self.partners.push(extra[extra_k].1);
+                extra_k += 1;
+            }
+            self.partners.sort_unstable();
+            self.partners.dedup();
+            for &j in &self.partners {
+                self.keys_bb.push((i as u32, j));
+            }
+        }
+    }
+
+    /// Push onto `partners` every ball `j > i` of the 27 cells around ball `i`, not a
+    /// pebble of `i`'s clump, whose gap to `i` is below `skin`.
+    #[inline]
+    fn near_partners(&mut self, balls: &Balls, grid: &Grid, skin: f64, i: usize) {
+        let dims = grid.dims;
+        let xi = balls.pos[i];
+        let ri = balls.radius[i];
+        let bi = balls.body[i];
+        let c = grid.coords(xi);
+        for dz in -1i64..=1 {
+            let z = c[2] as i64 + dz;
+            if z < 0 || z >= dims[2] as i64 {
+                continue;
+            }
+            for dy in -1i64..=1 {
+                let y = c[1] as i64 + dy;
+                if y < 0 || y >= dims[1] as i64 {
+                    continue;
+                }
+                for dx in -1i64..=1 {
+                    let x = c[0] as i64 + dx;
+                    if x < 0 || x >= dims[0] as i64 {
+                        continue;
+                    }
+                    let idx = grid.index([x as usize, y as usize, z as usize]);
+                    let (s, e) = (
+                        self.cell_start[idx] as usize,
+                        self.cell_start[idx + 1] as usize,
+                    );
+                    for &j in &self.cell_items[s..e] {
+                        if (j as usize) <= i || (bi != NO_BODY && balls.body[j as usize] == bi) {
+                            continue;
+                        }
+                        let cut = ri + balls.radius[j as usize] + skin;
+                        if (balls.pos[j as usize] - xi).length_squared() < cut * cut {
+                            self.partners.push(j);
+                        }
+                    }
+                }
+            }
+        }
+    }
+}
+
+/// The cell layout of one build: cubes of edge `cell` from the lower corner `lo` of
+/// the balls' bounding box, `dims` along x, y, z.
+struct Grid {
+    lo: DVec3,
+    cell: f64,
+    dims: [usize; 3],
+}
+
+impl Grid {
+    /// Cells of edge `2 R_max + skin` over the balls' bounding box, coarsened by
+    /// factors of 1.26 until there are at most `4 N + 64` of them.
+    fn layout(balls: &Balls, skin: f64) -> Grid {
+        let n = balls.len();
         let mut lo = DVec3::splat(f64::INFINITY);
         let mut hi = DVec3::splat(f64::NEG_INFINITY);
         let mut rmax = 0.0f64;
@@ -115,99 +233,29 @@ impl Neighbor {
             }
             cell *= 1.26;
         };
-        let ncell = dims[0] * dims[1] * dims[2];
-        let coords = |x: DVec3| -> [usize; 3] {
-            let c = (x - lo) / cell;
-            [
-                (c.x as usize).min(dims[0] - 1),
-                (c.y as usize).min(dims[1] - 1),
-                (c.z as usize).min(dims[2] - 1),
-            ]
-        };
-        // Counting sort of balls into cells.
-        self.cell_start.clear();
-        self.cell_start.resize(ncell + 1, 0);
-        self.cell_of.clear();
-        for x in &balls.pos {
-            let c = coords(*x);
-            let idx = c[0] + dims[0] * (c[1] + dims[1] * c[2]);
-            self.cell_of.push(idx as u32);
-            self.cell_start[idx + 1] += 1;
-        }
-        for k in 0..ncell {
-            self.cell_start[k + 1] += self.cell_start[k];
-        }
-        self.cell_items.clear();
-        self.cell_items.resize(n, 0);
-        {
-            // Fill using a running cursor per cell (reuse `partners` as cursor storage).
-            self.partners.clear();
-            self.partners.extend_from_slice(&self.cell_start[..ncell]);
-            for i in 0..n {
-                let c = self.cell_of[i] as usize;
-                self.cell_items[self.partners[c] as usize] = i as u32;
-                self.partners[c] += 1;
-            }
-        }
-        // Pairs.
-        let mut extra_k = 0usize;
-        for i in 0..n {
-            let xi = balls.pos[i];
-            let ri = balls.radius[i];
-            let bi = balls.body[i];
-            let c = coords(xi);
-            self.partners.clear();
-            for dz in -1i64..=1 {
-                let z = c[2] as i64 + dz;
-                if z < 0 || z >= dims[2] as i64 {
-                    continue;
-                }
-                for dy in -1i64..=1 {
-                    let y = c[1] as i64 + dy;
-                    if y < 0 || y >= dims[1] as i64 {
-                        continue;
-                    }
-                    for dx in -1i64..=1 {
-                        let x = c[0] as i64 + dx;
-                        if x < 0 || x >= dims[0] as i64 {
-                            continue;
-                        }
-                        let idx = x as usize + dims[0] * (y as usize + dims[1] * z as usize);
-                        let (s, e) = (
-                            self.cell_start[idx] as usize,
-                            self.cell_start[idx + 1] as usize,
-                        );
-                        for &j in &self.cell_items[s..e] {
-                            if (j as usize) <= i || (bi != NO_BODY && balls.body[j as usize] == bi)
-                            {
-                                continue;
-                            }
-                            let cut = ri + balls.radius[j as usize] + skin;
-                            if (balls.pos[j as usize] - xi).length_squared() < cut * cut {
-                                self.partners.push(j);
-                            }
-                        }
-                    }
-                }
-            }
-            // Forced pairs of ball i.
-            while extra_k < extra.len() && extra[extra_k].0 as usize == i {
-                self.partners.push(extra[extra_k].1);
-                extra_k += 1;
-            }
-            self.partners.sort_unstable();
-            self.partners.dedup();
-            for &j in &self.partners {
-                self.keys_bb.push((i as u32, j));
-            }
-        }
-        for i in 0..n {
-            let (x, r) = (balls.pos[i], balls.radius[i]);
-            for (w, wall) in walls.iter().enumerate() {
-                if wall.geometry(x).1 - r < skin {
-                    self.keys_bw.push((i as u32, w as u32));
-                }
-            }
-        }
+        Grid { lo, cell, dims }
+    }
+
+    /// The number of cells.
+    #[inline]
+    fn count(&self) -> usize {
+        self.dims[0] * self.dims[1] * self.dims[2]
+    }
+
+    /// The cell coordinates of point `x` (clamped into the grid).
+    #[inline]
+    fn coords(&self, x: DVec3) -> [usize; 3] {
+        let c = (x - self.lo) / self.cell;
+        [
+            (c.x as usize).min(self.dims[0] - 1),
+            (c.y as usize).min(self.dims[1] - 1),
+            (c.z as usize).min(self.dims[2] - 1),
+        ]
+    }
+
+    /// The linear index of the cell at coordinates `c`.
+    #[inline]
+    fn index(&self, c: [usize; 3]) -> usize {
+        c[0] + self.dims[0] * (c[1] + self.dims[1] * c[2])
     }
 }

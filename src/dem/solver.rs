@@ -14,10 +14,11 @@
 //!
 //! The time-step loop allocates nothing once the contact buffers have grown.
 
-use crate::dem::contacts::NO_BOND;
+use crate::dem::contacts::{ContactList, NO_BOND};
 use crate::dem::energy::EnergyReport;
 use crate::dem::motion::ball_step;
-use crate::dem::world::ball::NO_BODY;
+use crate::dem::world::ball::{Balls, NO_BODY};
+use crate::dem::world::bond::{BondList, BondRec};
 use crate::dem::world::clump::{ClumpLoad, gather_loads, place_pebbles};
 use crate::dem::world::material::{ball_ball_params, ball_wall_params};
 use crate::dem::world::wall::WallShape;
@@ -25,7 +26,7 @@ use crate::dem::world::{Crack, TimeStep, World};
 use crate::error::{Error, Result};
 use crate::laws::geometry::{PlaneRotation, same_bits};
 use crate::laws::linear::strain_energy;
-use crate::laws::parallel_bond::{self, Increment};
+use crate::laws::parallel_bond::{self, FailureMode, Increment};
 use glam::DVec3;
 
 impl World {
@@ -264,6 +265,20 @@ impl World {
     /// Step 1 of the cycle: move balls and walls, book the work of this step's forces,
     /// and stop with an error if the state is no longer finite or energy runs away.
     fn motion(&mut self) -> Result<()> {
+        let mut sums = MotionSums::default();
+        self.move_balls(&mut sums);
+        if !self.clumps.is_empty() {
+            self.move_clumps(&mut sums);
+        }
+        let wall = self.move_walls();
+        self.book_work(wall, &sums);
+        self.check_energy(sums.ke_half, sums.pe)
+    }
+
+    /// Move every free ball (not a pebble) by the law of motion, adding its work and
+    /// energy terms to `sums`.
+    #[inline]
+    fn move_balls(&mut self, sums: &mut MotionSums) {
         let (g, alpha, dt, dt_prev, t) = (
             self.settings.gravity,
             self.settings.damping,
@@ -272,9 +287,6 @@ impl World {
             self.time,
         );
         let mut cursor = 0usize;
-        let (mut damp, mut load, mut fix) = ((0.0, 0.0), (0.0, 0.0), (0.0, 0.0));
-        let mut ke_half = 0.0;
-        let mut pe = 0.0;
         let gravity_on = g != DVec3::ZERO;
         for i in 0..self.balls.len() {
             if self.balls.body[i] != NO_BODY {
@@ -292,41 +304,60 @@ impl World {
             let dx = s.vel * dt;
             b.pos[i] += dx;
             b.disp[i] += dx;
-            damp.0 += s.damp.0;
-            damp.1 += s.damp.1;
-            load.0 += s.load.0;
-            load.1 += s.load.1;
-            fix.0 += s.fix.0;
-            fix.1 += s.fix.1;
-            ke_half += s.ke_half;
+            sums.damp.0 += s.damp.0;
+            sums.damp.1 += s.damp.1;
+            sums.load.0 += s.load.0;
+            sums.load.1 += s.load.1;
+            sums.fix.0 += s.fix.0;
+            sums.fix.1 += s.fix.1;
+            sums.ke_half += s.ke_half;
             if gravity_on {
-                pe -= b.mass[i] * g.dot(b.pos[i]);
+                sums.pe -= b.mass[i] * g.dot(b.pos[i]);
             }
         }
-        if !self.clumps.is_empty() {
-            let mut loads = std::mem::take(&mut self.clump_loads);
-            self.gather_clump_loads(t, &mut loads);
-            for (c, cl) in self.clumps.iter_mut().zip(&loads) {
-                let s = c.step(cl, g, alpha, dt, dt_prev);
-                c.vel = s.vel;
-                c.ang_mom = s.ang_mom;
-                c.spin = s.spin;
-                c.orient = s.orient;
-                let dx = s.vel * dt;
-                c.pos += dx;
-                c.disp += dx;
-                place_pebbles(c, &mut self.balls);
-                damp.0 += s.damp.0;
-                damp.1 += s.damp.1;
-                load.0 += s.load.0;
-                load.1 += s.load.1;
-                ke_half += s.ke_half;
-                if gravity_on {
-                    pe -= c.mass * g.dot(c.pos);
-                }
+    }
+
+    /// Move every clump as a rigid body and place its pebbles, adding its work and
+    /// energy terms to `sums`.
+    #[inline]
+    fn move_clumps(&mut self, sums: &mut MotionSums) {
+        let (g, alpha, dt, dt_prev, t) = (
+            self.settings.gravity,
+            self.settings.damping,
+            self.dt,
+            self.dt_prev,
+            self.time,
+        );
+        let gravity_on = g != DVec3::ZERO;
+        let mut loads = std::mem::take(&mut self.clump_loads);
+        self.gather_clump_loads(t, &mut loads);
+        for (c, cl) in self.clumps.iter_mut().zip(&loads) {
+            let s = c.step(cl, g, alpha, dt, dt_prev);
+            c.vel = s.vel;
+            c.ang_mom = s.ang_mom;
+            c.spin = s.spin;
+            c.orient = s.orient;
+            let dx = s.vel * dt;
+            c.pos += dx;
+            c.disp += dx;
+            place_pebbles(c, &mut self.balls);
+            sums.damp.0 += s.damp.0;
+            sums.damp.1 += s.damp.1;
+            sums.load.0 += s.load.0;
+            sums.load.1 += s.load.1;
+            sums.ke_half += s.ke_half;
+            if gravity_on {
+                sums.pe -= c.mass * g.dot(c.pos);
             }
-            self.clump_loads = loads;
         }
+        self.clump_loads = loads;
+    }
+
+    /// Move every wall (and widen every cylinder) by its velocity over the step;
+    /// returns the walls' work on the balls as (lagging, leading) halves.
+    #[inline]
+    fn move_walls(&mut self) -> (f64, f64) {
+        let dt = self.dt;
         let mut wall = (0.0, 0.0);
         for w in &mut self.walls {
             let on_balls = -w.force;
@@ -349,6 +380,14 @@ impl World {
                 w.last_step_dr = dr;
             }
         }
+        wall
+    }
+
+    /// Book the step's work into the ledger: the lagging halves with the leads kept
+    /// from the previous step, the leading halves kept for the next.
+    #[inline]
+    fn book_work(&mut self, wall: (f64, f64), sums: &MotionSums) {
+        let (load, fix, damp) = (sums.load, sums.fix, sums.damp);
         let l = &mut self.ledger;
         let inc_w = l.lead_walls + wall.0;
         let inc_l = l.lead_loads + load.0;
@@ -362,7 +401,13 @@ impl World {
         l.lead_fixity = fix.1;
         l.lead_damping = damp.1;
         l.supplied += inc_w.abs() + inc_l.abs() + inc_f.abs();
+    }
 
+    /// The error if the half-step kinetic energy `ke_half` is not finite or exceeds
+    /// the runaway factor times the energy available (`pe`: the gravity potential).
+    fn check_energy(&self, ke_half: f64, pe: f64) -> Result<()> {
+        let gravity_on = self.settings.gravity != DVec3::ZERO;
+        let l = &self.ledger;
         if !ke_half.is_finite() {
             let b = &self.balls;
             let bad = (0..b.len())
@@ -406,7 +451,23 @@ impl World {
 
     /// Step 3 of the cycle: contact forces from the current positions and the
     /// relative motion of the step just taken (`dt_incr`, 0 for the initial state).
+    ///
+    /// The passes run in this order and accumulate in this order (bitwise
+    /// determinism): ball-ball pairs with their bonds, then ball-wall pairs; one slip
+    /// sum runs through both.
     fn forces(&mut self, dt_incr: f64) {
+        self.clear_forces();
+        let mut slip = 0.0;
+        let mut released = 0.0;
+        self.ball_ball_forces(dt_incr, &mut slip, &mut released);
+        self.ball_wall_forces(dt_incr, &mut slip);
+        self.ledger.slip_dissipation += slip;
+        self.ledger.bond_break_release += released;
+    }
+
+    /// Zero the balls' forces, moments and force magnitudes and the walls' loads.
+    #[inline]
+    fn clear_forces(&mut self) {
         let b = &mut self.balls;
         b.force.iter_mut().for_each(|f| *f = DVec3::ZERO);
         b.moment.iter_mut().for_each(|m| *m = DVec3::ZERO);
@@ -415,130 +476,34 @@ impl World {
             w.normal_force = 0.0;
         }
         b.force_mag.iter_mut().for_each(|f| *f = 0.0);
-        let mut slip = 0.0;
-        let mut released = 0.0;
-        let c = &mut self.contacts;
-        let bonds = &mut self.bonds;
-        for k in 0..c.a.len() {
-            let (i, j) = (c.a[k] as usize, c.b[k] as usize);
-            let (xi, xj) = (b.pos[i], b.pos[j]);
-            let (ri, rj) = (b.radius[i], b.radius[j]);
-            let d = xj - xi;
-            let sum_r = ri + rj;
-            let d2 = d.length_squared();
-            let bk = c.rec[k].bond;
-            let (bonded, linear_ref) = if bk != NO_BOND {
-                let br = &bonds.rec[bk as usize];
-                (br.intact, br.linear_ref)
-            } else {
-                (false, 0.0)
-            };
-            if !bonded && d2 >= sum_r * sum_r {
-                if c.rec[k].active {
-                    c.deactivate(k);
-                }
-                continue;
-            }
-            let dist = libm::sqrt(d2);
-            let n = if dist > 0.0 { d / dist } else { DVec3::Z };
-            let overlap = sum_r - dist;
-            let xc = xi + n * (ri - 0.5 * overlap);
-            let (wi, wj) = (b.spin[i], b.spin[j]);
-            let v_rel = (b.vel[j] + wj.cross(xc - xj)) - (b.vel[i] + wi.cross(xc - xi));
-            let du = v_rel * dt_incr;
-            let dun = du.dot(n);
-            let dus = du - n * dun;
-            let twist = 0.5 * (wi + wj).dot(n) * dt_incr;
-            let mut f = DVec3::ZERO;
-            let mut m_pure = DVec3::ZERO;
-            let lin_overlap = overlap - linear_ref;
-            // The rotation of the stored linear shear force, `(n_old, rotation)`, kept
-            // for the bond: once a bonded pair has been in contact for a step, its
-            // linear contact and its bond were stored against the same normal, and one
-            // rotation serves both (bitwise the same as building it twice). A rotation
-            // is built only for a non-zero stored vector (`apply` leaves a zero one
-            // as it is) and not at all for `k_s = 0` (the law ignores it).
-            let mut lin_rot: Option<(DVec3, PlaneRotation)> = None;
-            if lin_overlap > 0.0 {
-                let fs_rot = if !c.rec[k].active || c.rec[k].params.ks == 0.0 {
-                    DVec3::ZERO
-                } else if c.rec[k].fs.length_squared() == 0.0 {
-                    c.rec[k].fs
-                } else {
-                    let n_old = c.rec[k].normal;
-                    let rot = PlaneRotation::new(n_old, n, twist);
-                    lin_rot = Some((n_old, rot));
-                    rot.apply(c.rec[k].fs)
-                };
-                let (fl, d) = c.update_linear_rotated(k, overlap, lin_overlap, n, dus, fs_rot);
-                slip += d;
-                f = fl;
-            } else if c.rec[k].active {
-                c.deactivate(k);
-            }
-            if bonded {
-                let br = &mut bonds.rec[bk as usize];
-                let r = br.radius;
-                let n_old = br.normal;
-                let bf = &mut br.force;
-                if bf.fs.length_squared() != 0.0 || bf.mb.length_squared() != 0.0 {
-                    let rot = match lin_rot {
-                        Some((n_lin, rot)) if same_bits(n_lin, n_old) => rot,
-                        _ => PlaneRotation::new(n_old, n, twist),
-                    };
-                    bf.fs = rot.apply(bf.fs);
-                    bf.mb = rot.apply(bf.mb);
-                }
-                let dth = (wj - wi) * dt_incr;
-                let dtt = dth.dot(n);
-                let inc = Increment {
-                    dun,
-                    dus,
-                    dtt,
-                    dtb: dth - n * dtt,
-                };
-                let prev = *bf;
-                parallel_bond::update(bf, br.kn, br.ks, r, &inc);
-                br.normal = n;
-                let bf = br.force;
-                if let Some(mode) =
-                    parallel_bond::failure(&bf, r, br.sigma_c, br.cohesion, br.tan_phi)
-                {
-                    // The broken bond exerts nothing at the end of this step, so the
-                    // kinetic energy saw only the first half of its work this step
-                    // (trapezoid with the previous force): what it releases is its
-                    // energy before the step less that half.
-                    let work_half =
-                        0.5 * ((n * prev.fn_ + prev.fs).dot(du) + (n * prev.mt + prev.mb).dot(dth));
-                    let energy = parallel_bond::strain_energy(&prev, br.kn, br.ks, r) - work_half;
-                    released += energy;
-                    br.intact = false;
-                    br.force = Default::default();
-                    self.cracks.push(Crack {
-                        step: self.step,
-                        time: self.time,
-                        psc_time: self.psc_time,
-                        id_a: b.id[i],
-                        id_b: b.id[j],
-                        mode,
-                        position: xc,
-                        normal: n,
-                        bond_radius: r,
-                        energy,
-                    });
-                } else {
-                    f += n * bf.fn_ + bf.fs;
-                    m_pure = n * bf.mt + bf.mb;
-                }
-            }
-            let fl = f.length();
-            b.force_mag[i] += fl;
-            b.force_mag[j] += fl;
-            b.force[j] += f;
-            b.force[i] -= f;
-            b.moment[j] += (xc - xj).cross(f) + m_pure;
-            b.moment[i] -= (xc - xi).cross(f) + m_pure;
+    }
+
+    /// The ball-ball pass: every candidate pair in key order ([`pair_force`]).
+    #[inline]
+    fn ball_ball_forces(&mut self, dt_incr: f64, slip: &mut f64, released: &mut f64) {
+        let stamp = CrackStamp {
+            step: self.step,
+            time: self.time,
+            psc_time: self.psc_time,
+        };
+        let mut pass = PairPass {
+            b: &mut self.balls,
+            c: &mut self.contacts,
+            bonds: &mut self.bonds,
+            cracks: &mut self.cracks,
+            stamp,
+            dt_incr,
+        };
+        for k in 0..pass.c.a.len() {
+            pass.pair_force(k, slip, released);
         }
+    }
+
+    /// The ball-wall pass: every candidate ball-wall pair in key order, through the
+    /// linear law; the force on the ball is booked against the wall.
+    #[inline]
+    fn ball_wall_forces(&mut self, dt_incr: f64, slip: &mut f64) {
+        let b = &mut self.balls;
         let c = &mut self.wall_contacts;
         for k in 0..c.a.len() {
             let (i, wi) = (c.a[k] as usize, c.b[k] as usize);
@@ -558,15 +523,13 @@ impl World {
             let du = v_rel * dt_incr;
             let dus = du - n * du.dot(n);
             let (f, d) = c.update_linear(k, overlap, overlap, n, dus, 0.5 * spin.dot(n) * dt_incr);
-            slip += d;
+            *slip += d;
             b.force[i] += f;
             b.force_mag[i] += f.length();
             b.moment[i] += (xc - x).cross(f);
             w.force -= f;
             w.normal_force += f.dot(n);
         }
-        self.ledger.slip_dissipation += slip;
-        self.ledger.bond_break_release += released;
     }
 
     /// The energy ledger at the current state (after the force step of the current
@@ -639,5 +602,257 @@ impl World {
         r.corrosion_release = l.corrosion_release;
         r.finish(l.initial_total);
         r
+    }
+}
+
+/// Per-step sums of the law of motion over balls and clumps: the (lagging, leading)
+/// halves of the damping, load and fixity work, the half-step kinetic energy and the
+/// gravity potential.
+#[derive(Default)]
+struct MotionSums {
+    damp: (f64, f64),
+    load: (f64, f64),
+    fix: (f64, f64),
+    ke_half: f64,
+    pe: f64,
+}
+
+/// When a bond that breaks in the force step broke: the world's clocks at the step.
+#[derive(Clone, Copy)]
+struct CrackStamp {
+    step: u64,
+    time: f64,
+    psc_time: f64,
+}
+
+/// What the ball-ball pass works on: the balls, their contact list and bonds, and the
+/// crack log.
+struct PairPass<'a> {
+    b: &'a mut Balls,
+    c: &'a mut ContactList,
+    bonds: &'a mut BondList,
+    cracks: &'a mut Vec<Crack>,
+    stamp: CrackStamp,
+    dt_incr: f64,
+}
+
+/// The relative motion of a touching (or bonded) ball-ball pair over the step.
+#[derive(Clone, Copy)]
+struct PairMotion {
+    /// Unit normal, A to B.
+    n: DVec3,
+    /// Contact point.
+    xc: DVec3,
+    /// Relative displacement of B's contact point against A's.
+    du: DVec3,
+    /// Its normal part `du·n`.
+    dun: f64,
+    /// Its shear part `du − n (du·n)`.
+    dus: DVec3,
+    /// Half the summed spins about `n`, times the step.
+    twist: f64,
+}
+
+/// What a bond did in the force step.
+enum BondOutcome {
+    /// It holds and carries this force and moment on B.
+    Carries(DVec3, DVec3),
+    /// It broke in `mode`, releasing `energy`; its radius was `radius`.
+    Broke {
+        mode: FailureMode,
+        energy: f64,
+        radius: f64,
+    },
+}
+
+impl PairPass<'_> {
+    /// Pair `k`: the linear contact and, if bonded, the parallel bond beside it, their
+    /// force and moment added to both balls (B then A); a bond that fails is logged as
+    /// a crack and its released energy added to `released`.
+    #[inline]
+    fn pair_force(&mut self, k: usize, slip: &mut f64, released: &mut f64) {
+        let (b, c) = (&mut *self.b, &mut *self.c);
+        let (i, j) = (c.a[k] as usize, c.b[k] as usize);
+        let (xi, xj) = (b.pos[i], b.pos[j]);
+        let (ri, rj) = (b.radius[i], b.radius[j]);
+        let d = xj - xi;
+        let sum_r = ri + rj;
+        let d2 = d.length_squared();
+        let bk = c.rec[k].bond;
+        let (bonded, linear_ref) = if bk != NO_BOND {
+            let br = &self.bonds.rec[bk as usize];
+            (br.intact, br.linear_ref)
+        } else {
+            (false, 0.0)
+        };
+        if !bonded && d2 >= sum_r * sum_r {
+            if c.rec[k].active {
+                c.deactivate(k);
+            }
+            return;
+        }
+        let dist = libm::sqrt(d2);
+        let n = if dist > 0.0 { d / dist } else { DVec3::Z };
+        let overlap = sum_r - dist;
+        let xc = xi + n * (ri - 0.5 * overlap);
+        let (wi, wj) = (b.spin[i], b.spin[j]);
+        let v_rel = (b.vel[j] + wj.cross(xc - xj)) - (b.vel[i] + wi.cross(xc - xi));
+        let du = v_rel * self.dt_incr;
+        let dun = du.dot(n);
+        let m = PairMotion {
+            n,
+            xc,
+            du,
+            dun,
+            dus: du - n * dun,
+            twist: 0.5 * (wi + wj).dot(n) * self.dt_incr,
+        };
+        let (mut f, lin_rot) = linear_part(c, k, overlap, overlap - linear_ref, &m, slip);
+        let mut m_pure = DVec3::ZERO;
+        if bonded {
+            let br = &mut self.bonds.rec[bk as usize];
+            match bond_part(br, lin_rot, &m, (wj - wi) * self.dt_incr) {
+                BondOutcome::Carries(fb, mb) => {
+                    f += fb;
+                    m_pure = mb;
+                }
+                BondOutcome::Broke {
+                    mode,
+                    energy,
+                    radius,
+                } => {
+                    *released += energy;
+                    self.log_crack(i, j, &m, mode, radius, energy);
+                }
+            }
+        }
+        let b = &mut *self.b;
+        let fl = f.length();
+        b.force_mag[i] += fl;
+        b.force_mag[j] += fl;
+        b.force[j] += f;
+        b.force[i] -= f;
+        b.moment[j] += (xc - xj).cross(f) + m_pure;
+        b.moment[i] -= (xc - xi).cross(f) + m_pure;
+    }
+
+    /// Log the break of the bond between balls `i` and `j`.
+    #[inline]
+    fn log_crack(
+        &mut self,
+        i: usize,
+        j: usize,
+        m: &PairMotion,
+        mode: FailureMode,
+        bond_radius: f64,
+        energy: f64,
+    ) {
+        self.cracks.push(Crack {
+            step: self.stamp.step,
+            time: self.stamp.time,
+            psc_time: self.stamp.psc_time,
+            id_a: self.b.id[i],
+            id_b: self.b.id[j],
+            mode,
+            position: m.xc,
+            normal: m.n,
+            bond_radius,
+            energy,
+        });
+    }
+}
+
+/// The linear contact of pair `k` at geometric `overlap` (the law sees `lin_overlap`,
+/// the overlap less the bond's reference): its force on B, with the step's slip added
+/// to `slip`; a pair that no longer overlaps is deactivated (zero force).
+///
+/// Also returns the rotation of the stored linear shear force, `(n_old, rotation)`,
+/// kept for the bond: once a bonded pair has been in contact for a step, its linear
+/// contact and its bond were stored against the same normal, and one rotation serves
+/// both (bitwise the same as building it twice). A rotation is built only for a
+/// non-zero stored vector (`apply` leaves a zero one as it is) and not at all for
+/// `k_s = 0` (the law ignores it).
+#[inline]
+fn linear_part(
+    c: &mut ContactList,
+    k: usize,
+    overlap: f64,
+    lin_overlap: f64,
+    m: &PairMotion,
+    slip: &mut f64,
+) -> (DVec3, Option<(DVec3, PlaneRotation)>) {
+    let mut f = DVec3::ZERO;
+    let mut lin_rot: Option<(DVec3, PlaneRotation)> = None;
+    if lin_overlap > 0.0 {
+        let fs_rot = if !c.rec[k].active || c.rec[k].params.ks == 0.0 {
+            DVec3::ZERO
+        } else if c.rec[k].fs.length_squared() == 0.0 {
+            c.rec[k].fs
+        } else {
+            let n_old = c.rec[k].normal;
+            let rot = PlaneRotation::new(n_old, m.n, m.twist);
+            lin_rot = Some((n_old, rot));
+            rot.apply(c.rec[k].fs)
+        };
+        let (fl, d) = c.update_linear_rotated(k, overlap, lin_overlap, m.n, m.dus, fs_rot);
+        *slip += d;
+        f = fl;
+    } else if c.rec[k].active {
+        c.deactivate(k);
+    }
+    (f, lin_rot)
+}
+
+/// Advance the intact bond `br` by the pair's motion `m` and relative rotation `dth`
+/// (reusing the linear contact's rotation `lin_rot` when it was built against the
+/// bond's stored normal) and test it for failure. A bond that fails is marked broken
+/// and carries nothing.
+#[inline]
+fn bond_part(
+    br: &mut BondRec,
+    lin_rot: Option<(DVec3, PlaneRotation)>,
+    m: &PairMotion,
+    dth: DVec3,
+) -> BondOutcome {
+    let n = m.n;
+    let r = br.radius;
+    let n_old = br.normal;
+    let bf = &mut br.force;
+    if bf.fs.length_squared() != 0.0 || bf.mb.length_squared() != 0.0 {
+        let rot = match lin_rot {
+            Some((n_lin, rot)) if same_bits(n_lin, n_old) => rot,
+            _ => PlaneRotation::new(n_old, n, m.twist),
+        };
+        bf.fs = rot.apply(bf.fs);
+        bf.mb = rot.apply(bf.mb);
+    }
+    let dtt = dth.dot(n);
+    let inc = Increment {
+        dun: m.dun,
+        dus: m.dus,
+        dtt,
+        dtb: dth - n * dtt,
+    };
+    let prev = *bf;
+    parallel_bond::update(bf, br.kn, br.ks, r, &inc);
+    br.normal = n;
+    let bf = br.force;
+    if let Some(mode) = parallel_bond::failure(&bf, r, br.sigma_c, br.cohesion, br.tan_phi) {
+        // The broken bond exerts nothing at the end of this step, so the kinetic
+        // energy saw only the first half of its work this step (trapezoid with the
+        // previous force): what it releases is its energy before the step less that
+        // half.
+        let work_half =
+            0.5 * ((n * prev.fn_ + prev.fs).dot(m.du) + (n * prev.mt + prev.mb).dot(dth));
+        let energy = parallel_bond::strain_energy(&prev, br.kn, br.ks, r) - work_half;
+        br.intact = false;
+        br.force = Default::default();
+        BondOutcome::Broke {
+            mode,
+            energy,
+            radius: r,
+        }
+    } else {
+        BondOutcome::Carries(n * bf.fn_ + bf.fs, n * bf.mt + bf.mb)
     }
 }
