@@ -401,35 +401,48 @@ pub fn run_psc_from(
         if active.is_empty() {
             return Ok(outcome(world, PscEnd::StaticFatigueLimit, &mut s));
         }
-        if world.cracks.len() != s.cracks_seen {
-            s.n_c = 0;
-            s.cracks_seen = world.cracks.len();
-        }
-        let mut dt = match settings.control {
-            StepControl::PscFis { divisor, growth } => {
-                if s.n_c == 0 {
-                    let t_first = active
-                        .iter()
-                        .map(|a| world.bond_failure_time(a.bond, a.gamma))
-                        .fold(f64::INFINITY, f64::min);
-                    s.dt_fis = t_first / divisor.max(1) as f64;
-                } else if s.n_c % divisor.max(1) == 0 {
-                    s.dt_fis *= growth;
-                }
-                s.n_c += 1;
-                s.dt_fis
-            }
-            StepControl::Accuracy { bound } => world.accuracy_step(&active, bound),
-        };
-        dt = dt.min(settings.time_limit - world.psc_time);
-        if !(dt.is_finite() && dt > 0.0) {
-            return Err(Error::Instability {
-                step: world.step,
-                time: world.time,
-                what: format!("PSC step control produced a step of {dt:e} s"),
-            });
-        }
+        let dt = next_psc_step(world, settings, &active, &mut s)?;
         world.corrode(&active, dt);
         s.steps += 1;
     }
+}
+
+/// The next corrosion step of the loop in state `s` over the `active` bonds: by the
+/// settings' step control, cut at the time limit; the error if it is not a finite
+/// positive step.
+fn next_psc_step(
+    world: &World,
+    settings: &PscSettings,
+    active: &[Active],
+    s: &mut PscState,
+) -> Result<f64> {
+    if world.cracks.len() != s.cracks_seen {
+        s.n_c = 0;
+        s.cracks_seen = world.cracks.len();
+    }
+    let mut dt = match settings.control {
+        StepControl::PscFis { divisor, growth } => {
+            if s.n_c == 0 {
+                let t_first = active
+                    .iter()
+                    .map(|a| world.bond_failure_time(a.bond, a.gamma))
+                    .fold(f64::INFINITY, f64::min);
+                s.dt_fis = t_first / divisor.max(1) as f64;
+            } else if s.n_c % divisor.max(1) == 0 {
+                s.dt_fis *= growth;
+            }
+            s.n_c += 1;
+            s.dt_fis
+        }
+        StepControl::Accuracy { bound } => world.accuracy_step(active, bound),
+    };
+    dt = dt.min(settings.time_limit - world.psc_time);
+    if !(dt.is_finite() && dt > 0.0) {
+        return Err(Error::Instability {
+            step: world.step,
+            time: world.time,
+            what: format!("PSC step control produced a step of {dt:e} s"),
+        });
+    }
+    Ok(dt)
 }

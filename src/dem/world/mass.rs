@@ -99,35 +99,85 @@ pub fn mass_properties(
         let v = 4.0 / 3.0 * std::f64::consts::PI * r * r * r;
         sum.add_isotropic(1.0, v, c - o, r * r / 5.0);
     }
+    let lenses = Lenses::of(centres, radii);
+    let total = if lenses.lo.x.is_finite() {
+        lenses.remove_excess(sum, centres, radii, o, rel_tol)
+    } else {
+        sum
+    };
 
-    // Overlapping pairs and the bounding box of their lenses.
-    let mut lo = DVec3::splat(f64::INFINITY);
-    let mut hi = DVec3::splat(f64::NEG_INFINITY);
-    let mut involved = vec![false; centres.len()];
-    let mut r_min_inv = f64::INFINITY;
-    for i in 0..centres.len() {
-        for j in i + 1..centres.len() {
-            let dist = (centres[i] - centres[j]).length();
-            if dist < radii[i] + radii[j] {
-                let (ai, bi) = (centres[i] - radii[i], centres[i] + radii[i]);
-                let (aj, bj) = (centres[j] - radii[j], centres[j] + radii[j]);
-                lo = lo.min(ai.max(aj));
-                hi = hi.max(bi.min(bj));
-                involved[i] = true;
-                involved[j] = true;
-                r_min_inv = r_min_inv.min(radii[i]).min(radii[j]);
+    let v = total.v;
+    let g = total.m1 / v;
+    let s = total.m2 - v * outer(g, g);
+    let tr = s.x_axis.x + s.y_axis.y + s.z_axis.z;
+    let inertia = density * (DMat3::from_diagonal(DVec3::splat(tr)) - s);
+    MassProperties {
+        mass: density * v,
+        volume: v,
+        centroid: o + g,
+        inertia,
+    }
+}
+
+/// The overlapping pairs of a set of spheres: the bounding box `lo..hi` of their
+/// lenses (empty, `lo` infinite, without any overlap), which spheres take part and
+/// the smallest radius among them.
+struct Lenses {
+    lo: DVec3,
+    hi: DVec3,
+    involved: Vec<bool>,
+    r_min: f64,
+}
+
+impl Lenses {
+    /// The lenses of every overlapping pair of spheres `centres[k]`, `radii[k]`.
+    fn of(centres: &[DVec3], radii: &[f64]) -> Lenses {
+        let mut lo = DVec3::splat(f64::INFINITY);
+        let mut hi = DVec3::splat(f64::NEG_INFINITY);
+        let mut involved = vec![false; centres.len()];
+        let mut r_min_inv = f64::INFINITY;
+        for i in 0..centres.len() {
+            for j in i + 1..centres.len() {
+                let dist = (centres[i] - centres[j]).length();
+                if dist < radii[i] + radii[j] {
+                    let (ai, bi) = (centres[i] - radii[i], centres[i] + radii[i]);
+                    let (aj, bj) = (centres[j] - radii[j], centres[j] + radii[j]);
+                    lo = lo.min(ai.max(aj));
+                    hi = hi.max(bi.min(bj));
+                    involved[i] = true;
+                    involved[j] = true;
+                    r_min_inv = r_min_inv.min(radii[i]).min(radii[j]);
+                }
             }
+        }
+        Lenses {
+            lo,
+            hi,
+            involved,
+            r_min: r_min_inv,
         }
     }
 
-    let total = if lo.x.is_finite() {
-        let cands: Vec<usize> = (0..centres.len()).filter(|&k| involved[k]).collect();
+    /// The moments `sum` of the separate spheres less the octree integral of the
+    /// excess multiplicity over these lenses (moments about `o`), the depth limit
+    /// raised until the volume changes by at most `rel_tol / 4` of itself (at most
+    /// eight levels, or until 2 000 000 cells).
+    fn remove_excess(
+        &self,
+        sum: Moments,
+        centres: &[DVec3],
+        radii: &[f64],
+        o: DVec3,
+        rel_tol: f64,
+    ) -> Moments {
+        let (lo, hi) = (self.lo, self.hi);
+        let cands: Vec<usize> = (0..centres.len()).filter(|&k| self.involved[k]).collect();
         let rel: Vec<DVec3> = centres.iter().map(|&c| c - o).collect();
         let centre = 0.5 * (lo + hi) - o;
         let half = 0.5 * (hi - lo).max_element();
         // Start with leaves about r_min/8 wide, then refine.
         let mut depth = 1;
-        while half * 2.0 / (1u64 << depth) as f64 > r_min_inv / 8.0 && depth < 30 {
+        while half * 2.0 / (1u64 << depth) as f64 > self.r_min / 8.0 && depth < 30 {
             depth += 1;
         }
         let mut prev: Option<Moments> = None;
@@ -156,20 +206,6 @@ pub fn mass_properties(
             depth += 1;
         }
         result
-    } else {
-        sum
-    };
-
-    let v = total.v;
-    let g = total.m1 / v;
-    let s = total.m2 - v * outer(g, g);
-    let tr = s.x_axis.x + s.y_axis.y + s.z_axis.z;
-    let inertia = density * (DMat3::from_diagonal(DVec3::splat(tr)) - s);
-    MassProperties {
-        mass: density * v,
-        volume: v,
-        centroid: o + g,
-        inertia,
     }
 }
 
