@@ -360,47 +360,7 @@ impl CreepSettings {
     /// steps 1 to [`MAX_STEPS`]; failure strain factor `> 1`; damping in `[0, 1)`; the PSC
     /// settings ([`validate::psc_settings`]).
     pub fn check(&self, v: &Validator) -> Result<()> {
-        let vs = v.at("stages");
-        if self.stages.is_empty() {
-            return Err(v.error("stages", "no stage given; accepted: one or more stages"));
-        }
-        v.len("stages", self.stages.len(), 1, MAX_ITEMS)?;
-        let n = self.stages.len();
-        for (k, st) in self.stages.iter().enumerate() {
-            let vk = vs.item(k);
-            match (st.stress_pa, st.stress_fraction_of_ucs) {
-                (Some(_), Some(_)) | (None, None) => {
-                    return Err(vk.error(
-                        "stress_pa",
-                        "give exactly one of stress_pa and stress_fraction_of_ucs",
-                    ));
-                }
-                (Some(s), None) => {
-                    vk.real("stress_pa", s, Range::POSITIVE)?;
-                }
-                (None, Some(x)) => {
-                    if !Range::OPEN_UNIT.contains(x) {
-                        return Err(vk.out_of_range(
-                            "stress_fraction_of_ucs",
-                            x,
-                            "(0, 1), below the UCS",
-                        ));
-                    }
-                }
-            }
-            match st.duration_s {
-                Some(d) => {
-                    vk.real("duration_s", d, Range::POSITIVE)?;
-                }
-                None if k + 1 < n => {
-                    return Err(vk.error(
-                        "duration_s",
-                        "missing: every stage but the last needs a duration; accepted: > 0 s",
-                    ));
-                }
-                None => {}
-            }
-        }
+        self.check_stages(v)?;
         v.real(
             "load_strain_rate_per_s",
             self.load_strain_rate_per_s,
@@ -444,6 +404,54 @@ impl CreepSettings {
             Range::OPEN_UNIT,
         )?;
         vp.count("min_eq_steps", self.psc.min_eq_steps, 1, MAX_STEPS)?;
+        Ok(())
+    }
+
+    /// The stages at `v.stages`: 1 to [`MAX_ITEMS`], each with exactly one stress
+    /// (`stress_pa > 0` or a fraction of the UCS in `(0, 1)`) and a duration `> 0` that
+    /// only the last may omit.
+    fn check_stages(&self, v: &Validator) -> Result<()> {
+        let vs = v.at("stages");
+        if self.stages.is_empty() {
+            return Err(v.error("stages", "no stage given; accepted: one or more stages"));
+        }
+        v.len("stages", self.stages.len(), 1, MAX_ITEMS)?;
+        let n = self.stages.len();
+        for (k, st) in self.stages.iter().enumerate() {
+            let vk = vs.item(k);
+            match (st.stress_pa, st.stress_fraction_of_ucs) {
+                (Some(_), Some(_)) | (None, None) => {
+                    return Err(vk.error(
+                        "stress_pa",
+                        "give exactly one of stress_pa and stress_fraction_of_ucs",
+                    ));
+                }
+                (Some(s), None) => {
+                    vk.real("stress_pa", s, Range::POSITIVE)?;
+                }
+                (None, Some(x)) => {
+                    if !Range::OPEN_UNIT.contains(x) {
+                        return Err(vk.out_of_range(
+                            "stress_fraction_of_ucs",
+                            x,
+                            "(0, 1), below the UCS",
+                        ));
+                    }
+                }
+            }
+            match st.duration_s {
+                Some(d) => {
+                    vk.real("duration_s", d, Range::POSITIVE)?;
+                }
+                None if k + 1 < n => {
+                    return Err(vk.error(
+                        "duration_s",
+                        "missing: every stage but the last needs a duration; accepted: > 0 s",
+                    ));
+                }
+                None => {}
+            }
+        }
         Ok(())
     }
 }

@@ -689,7 +689,23 @@ fn balls(
     world: &mut World,
 ) -> Result<()> {
     let mut ids = BTreeSet::new();
+    single_balls(root, spec, materials, world, &mut ids)?;
     let mut total_balls = spec.balls.len() as u64;
+    for (k, l) in spec.lattice.iter().enumerate() {
+        let v = root.at("lattice").item(k);
+        lattice(&v, l, materials, world, &mut ids, &mut total_balls)?;
+    }
+    Ok(())
+}
+
+/// `[[balls]]` at `root.balls`: each id not in `ids` (and added to it).
+fn single_balls(
+    root: &Validator,
+    spec: &ScenarioFile,
+    materials: &[Material],
+    world: &mut World,
+    ids: &mut BTreeSet<u64>,
+) -> Result<()> {
     for (k, b) in spec.balls.iter().enumerate() {
         let v = root.at("balls").item(k);
         if !ids.insert(b.id) {
@@ -711,62 +727,73 @@ fn balls(
             Fixity::from_names(b.fix.iter().map(|s| s.as_str())).map_err(|e| v.error("fix", e))?;
         world.balls.push(b.id, x, vel, w, r, density, m, fix);
     }
-    for (k, l) in spec.lattice.iter().enumerate() {
-        let v = root.at("lattice").item(k);
-        let m = mat_index(materials, &v, "material", &l.material)?;
-        let density = ball_density(materials, &v, m)?;
-        let r = v.real("radius_m", l.radius_m, Range::POSITIVE)?;
-        let a = v.real("spacing_m", l.spacing_m, Range::POSITIVE)?;
-        let o = v.vec3("origin_m", l.origin_m)?;
-        let vel = v.vec3("velocity_m_s", l.velocity_m_s)?;
-        let j = v.real(
-            "velocity_jitter_m_s",
-            l.velocity_jitter_m_s,
-            Range::NON_NEGATIVE,
-        )?;
-        let n = lattice_size(&v, l.count)?;
-        total_balls += n;
-        if total_balls > MAX_BALLS {
-            return Err(v.error(
-                "count",
-                format!(
-                    "the scenario reaches {total_balls} balls here, out of range; accepted: \
-                     at most {MAX_BALLS} balls"
-                ),
-            ));
-        }
-        if l.id_start.checked_add(n - 1).is_none() {
-            return Err(v.out_of_range(
-                "id_start",
-                l.id_start,
-                format!("0 to {} (the last id must fit 64 bits)", u64::MAX - (n - 1)),
-            ));
-        }
-        let mut rng = Rng::new(l.seed);
-        let mut id = l.id_start;
-        for iz in 0..l.count[2] {
-            for iy in 0..l.count[1] {
-                for ix in 0..l.count[0] {
-                    if !ids.insert(id) {
-                        return Err(v.error(
-                            "id_start",
-                            format!(
-                                "ball id {id} of this lattice is already taken; accepted: \
-                                 ids not used before"
-                            ),
-                        ));
-                    }
-                    let x = o + DVec3::new(ix as f64, iy as f64, iz as f64) * a;
-                    let dv = DVec3::new(
-                        rng.uniform_in(-j, j),
-                        rng.uniform_in(-j, j),
-                        rng.uniform_in(-j, j),
-                    );
-                    world
-                        .balls
-                        .push(id, x, vel + dv, DVec3::ZERO, r, density, m, Fixity::FREE);
-                    id = id.wrapping_add(1);
+    Ok(())
+}
+
+/// One `[[lattice]]` at `v`: its balls' ids not in `ids` (and added to it), the
+/// running ball count `total_balls` capped at [`MAX_BALLS`].
+fn lattice(
+    v: &Validator,
+    l: &LatticeSpec,
+    materials: &[Material],
+    world: &mut World,
+    ids: &mut BTreeSet<u64>,
+    total_balls: &mut u64,
+) -> Result<()> {
+    let m = mat_index(materials, v, "material", &l.material)?;
+    let density = ball_density(materials, v, m)?;
+    let r = v.real("radius_m", l.radius_m, Range::POSITIVE)?;
+    let a = v.real("spacing_m", l.spacing_m, Range::POSITIVE)?;
+    let o = v.vec3("origin_m", l.origin_m)?;
+    let vel = v.vec3("velocity_m_s", l.velocity_m_s)?;
+    let j = v.real(
+        "velocity_jitter_m_s",
+        l.velocity_jitter_m_s,
+        Range::NON_NEGATIVE,
+    )?;
+    let n = lattice_size(v, l.count)?;
+    *total_balls += n;
+    let total_balls = *total_balls;
+    if total_balls > MAX_BALLS {
+        return Err(v.error(
+            "count",
+            format!(
+                "the scenario reaches {total_balls} balls here, out of range; accepted: \
+                 at most {MAX_BALLS} balls"
+            ),
+        ));
+    }
+    if l.id_start.checked_add(n - 1).is_none() {
+        return Err(v.out_of_range(
+            "id_start",
+            l.id_start,
+            format!("0 to {} (the last id must fit 64 bits)", u64::MAX - (n - 1)),
+        ));
+    }
+    let mut rng = Rng::new(l.seed);
+    let mut id = l.id_start;
+    for iz in 0..l.count[2] {
+        for iy in 0..l.count[1] {
+            for ix in 0..l.count[0] {
+                if !ids.insert(id) {
+                    return Err(v.error(
+                        "id_start",
+                        format!(
+                            "ball id {id} of this lattice is already taken; accepted: \
+                             ids not used before"
+                        ),
+                    ));
                 }
+                let x = o + DVec3::new(ix as f64, iy as f64, iz as f64) * a;
+                let dv = DVec3::new(
+                    rng.uniform_in(-j, j),
+                    rng.uniform_in(-j, j),
+                    rng.uniform_in(-j, j),
+                );
+                world
+                    .balls
+                    .push(id, x, vel + dv, DVec3::ZERO, r, density, m, Fixity::FREE);
+                id = id.wrapping_add(1);
             }
         }
     }

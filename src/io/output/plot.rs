@@ -28,6 +28,8 @@
 //! input panics or hangs.
 
 use crate::error::{Error, Result};
+use plotters::coord::Shift;
+use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 use std::ops::Range;
 use std::path::Path;
@@ -316,35 +318,13 @@ pub fn scatter_with_lines(
 
 /// Draw `figure`; the first `points_only` series of each panel as points.
 fn draw_inner(path: &Path, figure: &Figure, points_only: usize) -> Result<()> {
-    let err = |e: &dyn std::fmt::Display| Error::io(path, std::io::Error::other(e.to_string()));
+    let err = |e: &dyn std::fmt::Display| plot_error(path, e);
     let markers: Vec<&(f64, String)> = figure
         .markers
         .iter()
         .filter(|(x, _)| x.is_finite())
         .collect();
-    let all_x = figure
-        .panels
-        .iter()
-        .flat_map(|p| p.series.iter())
-        .flat_map(|s| s.finite())
-        .map(|p| p.0);
-    let (x_label, x_div) = match &figure.x {
-        XAxis::Plain(l) => (l.clone(), 1.0),
-        XAxis::Time(l) => {
-            let t_max = all_x
-                .clone()
-                .chain(markers.iter().map(|m| m.0))
-                .map(f64::abs)
-                .fold(0.0, f64::max);
-            let (name, secs) = time_unit(t_max);
-            (format!("{l} ({name})"), secs)
-        }
-    };
-    let xr = axis_range(
-        all_x
-            .map(|x| x / x_div)
-            .chain(markers.iter().map(|m| m.0 / x_div)),
-    );
+    let x = x_scale(figure, &markers);
     let n_panels = figure.panels.len().max(1);
     let size = (SIZE.0, SIZE.1 + 300 * (n_panels as u32 - 1));
     let root = SVGBackend::new(path, size).into_drawing_area();
@@ -361,40 +341,119 @@ fn draw_inner(path: &Path, figure: &Figure, points_only: usize) -> Result<()> {
     };
     for (k, area) in areas.iter().enumerate() {
         let panel = figure.panels.get(k).unwrap_or(&empty);
-        let lines: Vec<Vec<(f64, f64)>> = panel
-            .series
-            .iter()
-            .map(|s| {
-                s.finite()
-                    .into_iter()
-                    .map(|(x, y)| (x / x_div, y))
-                    .collect()
-            })
-            .collect();
-        let (y_label, y_div) = match panel.y_scale {
-            YScale::Plain => (panel.y_label.clone(), 1.0),
-            YScale::Engineering => {
-                let m = lines
-                    .iter()
-                    .flatten()
-                    .map(|p| p.1.abs())
-                    .filter(|v| v.is_finite())
-                    .fold(0.0, f64::max);
-                let e = engineering_exponent(m);
-                if e == 0 {
-                    (panel.y_label.clone(), 1.0)
-                } else {
-                    (
-                        format!("{} (×10{})", panel.y_label, superscript(e)),
-                        libm::pow(10.0, e as f64),
-                    )
-                }
-            }
+        let frame = PanelFrame {
+            path,
+            x: &x,
+            markers: &markers,
+            first: k == 0,
+            points_only,
         };
-        let lines: Vec<Vec<(f64, f64)>> = lines
-            .into_iter()
-            .map(|l| l.into_iter().map(|(x, y)| (x, y / y_div)).collect())
-            .collect();
+        frame.draw(area, panel)?;
+    }
+    root.present().map_err(|e| err(&e))?;
+    Ok(())
+}
+
+/// A drawing error at `path` as this crate's error.
+fn plot_error(path: &Path, e: &dyn std::fmt::Display) -> Error {
+    Error::io(path, std::io::Error::other(e.to_string()))
+}
+
+/// The shared x axis of a figure: its label, the divisor that takes x into the shown
+/// unit and the shown range.
+struct XScale {
+    label: String,
+    div: f64,
+    range: Range<f64>,
+}
+
+/// The x axis of `figure` over its finite points and `markers`.
+fn x_scale(figure: &Figure, markers: &[&(f64, String)]) -> XScale {
+    let all_x = figure
+        .panels
+        .iter()
+        .flat_map(|p| p.series.iter())
+        .flat_map(|s| s.finite())
+        .map(|p| p.0);
+    let (label, div) = match &figure.x {
+        XAxis::Plain(l) => (l.clone(), 1.0),
+        XAxis::Time(l) => {
+            let t_max = all_x
+                .clone()
+                .chain(markers.iter().map(|m| m.0))
+                .map(f64::abs)
+                .fold(0.0, f64::max);
+            let (name, secs) = time_unit(t_max);
+            (format!("{l} ({name})"), secs)
+        }
+    };
+    let range = axis_range(
+        all_x
+            .map(|x| x / div)
+            .chain(markers.iter().map(|m| m.0 / div)),
+    );
+    XScale { label, div, range }
+}
+
+/// The y label of `panel` and its series' finite points in the shown units (x divided
+/// by `x_div`, y by the engineering power of 1000 if the panel asks for one).
+fn panel_lines(panel: &Panel, x_div: f64) -> (String, Vec<Vec<(f64, f64)>>) {
+    let lines: Vec<Vec<(f64, f64)>> = panel
+        .series
+        .iter()
+        .map(|s| {
+            s.finite()
+                .into_iter()
+                .map(|(x, y)| (x / x_div, y))
+                .collect()
+        })
+        .collect();
+    let (y_label, y_div) = match panel.y_scale {
+        YScale::Plain => (panel.y_label.clone(), 1.0),
+        YScale::Engineering => {
+            let m = lines
+                .iter()
+                .flatten()
+                .map(|p| p.1.abs())
+                .filter(|v| v.is_finite())
+                .fold(0.0, f64::max);
+            let e = engineering_exponent(m);
+            if e == 0 {
+                (panel.y_label.clone(), 1.0)
+            } else {
+                (
+                    format!("{} (×10{})", panel.y_label, superscript(e)),
+                    libm::pow(10.0, e as f64),
+                )
+            }
+        }
+    };
+    let lines: Vec<Vec<(f64, f64)>> = lines
+        .into_iter()
+        .map(|l| l.into_iter().map(|(x, y)| (x, y / y_div)).collect())
+        .collect();
+    (y_label, lines)
+}
+
+/// One panel's chart.
+type Chart<'a, 'b> = ChartContext<'a, SVGBackend<'b>, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
+
+/// What every panel of a figure shares: the file, the x axis, the markers (labelled
+/// on the `first` panel only) and how many leading series are drawn as points.
+struct PanelFrame<'a> {
+    path: &'a Path,
+    x: &'a XScale,
+    markers: &'a [&'a (f64, String)],
+    first: bool,
+    points_only: usize,
+}
+
+impl PanelFrame<'_> {
+    /// Draw `panel` in `area`: axes, markers, series, legend, notes.
+    fn draw(&self, area: &DrawingArea<SVGBackend<'_>, Shift>, panel: &Panel) -> Result<()> {
+        let err = |e: &dyn std::fmt::Display| plot_error(self.path, e);
+        let xr = &self.x.range;
+        let (y_label, lines) = panel_lines(panel, self.x.div);
         let yr = axis_range(lines.iter().flatten().map(|p| p.1));
         let x_step = (xr.end - xr.start) / 10.0;
         let y_step = (yr.end - yr.start) / 10.0;
@@ -408,21 +467,47 @@ fn draw_inner(path: &Path, figure: &Figure, points_only: usize) -> Result<()> {
         let yf = move |v: &f64| tick_label(*v, y_step);
         chart
             .configure_mesh()
-            .x_desc(x_label.as_str())
+            .x_desc(self.x.label.as_str())
             .y_desc(y_label.as_str())
             .x_label_formatter(&xf)
             .y_label_formatter(&yf)
             .draw()
             .map_err(|e| err(&e))?;
-        for (x, label) in &markers {
-            let x = *x / x_div;
+        self.draw_markers(&mut chart, &yr)?;
+        if self.draw_series(&mut chart, panel, &lines)? {
+            chart
+                .configure_series_labels()
+                .position(SeriesLabelPosition::UpperLeft)
+                .background_style(WHITE.mix(0.85))
+                .border_style(BLACK)
+                .draw()
+                .map_err(|e| err(&e))?;
+        }
+        let (_, h) = area.dim_in_pixel();
+        for (j, note) in panel.notes.iter().enumerate() {
+            let y = h as i32 - 70 - 16 * (panel.notes.len() - 1 - j) as i32;
+            area.draw(&Text::new(
+                note.clone(),
+                (95, y),
+                ("sans-serif", 13).into_font().color(&NOTE),
+            ))
+            .map_err(|e| err(&e))?;
+        }
+        Ok(())
+    }
+
+    /// The vertical markers across `yr`, labelled at the top on the first panel.
+    fn draw_markers(&self, chart: &mut Chart<'_, '_>, yr: &Range<f64>) -> Result<()> {
+        let err = |e: &dyn std::fmt::Display| plot_error(self.path, e);
+        for (x, label) in self.markers {
+            let x = *x / self.x.div;
             chart
                 .draw_series(std::iter::once(PathElement::new(
                     vec![(x, yr.start), (x, yr.end)],
                     MARKER.stroke_width(1),
                 )))
                 .map_err(|e| err(&e))?;
-            if k == 0 {
+            if self.first {
                 chart
                     .draw_series(std::iter::once(Text::new(
                         label.clone(),
@@ -432,13 +517,25 @@ fn draw_inner(path: &Path, figure: &Figure, points_only: usize) -> Result<()> {
                     .map_err(|e| err(&e))?;
             }
         }
+        Ok(())
+    }
+
+    /// The panel's series with points (`lines`, in shown units), each with its legend
+    /// entry; whether any was drawn.
+    fn draw_series(
+        &self,
+        chart: &mut Chart<'_, '_>,
+        panel: &Panel,
+        lines: &[Vec<(f64, f64)>],
+    ) -> Result<bool> {
+        let err = |e: &dyn std::fmt::Display| plot_error(self.path, e);
         let mut legend = false;
-        for (i, (s, pts)) in panel.series.iter().zip(&lines).enumerate() {
+        for (i, (s, pts)) in panel.series.iter().zip(lines).enumerate() {
             if pts.is_empty() {
                 continue;
             }
             let colour = series_colour(i);
-            if i < points_only {
+            if i < self.points_only {
                 let drawn = chart
                     .draw_series(pts.iter().map(|p| Circle::new(*p, 4, colour.filled())))
                     .map_err(|e| err(&e))?;
@@ -461,29 +558,8 @@ fn draw_inner(path: &Path, figure: &Figure, points_only: usize) -> Result<()> {
                     .map_err(|e| err(&e))?;
             }
         }
-        if legend {
-            chart
-                .configure_series_labels()
-                .position(SeriesLabelPosition::UpperLeft)
-                .background_style(WHITE.mix(0.85))
-                .border_style(BLACK)
-                .draw()
-                .map_err(|e| err(&e))?;
-        }
-        let (w, h) = area.dim_in_pixel();
-        for (j, note) in panel.notes.iter().enumerate() {
-            let y = h as i32 - 70 - 16 * (panel.notes.len() - 1 - j) as i32;
-            area.draw(&Text::new(
-                note.clone(),
-                (95, y),
-                ("sans-serif", 13).into_font().color(&NOTE),
-            ))
-            .map_err(|e| err(&e))?;
-            let _ = w;
-        }
+        Ok(legend)
     }
-    root.present().map_err(|e| err(&e))?;
-    Ok(())
 }
 
 #[cfg(test)]
