@@ -275,17 +275,24 @@ impl World {
         self.check_energy(sums.ke_half, sums.pe)
     }
 
-    /// Move every free ball (not a pebble) by the law of motion, adding its work and
-    /// energy terms to `sums`.
+    /// The law of motion's parameters: gravity, damping, this and the previous time
+    /// step, and the time.
     #[inline]
-    fn move_balls(&mut self, sums: &mut MotionSums) {
-        let (g, alpha, dt, dt_prev, t) = (
+    fn motion_params(&self) -> (DVec3, f64, f64, f64, f64) {
+        (
             self.settings.gravity,
             self.settings.damping,
             self.dt,
             self.dt_prev,
             self.time,
-        );
+        )
+    }
+
+    /// Move every free ball (not a pebble) by the law of motion, adding its work and
+    /// energy terms to `sums`.
+    #[inline]
+    fn move_balls(&mut self, sums: &mut MotionSums) {
+        let (g, alpha, dt, dt_prev, t) = self.motion_params();
         let mut cursor = 0usize;
         let gravity_on = g != DVec3::ZERO;
         for i in 0..self.balls.len() {
@@ -304,13 +311,9 @@ impl World {
             let dx = s.vel * dt;
             b.pos[i] += dx;
             b.disp[i] += dx;
-            sums.damp.0 += s.damp.0;
-            sums.damp.1 += s.damp.1;
-            sums.load.0 += s.load.0;
-            sums.load.1 += s.load.1;
+            sums.add(s.damp, s.load, s.ke_half);
             sums.fix.0 += s.fix.0;
             sums.fix.1 += s.fix.1;
-            sums.ke_half += s.ke_half;
             if gravity_on {
                 sums.pe -= b.mass[i] * g.dot(b.pos[i]);
             }
@@ -321,13 +324,7 @@ impl World {
     /// energy terms to `sums`.
     #[inline]
     fn move_clumps(&mut self, sums: &mut MotionSums) {
-        let (g, alpha, dt, dt_prev, t) = (
-            self.settings.gravity,
-            self.settings.damping,
-            self.dt,
-            self.dt_prev,
-            self.time,
-        );
+        let (g, alpha, dt, dt_prev, t) = self.motion_params();
         let gravity_on = g != DVec3::ZERO;
         let mut loads = std::mem::take(&mut self.clump_loads);
         self.gather_clump_loads(t, &mut loads);
@@ -341,11 +338,7 @@ impl World {
             c.pos += dx;
             c.disp += dx;
             place_pebbles(c, &mut self.balls);
-            sums.damp.0 += s.damp.0;
-            sums.damp.1 += s.damp.1;
-            sums.load.0 += s.load.0;
-            sums.load.1 += s.load.1;
-            sums.ke_half += s.ke_half;
+            sums.add(s.damp, s.load, s.ke_half);
             if gravity_on {
                 sums.pe -= c.mass * g.dot(c.pos);
             }
@@ -615,6 +608,18 @@ struct MotionSums {
     fix: (f64, f64),
     ke_half: f64,
     pe: f64,
+}
+
+impl MotionSums {
+    /// Add one body's damping and load work halves and half-step kinetic energy.
+    #[inline]
+    fn add(&mut self, damp: (f64, f64), load: (f64, f64), ke_half: f64) {
+        self.damp.0 += damp.0;
+        self.damp.1 += damp.1;
+        self.load.0 += load.0;
+        self.load.1 += load.1;
+        self.ke_half += ke_half;
+    }
 }
 
 /// When a bond that breaks in the force step broke: the world's clocks at the step.
