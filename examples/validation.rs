@@ -4,6 +4,7 @@
 //! cargo run --release --example validation -- check    # fail on any stale or unrecorded number
 //! cargo run --release --example validation -- render   # rewrite the marked numbers in place
 //! cargo run --release --example validation -- store    # copy heavy-run values into validation/ignored.json
+//! cargo run --release --example validation -- status   # list the stored records and their fingerprints
 //! ```
 //!
 //! VALIDATION.md marks a measured number as `NUMBER<!--v:KEY-->` (the comment is invisible
@@ -20,6 +21,15 @@
 //! printed digit: `3.99e-5` allows 5e-8, `0.4219` allows 5e-5, `48` allows 0.5. A bare `0`
 //! means exactly zero (the tests' "bitwise" results). `render` writes the recorded value at
 //! the same number of digits, in the same form and with the same minus sign.
+//!
+//! Stored records (`validation/ignored.json`'s key groups, the calibration and study
+//! records, the frozen histories of `tests/data/`, `oracles/psc/static_fatigue.csv`) are
+//! listed in `validation/records.json` with the command that regenerates each and the
+//! physics fingerprint that made it ([`backfill_creep::fingerprint`]). `check` also fails
+//! when a record's fingerprint is not the current one, or when a stored key or file
+//! belongs to no record; `store` stamps the records whose keys it stores with the current
+//! fingerprint and today's date; `status` lists every record.
+use backfill_creep::fingerprint::{self, Manifest};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -40,6 +50,66 @@ fn measured_dir() -> PathBuf {
 
 fn store_path() -> PathBuf {
     root().join("validation").join("ignored.json")
+}
+
+fn records_path() -> PathBuf {
+    root().join("validation").join("records.json")
+}
+
+/// Folders whose files are stored records (each file must be some record's), and the
+/// file ending taken there.
+const RECORD_FOLDERS: [(&str, &str); 3] = [
+    ("validation", ""),
+    ("tests/data", ".csv"),
+    ("oracles/psc", ".csv"),
+];
+
+/// Files of the record folders, as paths from the root with `/` (the store and the
+/// manifest themselves excepted; `tests/data` and `oracles/psc` not recursed into).
+fn record_files() -> Result<Vec<String>, String> {
+    fn walk(dir: &Path, rel: &str, ending: &str, out: &mut Vec<String>) -> Result<(), String> {
+        let entries = std::fs::read_dir(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+        for e in entries {
+            let e = e.map_err(|e| format!("{}: {e}", dir.display()))?;
+            let name = e.file_name().to_string_lossy().into_owned();
+            let path = format!("{rel}/{name}");
+            let ft = e.file_type().map_err(|e| format!("{path}: {e}"))?;
+            if ft.is_dir() {
+                if rel.starts_with("validation") {
+                    walk(&e.path(), &path, ending, out)?;
+                }
+            } else if name.ends_with(ending) {
+                out.push(path);
+            }
+        }
+        Ok(())
+    }
+    let mut out = Vec::new();
+    for (folder, ending) in RECORD_FOLDERS {
+        walk(&root().join(folder), folder, ending, &mut out)?;
+    }
+    out.retain(|p| p != "validation/ignored.json" && p != "validation/records.json");
+    out.sort();
+    Ok(out)
+}
+
+fn read_manifest() -> Result<Manifest, String> {
+    let path = records_path();
+    let text = std::fs::read_to_string(&path).map_err(|e| format!("{}: {e}", path.display()))?;
+    Manifest::parse(&text).map_err(|e| format!("{}: {e}", path.display()))
+}
+
+/// The records' problems: stale fingerprints, then coverage.
+fn check_stored_records(current: &str) -> Result<Vec<String>, String> {
+    let manifest = read_manifest()?;
+    let stored: Vec<String> = read_store(&store_path())?.into_keys().collect();
+    let mut problems = fingerprint::check_records(&manifest, current);
+    problems.extend(fingerprint::check_coverage(
+        &manifest,
+        &stored,
+        &record_files()?,
+    ));
+    Ok(problems)
 }
 
 /// A recorded value: `None` when the test recorded a non-finite number.
@@ -454,15 +524,19 @@ fn render(text: &str, values: &BTreeMap<String, Recorded>) -> Result<(String, us
     Ok((out, changed))
 }
 
-fn store() -> Result<usize, String> {
+/// Copy the heavy runs' values into the store, and stamp the records that own them with
+/// the current fingerprint and today's date. Returns the number of values and the ids of
+/// the records stamped.
+fn store() -> Result<(usize, Vec<String>), String> {
     let mut st = read_store(&store_path())?;
-    let mut n = 0;
+    let mut keys = Vec::new();
     for (k, (v, ignored)) in read_measured(&measured_dir())? {
         if ignored {
-            st.insert(k, v);
-            n += 1;
+            st.insert(k.clone(), v);
+            keys.push(k);
         }
     }
+    let n = keys.len();
     let obj: serde_json::Map<String, serde_json::Value> = st
         .into_iter()
         .map(|(k, v)| {
@@ -480,7 +554,14 @@ fn store() -> Result<usize, String> {
     let text =
         serde_json::to_string_pretty(&serde_json::Value::Object(obj)).map_err(|e| e.to_string())?;
     std::fs::write(&path, text + "\n").map_err(|e| format!("{}: {e}", path.display()))?;
-    Ok(n)
+    if keys.is_empty() {
+        return Ok((0, Vec::new()));
+    }
+    let mut manifest = read_manifest()?;
+    let ids = manifest.stamp_keys(&keys, &fingerprint::current(), &fingerprint::today());
+    let path = records_path();
+    std::fs::write(&path, manifest.to_json()).map_err(|e| format!("{}: {e}", path.display()))?;
+    Ok((n, ids))
 }
 
 fn run() -> Result<bool, String> {
@@ -492,9 +573,9 @@ fn run() -> Result<bool, String> {
             let values = all_values()?;
             let problems = check(&text, &values)?;
             let n = marks(&text)?.len();
-            if problems.is_empty() {
+            let numbers_ok = if problems.is_empty() {
                 println!("VALIDATION.md: all {n} marked numbers agree with the recorded values");
-                Ok(true)
+                true
             } else {
                 for p in &problems {
                     eprintln!("{p}");
@@ -503,8 +584,38 @@ fn run() -> Result<bool, String> {
                     "VALIDATION.md: {} of {n} marked numbers are stale or unrecorded (fix the row, or `-- render` after a full `cargo test`)",
                     problems.len()
                 );
-                Ok(false)
+                false
+            };
+            let current = fingerprint::current();
+            let stale = check_stored_records(&current)?;
+            let records_ok = if stale.is_empty() {
+                println!(
+                    "validation/records.json: every stored record was made by the current physics ({current})"
+                );
+                true
+            } else {
+                for p in &stale {
+                    eprintln!("{p}");
+                }
+                eprintln!(
+                    "validation/records.json: {} problem(s) with the stored records (regenerate each stale record with its command; `-- store` stamps heavy-run values, a record of files gets a new stamp in the manifest when its files are committed)",
+                    stale.len()
+                );
+                false
+            };
+            Ok(numbers_ok && records_ok)
+        }
+        "status" => {
+            let manifest = read_manifest()?;
+            let current = fingerprint::current();
+            for line in fingerprint::status_lines(&manifest, &current, &fingerprint::today()) {
+                println!("{line}");
             }
+            let problems = check_stored_records(&current)?;
+            for p in &problems {
+                eprintln!("{p}");
+            }
+            Ok(problems.is_empty())
         }
         "render" => {
             let values = all_values()?;
@@ -521,14 +632,21 @@ fn run() -> Result<bool, String> {
             Ok(problems.is_empty())
         }
         "store" => {
-            let n = store()?;
+            let (n, ids) = store()?;
             println!(
                 "{}: {n} values from heavy runs stored",
                 store_path().display()
             );
+            if !ids.is_empty() {
+                println!(
+                    "{}: stamped {} with the current fingerprint",
+                    records_path().display(),
+                    ids.join(", ")
+                );
+            }
             Ok(true)
         }
-        _ => Err("usage: validation (check | render | store)".into()),
+        _ => Err("usage: validation (check | render | store | status)".into()),
     }
 }
 

@@ -49,6 +49,7 @@
 pub mod creep_law;
 pub mod dem;
 pub mod error;
+pub mod fingerprint;
 pub mod hash;
 pub mod io;
 pub mod laws;

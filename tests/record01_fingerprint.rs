@@ -1,0 +1,156 @@
+//! The physics fingerprint and the stamps of the stored records (`src/fingerprint.rs`,
+//! VALIDATION.md row V1; issue 27, point 1).
+//!
+//! * The fingerprint is deterministic: two canonical runs give the same value, part by
+//!   part, and the run takes well under 5 s.
+//! * A change of one unit in the last place of one contact-law input (the vessel's ball
+//!   modulus) gives another fingerprint, and the record check then works both ways: a
+//!   record stamped with the fingerprint of the physics as it stands passes, a record
+//!   stamped with the nudged physics' fingerprint is rejected with a message naming the
+//!   record and the command that regenerates it (and so is the current record if the
+//!   physics were the nudged one).
+//! * The committed manifest `validation/records.json` passes the checks against the
+//!   physics as it stands: every record current, every stored key and record file owned.
+//!   This is the pin: a change of physics fails here and in `validation -- check` until
+//!   the records are regenerated. (The fingerprint itself is a hash, not a measured
+//!   number, so it is not recorded for VALIDATION.md.)
+
+use backfill_creep::fingerprint::{
+    Manifest, Nudge, Record, canonical_parts, check_coverage, check_records, fingerprint_with,
+};
+use std::path::Path;
+use std::sync::OnceLock;
+use std::time::Instant;
+
+fn root() -> &'static Path {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+}
+
+/// The current fingerprint, computed once for this binary.
+fn current() -> &'static str {
+    static FP: OnceLock<String> = OnceLock::new();
+    FP.get_or_init(|| fingerprint_with(Nudge::None).unwrap())
+}
+
+fn record(id: &str, fingerprint: &str) -> Manifest {
+    Manifest {
+        about: vec![],
+        records: vec![Record {
+            id: id.into(),
+            keys: vec!["heavy01.".into()],
+            files: vec![],
+            command: "cargo test --release --test heavy01 -- --ignored".into(),
+            fingerprint: fingerprint.into(),
+            date: "2026-12-22".into(),
+            made: "regenerated".into(),
+        }],
+    }
+}
+
+#[test]
+fn the_fingerprint_is_deterministic_and_quick() {
+    let t = Instant::now();
+    let a = canonical_parts(Nudge::None).unwrap();
+    let secs = t.elapsed().as_secs_f64();
+    let b = canonical_parts(Nudge::None).unwrap();
+    eprintln!("canonical run: {secs:.3} s; parts {a:016x?}");
+    assert_eq!(a, b, "two canonical runs differ");
+    assert_eq!(current(), fingerprint_with(Nudge::None).unwrap());
+    assert_eq!(current().len(), 16);
+    // the six parts are distinct states
+    for i in 0..a.len() {
+        for j in 0..i {
+            assert_ne!(a[i].1, a[j].1, "{} and {} hash alike", a[i].0, a[j].0);
+        }
+    }
+    assert!(secs < 5.0, "the canonical run took {secs} s");
+}
+
+#[test]
+fn the_canonical_run_exercises_what_it_covers() {
+    let e = backfill_creep::fingerprint::exercised().unwrap();
+    eprintln!("{e:#?}");
+    assert_eq!(e.tension, (1, 0), "tension pair: one tensile crack");
+    assert_eq!(e.shear, (0, 1), "shear pair: one shear crack");
+    assert_eq!(e.static_fatigue, (1, 0), "the corroded bond breaks in tension");
+    assert!(e.static_fatigue_psc_time > 0.0, "broken by corrosion, in PSC time");
+    assert!(e.vessel_corrosion_steps > 0, "the vessel's PSC loop ran");
+    assert!(e.vessel_slip_dissipation > 0.0, "some vessel contact slipped");
+    assert!(e.vessel_cylinder_contacts > 0, "the vessel's balls touch the cylinder");
+    assert!(e.vessel_servo_travel > 0.0, "the servo moved its wall");
+    assert!(e.vessel_bonds > 0);
+    assert!(e.genesis_clumps > 0 && e.genesis_bonds > 0);
+}
+
+#[test]
+fn a_one_ulp_change_of_a_stiffness_makes_the_records_stale() {
+    let nudged = fingerprint_with(Nudge::GrainModulusUlp).unwrap();
+    eprintln!("fingerprint {} ; ball modulus + 1 ulp: {nudged}", current());
+    assert_ne!(nudged, current(), "one ulp of the ball modulus is not seen");
+
+    // a record made by the physics as it stands passes
+    assert!(check_records(&record("heavy01", current()), current()).is_empty());
+    // a record made by the nudged physics fails, naming itself and its command
+    let bad = check_records(&record("heavy01", &nudged), current());
+    assert_eq!(bad.len(), 1, "{bad:?}");
+    assert!(bad[0].contains("heavy01") && bad[0].contains("stale"), "{}", bad[0]);
+    assert!(
+        bad[0].contains("cargo test --release --test heavy01 -- --ignored"),
+        "{}",
+        bad[0]
+    );
+    assert!(bad[0].contains(&nudged) && bad[0].contains(current()));
+    // and the other way: had the physics moved, today's record would be stale
+    assert_eq!(check_records(&record("heavy01", current()), &nudged).len(), 1);
+}
+
+#[test]
+fn the_manifest_checks_its_own_form_and_coverage() {
+    let mut m = record("heavy01", current());
+    m.records.push(Record {
+        id: "heavy01".into(),
+        keys: vec![],
+        files: vec!["validation/x/a.csv".into()],
+        command: " ".into(),
+        fingerprint: current().into(),
+        date: "22.12.2026".into(),
+        made: "guessed".into(),
+    });
+    let bad = check_records(&m, current());
+    assert_eq!(bad.len(), 4, "twice, no command, bad date, bad made: {bad:?}");
+    let keys = vec!["heavy01.a".to_string(), "orphan.b".to_string()];
+    let files = vec!["validation/y/b.csv".to_string()];
+    let cov = check_coverage(&m, &keys, &files);
+    assert_eq!(
+        cov.len(),
+        3,
+        "orphan key, missing a.csv, unowned b.csv: {cov:?}"
+    );
+    assert!(cov[0].contains("orphan.b"));
+}
+
+#[test]
+fn the_committed_records_are_current_and_cover_every_stored_value() {
+    let text = std::fs::read_to_string(root().join("validation/records.json")).unwrap();
+    let m = Manifest::parse(&text).unwrap();
+    let problems = check_records(&m, current());
+    assert!(
+        problems.is_empty(),
+        "stale records (regenerate each with its command):\n{}",
+        problems.join("\n")
+    );
+    let store: serde_json::Map<String, serde_json::Value> = serde_json::from_str(
+        &std::fs::read_to_string(root().join("validation/ignored.json")).unwrap(),
+    )
+    .unwrap();
+    let keys: Vec<String> = store.keys().cloned().collect();
+    // the files are those the example's walk finds; here every listed file must exist
+    let listed: Vec<String> = m.records.iter().flat_map(|r| r.files.clone()).collect();
+    for f in &listed {
+        assert!(root().join(f).is_file(), "{f} is listed but not there");
+    }
+    let cov = check_coverage(&m, &keys, &listed);
+    assert!(cov.is_empty(), "{}", cov.join("\n"));
+    // the manifest is written as `store` writes it
+    assert_eq!(m.to_json(), text, "validation/records.json is not in its written form");
+}
