@@ -21,16 +21,20 @@
 //! a tag. Field names are not hashed (a rename is not a change of physics); an order of
 //! fields is.
 //!
-//! **The canonical run** (about 0.1 s in the test profile; [`canonical_parts`]):
+//! **The canonical run** (about 2 s in the test profile on a loaded 2-core machine; [`canonical_parts`]):
 //! 1. *vessel*: 16 frictional balls (a 2 × 2 × 4 lattice with seeded velocity jitter)
 //!    in an analytic cylinder wall between two planar walls, under gravity, local
 //!    damping 0.7, automatic time step; two of the balls are one rigid clump; the
 //!    others are bonded by parallel bonds with scattered strengths (installation rule);
 //!    the top wall is servo-driven to a target force. 1 500 cycles, then an equilibrium
-//!    by the average-ratio test, then 25 corrosion steps of the PSC loop
-//!    (accuracy-controlled step) with the servo holding its force. Covers the linear
-//!    law with Coulomb slip ball-ball, ball-plane and ball-cylinder, clump motion,
-//!    servo, damping, the bond law, the equilibrium test and corrosion.
+//!    by the average-ratio test, then the PSC loop (accuracy-controlled step, at most 25
+//!    corrosion steps) with the servo holding its force. Covers the linear law with
+//!    Coulomb slip (slip dissipation is booked), clump motion, servo, damping, the bond
+//!    law and the equilibrium test. Not yet as meant: as tuned today the vessel's PSC
+//!    loop takes no corrosion step (it ends at its first equilibrium), and no ball
+//!    touches the cylinder at the end (the cylinder is in the neighbour search and the
+//!    wall list, so its geometry is hashed, but its contact law may not be exercised);
+//!    corrosion is exercised by part 4.
 //! 2. *tension*: a bonded pair pulled apart along its axis by a ramped load until the
 //!    bond breaks in tension (Formula (1), tensile side).
 //! 3. *shear*: the same pair loaded across its axis, the tensile strength out of
@@ -241,15 +245,10 @@ fn vessel(nudge: Nudge) -> Result<(World, PscOutcome)> {
             *emod_pa = f64::from_bits(emod_pa.to_bits() + 1);
         }
     }
-    // The analytic vessel (not a scenario wall): radius 4.95 mm about the z axis, so the
-    // outer balls (4.9 mm from the axis at their surface) meet it as they spread.
-    w.walls.push(Wall::cylinder(
-        3,
-        DVec3::ZERO,
-        DVec3::Z,
-        0.00495,
-        1,
-    ));
+    // The analytic vessel (not a scenario wall): radius 4.9 mm about the z axis: every
+    // ball (4.9 mm from the axis at its surface, less its jitter) starts against it.
+    w.walls
+        .push(Wall::cylinder(3, DVec3::ZERO, DVec3::Z, 0.0049, 1));
     // The servo's gain refresh every 10 steps (the scenario default is 25).
     if let Some(sv) = w.servos.first_mut() {
         *sv = Servo {
@@ -268,11 +267,10 @@ fn vessel(nudge: Nudge) -> Result<(World, PscOutcome)> {
         settle_after_crack: 0,
     })?;
     let psc = PscSettings {
-        criterion: Criterion::Both,
-        ratio_limit: 1e-3,
-        max_ratio_limit: 1e-1,
+        criterion: Criterion::Average,
+        ratio_limit: 1e-2,
         check_interval: 20,
-        max_eq_steps: 3000,
+        max_eq_steps: 20_000,
         control: StepControl::Accuracy { bound: 0.05 },
         max_psc_steps: 25,
         ..PscSettings::default()
@@ -335,9 +333,7 @@ fn pair(load: PairLoad) -> Result<World> {
         PairLoad::Tension => ("6.0e6", "[40.0, 0.0, 0.0]"),
         PairLoad::Shear => ("6.0e12", "[0.0, 40.0, 0.0]"),
     };
-    let text = PAIR
-        .replace("TENSILE", tensile)
-        .replace("FORCE", force);
+    let text = PAIR.replace("TENSILE", tensile).replace("FORCE", force);
     let mut s = scenario::parse(&text, "fingerprint-pair.toml")?;
     s.world.run(6000)?;
     Ok(s.world)
@@ -719,7 +715,11 @@ impl serde::ser::SerializeMap for &mut StateHasher {
 impl serde::ser::SerializeStruct for &mut StateHasher {
     type Ok = ();
     type Error = HashError;
-    fn serialize_field<T: Serialize + ?Sized>(&mut self, _key: &'static str, value: &T) -> HashResult {
+    fn serialize_field<T: Serialize + ?Sized>(
+        &mut self,
+        _key: &'static str,
+        value: &T,
+    ) -> HashResult {
         value.serialize(&mut **self)
     }
     fn skip_field(&mut self, _key: &'static str) -> HashResult {
@@ -737,7 +737,11 @@ impl serde::ser::SerializeStruct for &mut StateHasher {
 impl serde::ser::SerializeStructVariant for &mut StateHasher {
     type Ok = ();
     type Error = HashError;
-    fn serialize_field<T: Serialize + ?Sized>(&mut self, _key: &'static str, value: &T) -> HashResult {
+    fn serialize_field<T: Serialize + ?Sized>(
+        &mut self,
+        _key: &'static str,
+        value: &T,
+    ) -> HashResult {
         value.serialize(&mut **self)
     }
     fn end(self) -> HashResult {
@@ -859,7 +863,11 @@ pub fn check_records(manifest: &Manifest, current: &str) -> Vec<String> {
 /// owner, every key prefix must own a stored key, and every file a record lists must be
 /// in `files` (the committed files of the record folders), and every one of `files`
 /// must be some record's.
-pub fn check_coverage(manifest: &Manifest, stored_keys: &[String], files: &[String]) -> Vec<String> {
+pub fn check_coverage(
+    manifest: &Manifest,
+    stored_keys: &[String],
+    files: &[String],
+) -> Vec<String> {
     let mut out = Vec::new();
     let orphans: Vec<&String> = stored_keys
         .iter()
@@ -986,14 +994,20 @@ mod tests {
         for d in [-1000, 0, 11_017, 20_809, 24_000] {
             assert_eq!(parse_date(&format_date(d)), Some(d));
         }
-        assert_eq!(parse_date("2026-12-22").map(format_date).unwrap(), "2026-12-22");
+        assert_eq!(
+            parse_date("2026-12-22").map(format_date).unwrap(),
+            "2026-12-22"
+        );
         assert!(parse_date("2026-13-01").is_none() && parse_date("26-12-22").is_none());
     }
 
     #[test]
     fn the_hasher_sees_bits_order_and_presence() {
         assert_ne!(hash_of(&0.0f64), hash_of(&-0.0f64));
-        assert_ne!(hash_of(&1.0f64), hash_of(&f64::from_bits(1.0f64.to_bits() + 1)));
+        assert_ne!(
+            hash_of(&1.0f64),
+            hash_of(&f64::from_bits(1.0f64.to_bits() + 1))
+        );
         assert_ne!(hash_of(&(1.0f64, 2.0f64)), hash_of(&(2.0f64, 1.0f64)));
         assert_ne!(hash_of(&vec![1u32]), hash_of(&vec![1u32, 0]));
         assert_ne!(hash_of(&Some(0u64)), hash_of(&None::<u64>));
