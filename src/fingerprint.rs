@@ -501,7 +501,7 @@ impl serde::ser::Error for HashError {
 
 type HashResult = std::result::Result<(), HashError>;
 
-impl<'a> serde::Serializer for &'a mut StateHasher {
+impl serde::Serializer for &mut StateHasher {
     type Ok = ();
     type Error = HashError;
     type SerializeSeq = Self;
@@ -652,50 +652,29 @@ impl<'a> serde::Serializer for &'a mut StateHasher {
     }
 }
 
-impl serde::ser::SerializeSeq for &mut StateHasher {
-    type Ok = ();
-    type Error = HashError;
-    fn serialize_element<T: Serialize + ?Sized>(&mut self, value: &T) -> HashResult {
-        value.serialize(&mut **self)
-    }
-    fn end(self) -> HashResult {
-        self.tag(4);
-        Ok(())
-    }
+/// One compound of the serde form: its elements in order, then its closing tag, if any.
+macro_rules! compound {
+    ($trait:ident, $method:ident, $close:expr) => {
+        impl serde::ser::$trait for &mut StateHasher {
+            type Ok = ();
+            type Error = HashError;
+            fn $method<T: Serialize + ?Sized>(&mut self, value: &T) -> HashResult {
+                value.serialize(&mut **self)
+            }
+            fn end(self) -> HashResult {
+                if let Some(t) = $close {
+                    self.tag(t);
+                }
+                Ok(())
+            }
+        }
+    };
 }
 
-impl serde::ser::SerializeTuple for &mut StateHasher {
-    type Ok = ();
-    type Error = HashError;
-    fn serialize_element<T: Serialize + ?Sized>(&mut self, value: &T) -> HashResult {
-        value.serialize(&mut **self)
-    }
-    fn end(self) -> HashResult {
-        Ok(())
-    }
-}
-
-impl serde::ser::SerializeTupleStruct for &mut StateHasher {
-    type Ok = ();
-    type Error = HashError;
-    fn serialize_field<T: Serialize + ?Sized>(&mut self, value: &T) -> HashResult {
-        value.serialize(&mut **self)
-    }
-    fn end(self) -> HashResult {
-        Ok(())
-    }
-}
-
-impl serde::ser::SerializeTupleVariant for &mut StateHasher {
-    type Ok = ();
-    type Error = HashError;
-    fn serialize_field<T: Serialize + ?Sized>(&mut self, value: &T) -> HashResult {
-        value.serialize(&mut **self)
-    }
-    fn end(self) -> HashResult {
-        Ok(())
-    }
-}
+compound!(SerializeSeq, serialize_element, Some(4));
+compound!(SerializeTuple, serialize_element, None::<u8>);
+compound!(SerializeTupleStruct, serialize_field, None::<u8>);
+compound!(SerializeTupleVariant, serialize_field, None::<u8>);
 
 impl serde::ser::SerializeMap for &mut StateHasher {
     type Ok = ();
