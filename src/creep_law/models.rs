@@ -7,8 +7,8 @@
 //! * `eq7-ode`, eq (4) and the viscoplastic element solved from its ODE with eq (5).
 //!
 //! See the module documentation of [`crate::creep_law`] for the table of terms and the
-//! derivations. Each model is mapped onto the common kernel form ([`Params::core`]), so all
-//! four are evaluated by the same code ([`crate::creep_law::kernel`]). Constant-stress
+//! derivations. Each model is mapped onto the common kernel form (`Params::core`), so all
+//! four are evaluated by the same code (the crate-internal `creep_law/kernel.rs`). Constant-stress
 //! evaluation lives here ([`strain`], [`strain_rate`]); it is the one-stage case of the
 //! graded-loading evaluation in [`crate::creep_law::graded`], so the two can never disagree.
 
