@@ -1,4 +1,4 @@
-//! Keeps the measured numbers of VALIDATION.md equal to what the code gives.
+//! Keeps the measured numbers of VALIDATION.md and README.md equal to what the code gives.
 //!
 //! ```sh
 //! cargo run --release --example validation -- check    # fail on any stale or unrecorded number
@@ -36,6 +36,10 @@ use std::process::ExitCode;
 
 const MARK_OPEN: &str = "<!--v:";
 const MARK_CLOSE: &str = "-->";
+
+/// The documents whose marked numbers are checked: VALIDATION.md, and README.md, whose
+/// measured numbers are marked the same way.
+const DOCS: [&str; 2] = ["VALIDATION.md", "README.md"];
 
 fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
@@ -429,6 +433,11 @@ fn row_label(line: &str) -> String {
 }
 
 fn marks(text: &str) -> Result<Vec<Mark>, String> {
+    marks_in("VALIDATION.md", text)
+}
+
+/// The marked numbers of document `doc` (its name, for the messages) with text `text`.
+fn marks_in(doc: &str, text: &str) -> Result<Vec<Mark>, String> {
     let mut out = Vec::new();
     for (i, line) in text.lines().enumerate() {
         let mut from = 0;
@@ -437,7 +446,7 @@ fn marks(text: &str) -> Result<Vec<Mark>, String> {
             let after = open + MARK_OPEN.len();
             let close = line[after..]
                 .find(MARK_CLOSE)
-                .ok_or_else(|| format!("VALIDATION.md:{}: unterminated marker", i + 1))?
+                .ok_or_else(|| format!("{doc}:{}: unterminated marker", i + 1))?
                 + after;
             let key = line[after..close].to_string();
             // a marker shown in inline code (`NUMBER<!--v:KEY-->`) is an example
@@ -463,9 +472,18 @@ fn marks(text: &str) -> Result<Vec<Mark>, String> {
 }
 
 fn check(text: &str, values: &BTreeMap<String, Recorded>) -> Result<Vec<String>, String> {
+    check_in("VALIDATION.md", text, values)
+}
+
+/// [`check`] of document `doc`.
+fn check_in(
+    doc: &str,
+    text: &str,
+    values: &BTreeMap<String, Recorded>,
+) -> Result<Vec<String>, String> {
     let mut problems = Vec::new();
-    for m in marks(text)? {
-        let at = format!("VALIDATION.md:{} row {:?} key {}", m.line, m.row, m.key);
+    for m in marks_in(doc, text)? {
+        let at = format!("{doc}:{} row {:?} key {}", m.line, m.row, m.key);
         let Some(p) = &m.printed else {
             problems.push(format!("{at}: no number before the marker"));
             continue;
@@ -566,26 +584,29 @@ fn store() -> Result<(usize, Vec<String>), String> {
 
 fn run() -> Result<bool, String> {
     let cmd = std::env::args().nth(1).unwrap_or_default();
-    let doc = root().join("VALIDATION.md");
-    let text = std::fs::read_to_string(&doc).map_err(|e| format!("{}: {e}", doc.display()))?;
     match cmd.as_str() {
         "check" => {
             let values = all_values()?;
-            let problems = check(&text, &values)?;
-            let n = marks(&text)?.len();
-            let numbers_ok = if problems.is_empty() {
-                println!("VALIDATION.md: all {n} marked numbers agree with the recorded values");
-                true
-            } else {
-                for p in &problems {
-                    eprintln!("{p}");
+            let mut numbers_ok = true;
+            for name in DOCS {
+                let path = root().join(name);
+                let text =
+                    std::fs::read_to_string(&path).map_err(|e| format!("{}: {e}", path.display()))?;
+                let problems = check_in(name, &text, &values)?;
+                let n = marks_in(name, &text)?.len();
+                if problems.is_empty() {
+                    println!("{name}: all {n} marked numbers agree with the recorded values");
+                } else {
+                    for p in &problems {
+                        eprintln!("{p}");
+                    }
+                    eprintln!(
+                        "{name}: {} of {n} marked numbers are stale or unrecorded (fix the row, or `-- render` after a full `cargo test`)",
+                        problems.len()
+                    );
+                    numbers_ok = false;
                 }
-                eprintln!(
-                    "VALIDATION.md: {} of {n} marked numbers are stale or unrecorded (fix the row, or `-- render` after a full `cargo test`)",
-                    problems.len()
-                );
-                false
-            };
+            }
             let current = fingerprint::current();
             let stale = check_stored_records(&current)?;
             let records_ok = if stale.is_empty() {
@@ -619,17 +640,21 @@ fn run() -> Result<bool, String> {
         }
         "render" => {
             let values = all_values()?;
-            let (new, changed) = render(&text, &values)?;
-            std::fs::write(&doc, new).map_err(|e| format!("{}: {e}", doc.display()))?;
-            println!("VALIDATION.md: {changed} numbers rewritten");
-            let problems = check(
-                &std::fs::read_to_string(&doc).map_err(|e| e.to_string())?,
-                &values,
-            )?;
-            for p in &problems {
-                eprintln!("{p}");
+            let mut ok = true;
+            for name in DOCS {
+                let path = root().join(name);
+                let text =
+                    std::fs::read_to_string(&path).map_err(|e| format!("{}: {e}", path.display()))?;
+                let (new, changed) = render(&text, &values)?;
+                std::fs::write(&path, &new).map_err(|e| format!("{}: {e}", path.display()))?;
+                println!("{name}: {changed} numbers rewritten");
+                let problems = check_in(name, &new, &values)?;
+                for p in &problems {
+                    eprintln!("{p}");
+                }
+                ok &= problems.is_empty();
             }
-            Ok(problems.is_empty())
+            Ok(ok)
         }
         "store" => {
             let (n, ids) = store()?;
