@@ -58,6 +58,7 @@ pub mod procedure;
 pub mod results;
 pub mod rng;
 pub mod specimen;
+pub mod stats;
 pub mod study;
 pub mod validate;
 

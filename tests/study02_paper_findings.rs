@@ -62,7 +62,7 @@ fn paper_findings_over_three_seeds_per_type() {
             .filter(|r| r.specimen_type.to_lowercase() == ty)
             .map(|r| r.failure_time_s)
             .collect();
-        rec(&format!("tf_mean_{ty}"), study::stats::mean(&tf));
+        rec(&format!("tf_mean_{ty}"), backfill_creep::stats::mean(&tf));
         rec(
             &format!("tf_min_{ty}"),
             tf.iter().copied().fold(f64::INFINITY, f64::min),

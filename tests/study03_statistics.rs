@@ -1,4 +1,4 @@
-//! The statistics of a study (`study::stats`) against closed forms: Student's t cdf for
+//! The statistics of a study (`backfill_creep::stats`) against closed forms: Student's t cdf for
 //! ν = 1, 2, 3 (Cauchy; `1/2 + t/(2 sqrt(2 + t²))`; `1/2 + [t/(√3 (1 + t²/3)) +
 //! atan(t/√3)]/π`), its quantile for ν = 1, 2 (`tan(π(p − 1/2))`, `(2p − 1)/sqrt(2p(1 −
 //! p))`), the regularised incomplete beta `I_x(a, 1) = x^a`, and Welch's degrees of
@@ -7,7 +7,7 @@
 
 mod measured;
 
-use backfill_creep::study::stats::{inc_beta, t_cdf, t_quantile, welch};
+use backfill_creep::stats::{inc_beta, t_cdf, t_quantile, welch};
 use std::f64::consts::PI;
 
 #[test]

@@ -42,10 +42,11 @@ use crate::io::output::calibration::write_outputs;
 use crate::procedure::creep::{obtain_specimen, obtain_ucs, run_creep_with};
 use crate::procedure::parallel::map;
 use crate::procedure::ucs::UcsResult;
+use crate::results::calibration::{Calibration, SeedMeans, Trial};
 use crate::specimen::genesis::Specimen;
 use crate::specimen::spec::SpecimenType;
+use crate::stats::{LineFit, fit_line};
 use crate::validate::{MAX_ITEMS, Range};
-use serde::Serialize;
 use std::path::Path;
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::Instant;
@@ -163,156 +164,6 @@ pub fn parse_duration(text: &str) -> std::result::Result<f64, String> {
         ));
     }
     Ok(s)
-}
-
-/// One trial: a creep run of one seed at one β₂.
-#[derive(Clone, Debug, Serialize)]
-pub struct Trial {
-    /// `pilot`, `grid`, `verify` or `other-type`.
-    pub role: String,
-    /// Specimen type.
-    pub specimen_type: String,
-    /// β₂.
-    pub beta2: f64,
-    /// Seed of genesis.
-    pub seed: u64,
-    /// Time to failure in PSC time, s (none: did not fail; censored).
-    pub failure_time_s: Option<f64>,
-    /// The run's status.
-    pub status: String,
-    /// Creep stress, Pa.
-    pub stress_pa: f64,
-    /// The specimen's UCS, Pa.
-    pub ucs_pa: f64,
-    /// Corrosion steps.
-    pub corrosion_steps: u64,
-    /// Cracks (tension, shear) at the end.
-    pub cracks: (usize, usize),
-    /// Wall time of the trial, s.
-    pub wall_time_s: f64,
-}
-
-/// The line `ln t_f = a + b β₂` over the grid trials.
-#[derive(Clone, Debug, Serialize)]
-pub struct LineFit {
-    /// Intercept a.
-    pub intercept: f64,
-    /// Slope b (per unit β₂); `−b` is the effective bond stress ratio ρ_eff.
-    pub slope: f64,
-    /// Standard error of the slope.
-    pub slope_se: f64,
-    /// Residual standard deviation of ln t_f (the seed scatter at fixed β₂).
-    pub residual_sd: f64,
-    /// Trials fitted.
-    pub n: usize,
-    /// R².
-    pub r2: f64,
-    /// Covariance of (a, b): [var a, cov ab, var b].
-    pub covariance: [f64; 3],
-}
-
-/// Ordinary least squares of `y` on `x`; none with fewer than 3 points or one x value.
-pub fn fit_line(points: &[(f64, f64)]) -> Option<LineFit> {
-    let n = points.len();
-    if n < 3 {
-        return None;
-    }
-    let nf = n as f64;
-    let mx = points.iter().map(|p| p.0).sum::<f64>() / nf;
-    let my = points.iter().map(|p| p.1).sum::<f64>() / nf;
-    let sxx: f64 = points.iter().map(|p| (p.0 - mx).powi(2)).sum();
-    let sxy: f64 = points.iter().map(|p| (p.0 - mx) * (p.1 - my)).sum();
-    let syy: f64 = points.iter().map(|p| (p.1 - my).powi(2)).sum();
-    if sxx <= 0.0 {
-        return None;
-    }
-    let b = sxy / sxx;
-    let a = my - b * mx;
-    let sse: f64 = points.iter().map(|p| (p.1 - a - b * p.0).powi(2)).sum();
-    let s2 = sse / (nf - 2.0);
-    let var_b = s2 / sxx;
-    let var_a = s2 * (1.0 / nf + mx * mx / sxx);
-    let cov_ab = -mx * s2 / sxx;
-    Some(LineFit {
-        intercept: a,
-        slope: b,
-        slope_se: var_b.sqrt(),
-        residual_sd: s2.sqrt(),
-        n,
-        r2: if syy > 0.0 { 1.0 - sse / syy } else { 1.0 },
-        covariance: [var_a, cov_ab, var_b],
-    })
-}
-
-impl LineFit {
-    /// The x at which the line reaches `y`, and its standard error by the delta method.
-    pub fn inverse(&self, y: f64) -> (f64, f64) {
-        let x = (y - self.intercept) / self.slope;
-        let [va, cab, vb] = self.covariance;
-        let var = (va + x * x * vb + 2.0 * x * cab) / (self.slope * self.slope);
-        (x, var.max(0.0).sqrt())
-    }
-}
-
-/// The seed means of t_f at one β₂.
-#[derive(Clone, Debug, Serialize)]
-pub struct SeedMeans {
-    /// Specimen type.
-    pub specimen_type: String,
-    /// β₂.
-    pub beta2: f64,
-    /// Trials that failed / trials.
-    pub failed: usize,
-    /// Trials.
-    pub trials: usize,
-    /// Geometric mean of t_f over the failed trials, s.
-    pub geometric_mean_s: Option<f64>,
-    /// Arithmetic mean of t_f over the failed trials, s.
-    pub arithmetic_mean_s: Option<f64>,
-    /// Smallest and largest t_f, s.
-    pub range_s: Option<(f64, f64)>,
-    /// Geometric mean over the target (1 is on target).
-    pub geometric_over_target: Option<f64>,
-    /// Arithmetic mean over the target.
-    pub arithmetic_over_target: Option<f64>,
-}
-
-/// calibration.json.
-#[derive(Clone, Debug, Serialize)]
-pub struct Calibration {
-    /// Crate version.
-    pub version: String,
-    /// Specimen type calibrated.
-    pub specimen_type: String,
-    /// Resolution.
-    pub resolution: String,
-    /// Stress fraction of the UCS.
-    pub stress_fraction: f64,
-    /// Target t_f, s.
-    pub target_time_s: f64,
-    /// Seeds.
-    pub seeds: Vec<u64>,
-    /// Mean intact-bond diameter at the start of creep over the seeds, m (t_f scales
-    /// with it at fixed stress ratios: see VALIDATION.md).
-    pub mean_bond_diameter_m: f64,
-    /// The fit over the grid trials, if one was possible.
-    pub fit: Option<LineFit>,
-    /// β₂ at the target, its standard error (fit) and the seed scatter `s/|b|`.
-    pub beta2_at_target: Option<f64>,
-    /// Standard error of β₂ at the target.
-    pub beta2_se: Option<f64>,
-    /// Seed scatter expressed in β₂.
-    pub beta2_seed_scatter: Option<f64>,
-    /// The β₂ verified (β₂* rounded to 0.1).
-    pub beta2_verified: Option<f64>,
-    /// Seed means per (type, β₂), grid and verification.
-    pub means: Vec<SeedMeans>,
-    /// Why no β₂ could be given, if so.
-    pub note: Option<String>,
-    /// Every trial.
-    pub trials: Vec<Trial>,
-    /// Wall time, s.
-    pub wall_time_s: f64,
 }
 
 /// One seed's specimen and UCS, shared by its trials.
@@ -578,68 +429,61 @@ fn grid_around(centre: f64, h: f64) -> Vec<f64> {
         .collect()
 }
 
-/// Run the calibration into `out`; `origin` names the base scenario in errors.
-pub fn calibrate(set: &CalibrationSettings, origin: &str, out: &Path) -> Result<Calibration> {
-    set.check(origin)?;
-    std::fs::create_dir_all(out).map_err(|e| Error::io(out, e))?;
-    let t = set.base.specimen.specimen_type;
-    let mut job = Job {
-        set,
-        origin,
-        out,
-        t0: Instant::now(),
-        prepared: Vec::new(),
-    };
+/// The β₂ grid: the given one, or [`GRID_POINTS`] values around the pilot pair's
+/// prediction (its trials go into `trials`).
+fn grid_of(job: &mut Job, t: SpecimenType, trials: &mut Vec<Trial>) -> Result<Vec<f64>> {
+    let set = job.set;
+    if let Some(g) = &set.beta2_grid {
+        return Ok(g.clone());
+    }
     let ln_target = set.target_time_s.ln();
-    let mut trials = Vec::new();
-    let mut note = None;
-
-    // 1. The grid: given, or from the pilot pair's slope.
-    let grid = match &set.beta2_grid {
-        Some(g) => g.clone(),
-        None => {
-            // The pilot starts at the first seed's specimen's own β₂: its resolution
-            // preset's, or a specimen file's as built.
-            let s1 = set.seeds[0];
-            job.prepare(&[(t, s1)])?;
-            let base_beta2 = find_prepared(&job.prepared, (t, s1))
-                .specimen
-                .spec
-                .cement_bond
-                .psc
-                .map_or(crate::dem::world::bond::BETA2_DEFAULT_RESOLUTION, |p| {
-                    p.beta2
-                });
-            let pilot = job.run(&[
-                ("pilot", t, base_beta2, s1),
-                ("pilot", t, base_beta2 + PILOT_STEP, s1),
-            ])?;
-            let (t_lo, t_hi) = (pilot[0].failure_time_s, pilot[1].failure_time_s);
-            trials.extend(pilot);
-            match (t_lo, t_hi) {
-                (Some(a), Some(b)) if b < a => {
-                    let slope = (b.ln() - a.ln()) / PILOT_STEP;
-                    let centre = base_beta2 + (ln_target - a.ln()) / slope;
-                    grid_around(centre.clamp(0.0, 500.0), (1.0 / -slope).clamp(1.0, 50.0))
-                }
-                _ => {
-                    job.log(
-                        "the pilot pair gives no falling t_f; using a grid around the \
-                         scenario's β₂",
-                    );
-                    grid_around(base_beta2 + PILOT_STEP, PILOT_STEP / 2.0)
-                }
-            }
+    // The pilot starts at the first seed's specimen's own β₂: its resolution
+    // preset's, or a specimen file's as built.
+    let s1 = set.seeds[0];
+    job.prepare(&[(t, s1)])?;
+    let base_beta2 = find_prepared(&job.prepared, (t, s1))
+        .specimen
+        .spec
+        .cement_bond
+        .psc
+        .map_or(crate::dem::world::bond::BETA2_DEFAULT_RESOLUTION, |p| {
+            p.beta2
+        });
+    let pilot = job.run(&[
+        ("pilot", t, base_beta2, s1),
+        ("pilot", t, base_beta2 + PILOT_STEP, s1),
+    ])?;
+    let (t_lo, t_hi) = (pilot[0].failure_time_s, pilot[1].failure_time_s);
+    trials.extend(pilot);
+    Ok(match (t_lo, t_hi) {
+        (Some(a), Some(b)) if b < a => {
+            let slope = (b.ln() - a.ln()) / PILOT_STEP;
+            let centre = base_beta2 + (ln_target - a.ln()) / slope;
+            grid_around(centre.clamp(0.0, 500.0), (1.0 / -slope).clamp(1.0, 50.0))
         }
-    };
-    job.log(&format!("grid β₂ = {grid:?}"));
-    let plan: Vec<(&str, SpecimenType, f64, u64)> = grid
-        .iter()
-        .flat_map(|&b| set.seeds.iter().map(move |&s| ("grid", t, b, s)))
-        .collect();
-    trials.extend(job.run(&plan)?);
+        _ => {
+            job.log(
+                "the pilot pair gives no falling t_f; using a grid around the \
+                 scenario's β₂",
+            );
+            grid_around(base_beta2 + PILOT_STEP, PILOT_STEP / 2.0)
+        }
+    })
+}
 
-    // 2. The fit over the grid trials that failed.
+/// The fit over the grid trials that failed and the β₂ it gives at the target.
+struct Found {
+    fit: Option<LineFit>,
+    /// β₂ at the target, its standard error and the seed scatter `s/|b|`.
+    beta2: Option<(f64, f64, f64)>,
+    /// Why no β₂ could be given, or that it is extrapolated.
+    note: Option<String>,
+}
+
+/// Fit ln t_f against β₂ over the grid trials that failed (from 3 on: a line through 2
+/// has no scatter) and invert it at the target.
+fn fit_grid(job: &Job, trials: &[Trial], grid: &[f64]) -> Found {
+    let ln_target = job.set.target_time_s.ln();
     let points: Vec<(f64, f64)> = trials
         .iter()
         .filter(|x| x.role == "grid")
@@ -654,67 +498,77 @@ pub fn calibrate(set: &CalibrationSettings, origin: &str, out: &Path) -> Result<
             "{censored} grid trial(s) did not fail: censored, left out of the fit"
         ));
     }
-    let fit = fit_line(&points);
-    let (mut b_star, mut b_se, mut b_scatter) = (None, None, None);
-    match &fit {
+    let fit = if points.len() < 3 {
+        None
+    } else {
+        fit_line(&points)
+    };
+    let mut beta2 = None;
+    let note = match &fit {
         Some(f) if f.slope < 0.0 => {
             let (x, se) = f.inverse(ln_target);
-            b_star = Some(x);
-            b_se = Some(se);
-            b_scatter = Some(f.residual_sd / f.slope.abs());
-            job.log(&format!(
-                "ln t_f = {:.3} {:+.4} β₂ (slope se {:.4}, residual sd {:.3}, R² {:.3}, n {}): \
-                 β₂ = {x:.2} ± {se:.2} at the target (seed scatter ± {:.2})",
-                f.intercept,
-                f.slope,
-                f.slope_se,
-                f.residual_sd,
-                f.r2,
-                f.n,
-                f.residual_sd / f.slope.abs()
-            ));
+            beta2 = Some((x, se, f.residual_sd / f.slope.abs()));
+            log_fit(job, f, x, se);
             if x < grid.iter().copied().fold(f64::INFINITY, f64::min)
                 || x > grid.iter().copied().fold(0.0, f64::max)
             {
-                note = Some(format!(
+                Some(format!(
                     "β₂ at the target ({x:.2}) lies outside the grid {grid:?}: extrapolated"
-                ));
+                ))
+            } else {
+                None
             }
         }
-        Some(f) => {
-            note = Some(format!(
-                "t_f does not fall with β₂ over the grid (slope {:+.4}): no β₂ given",
-                f.slope
-            ));
-        }
-        None => {
-            note =
-                Some("fewer than 3 failed grid trials or one β₂ value: no fit, no β₂ given".into());
-        }
-    }
+        Some(f) => Some(format!(
+            "t_f does not fall with β₂ over the grid (slope {:+.4}): no β₂ given",
+            f.slope
+        )),
+        None => Some("fewer than 3 failed grid trials or one β₂ value: no fit, no β₂ given".into()),
+    };
     if let Some(n) = &note {
         job.log(n);
     }
+    Found { fit, beta2, note }
+}
 
-    // 3. Verification at β₂* rounded to 0.1, and the other type.
-    let b_verified = b_star.map(|x| (x * 10.0).round() / 10.0);
-    if let Some(bv) = b_verified {
-        let mut plan: Vec<(&str, SpecimenType, f64, u64)> = Vec::new();
-        if set.verify {
-            plan.extend(set.seeds.iter().map(|&s| ("verify", t, bv, s)));
-        }
-        if set.other_type {
-            let o = match t {
-                SpecimenType::I => SpecimenType::II,
-                SpecimenType::II => SpecimenType::I,
-            };
-            plan.extend(set.seeds.iter().map(|&s| ("other-type", o, bv, s)));
-        }
-        if !plan.is_empty() {
-            trials.extend(job.run(&plan)?);
-        }
+/// The fit's line and the β₂ `x ± se` it gives at the target.
+fn log_fit(job: &Job, f: &LineFit, x: f64, se: f64) {
+    job.log(&format!(
+        "ln t_f = {:.3} {:+.4} β₂ (slope se {:.4}, residual sd {:.3}, R² {:.3}, n {}): \
+         β₂ = {x:.2} ± {se:.2} at the target (seed scatter ± {:.2})",
+        f.intercept,
+        f.slope,
+        f.slope_se,
+        f.residual_sd,
+        f.r2,
+        f.n,
+        f.residual_sd / f.slope.abs()
+    ));
+}
+
+/// Run every seed at the verified β₂ `bv` (if asked), and of the other type (if asked).
+fn verify(job: &mut Job, t: SpecimenType, bv: f64) -> Result<Vec<Trial>> {
+    let set = job.set;
+    let mut plan: Vec<(&str, SpecimenType, f64, u64)> = Vec::new();
+    if set.verify {
+        plan.extend(set.seeds.iter().map(|&s| ("verify", t, bv, s)));
     }
+    if set.other_type {
+        let o = match t {
+            SpecimenType::I => SpecimenType::II,
+            SpecimenType::II => SpecimenType::I,
+        };
+        plan.extend(set.seeds.iter().map(|&s| ("other-type", o, bv, s)));
+    }
+    if plan.is_empty() {
+        return Ok(Vec::new());
+    }
+    job.run(&plan)
+}
 
+/// The mean intact-bond diameter over the prepared specimens of type `t`, m (each
+/// specimen's mean, then their mean).
+fn mean_bond_diameter(job: &Job, t: SpecimenType) -> f64 {
     let diam: Vec<f64> = job
         .prepared
         .iter()
@@ -731,29 +585,12 @@ pub fn calibrate(set: &CalibrationSettings, origin: &str, out: &Path) -> Result<
             s / n.max(1) as f64
         })
         .collect();
-    let cal = Calibration {
-        version: env!("CARGO_PKG_VERSION").into(),
-        specimen_type: t.label().into(),
-        resolution: format!("{:?}", set.base.specimen.resolution).to_lowercase(),
-        stress_fraction: set.stress_fraction,
-        target_time_s: set.target_time_s,
-        seeds: set.seeds.clone(),
-        mean_bond_diameter_m: diam.iter().sum::<f64>() / diam.len().max(1) as f64,
-        means: means_of(
-            &trials,
-            &["grid", "verify", "other-type"],
-            set.target_time_s,
-        ),
-        fit,
-        beta2_at_target: b_star,
-        beta2_se: b_se,
-        beta2_seed_scatter: b_scatter,
-        beta2_verified: b_verified,
-        note,
-        trials,
-        wall_time_s: job.t0.elapsed().as_secs_f64(),
-    };
-    for m in cal.means.iter() {
+    diam.iter().sum::<f64>() / diam.len().max(1) as f64
+}
+
+/// One line per seed mean.
+fn log_means(job: &Job, means: &[SeedMeans]) {
+    for m in means.iter() {
         job.log(&format!(
             "type {} β₂ {}: {}/{} failed, t_f geometric mean {} (x{} of the target), \
              arithmetic {}",
@@ -769,6 +606,63 @@ pub fn calibrate(set: &CalibrationSettings, origin: &str, out: &Path) -> Result<
                 .map_or("-".into(), |g| format!("{g:.4e} s")),
         ));
     }
+}
+
+/// Run the calibration into `out`; `origin` names the base scenario in errors.
+pub fn calibrate(set: &CalibrationSettings, origin: &str, out: &Path) -> Result<Calibration> {
+    set.check(origin)?;
+    std::fs::create_dir_all(out).map_err(|e| Error::io(out, e))?;
+    let t = set.base.specimen.specimen_type;
+    let mut job = Job {
+        set,
+        origin,
+        out,
+        t0: Instant::now(),
+        prepared: Vec::new(),
+    };
+    let mut trials = Vec::new();
+
+    // 1. The grid: given, or from the pilot pair's slope.
+    let grid = grid_of(&mut job, t, &mut trials)?;
+    job.log(&format!("grid β₂ = {grid:?}"));
+    let plan: Vec<(&str, SpecimenType, f64, u64)> = grid
+        .iter()
+        .flat_map(|&b| set.seeds.iter().map(move |&s| ("grid", t, b, s)))
+        .collect();
+    trials.extend(job.run(&plan)?);
+
+    // 2. The fit over the grid trials that failed.
+    let found = fit_grid(&job, &trials, &grid);
+
+    // 3. Verification at β₂* rounded to 0.1, and the other type.
+    let b_verified = found.beta2.map(|(x, _, _)| (x * 10.0).round() / 10.0);
+    if let Some(bv) = b_verified {
+        trials.extend(verify(&mut job, t, bv)?);
+    }
+
+    let cal = Calibration {
+        version: env!("CARGO_PKG_VERSION").into(),
+        specimen_type: t.label().into(),
+        resolution: format!("{:?}", set.base.specimen.resolution).to_lowercase(),
+        stress_fraction: set.stress_fraction,
+        target_time_s: set.target_time_s,
+        seeds: set.seeds.clone(),
+        mean_bond_diameter_m: mean_bond_diameter(&job, t),
+        means: means_of(
+            &trials,
+            &["grid", "verify", "other-type"],
+            set.target_time_s,
+        ),
+        fit: found.fit,
+        beta2_at_target: found.beta2.map(|b| b.0),
+        beta2_se: found.beta2.map(|b| b.1),
+        beta2_seed_scatter: found.beta2.map(|b| b.2),
+        beta2_verified: b_verified,
+        note: found.note,
+        trials,
+        wall_time_s: job.t0.elapsed().as_secs_f64(),
+    };
+    log_means(&job, &cal.means);
     write_outputs(&cal, out)?;
     Ok(cal)
 }
@@ -776,28 +670,6 @@ pub fn calibrate(set: &CalibrationSettings, origin: &str, out: &Path) -> Result<
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn line_fit_recovers_an_exact_line_and_its_inverse() {
-        let pts: Vec<(f64, f64)> = (0..6).map(|k| (k as f64, 3.0 - 0.5 * k as f64)).collect();
-        let f = fit_line(&pts).unwrap();
-        assert!((f.slope + 0.5).abs() < 1e-14 && (f.intercept - 3.0).abs() < 1e-14);
-        let (x, se) = f.inverse(1.0);
-        assert!((x - 4.0).abs() < 1e-13 && se < 1e-12);
-    }
-
-    #[test]
-    fn line_fit_standard_errors_match_the_textbook_formula() {
-        // y = 1, 2, 2, 4 at x = 0..3: b = 0.9, a = 0.9, SSE = 0.7, s² = 0.35, Sxx = 5.
-        let pts = [(0.0, 1.0), (1.0, 2.0), (2.0, 2.0), (3.0, 4.0)];
-        let f = fit_line(&pts).unwrap();
-        assert!((f.slope - 0.9).abs() < 1e-14);
-        assert!((f.intercept - 0.9).abs() < 1e-14);
-        assert!((f.slope_se - (0.35f64 / 5.0).sqrt()).abs() < 1e-14);
-        let var_a = 0.35 * (0.25 + 2.25 / 5.0);
-        assert!((f.covariance[0] - var_a).abs() < 1e-14);
-        assert!((f.covariance[1] + 1.5 * 0.35 / 5.0).abs() < 1e-14);
-    }
 
     #[test]
     fn durations_parse_with_units() {

@@ -31,8 +31,8 @@
 //! a group has fewer than two values.
 
 use super::spec::FindingSettings;
-use super::stats::{self, Sample, TTest};
 use super::table::CaseRow;
+use crate::stats::{self, Sample, TTest};
 use serde::Serialize;
 
 /// One measure of a finding, by type.
@@ -217,6 +217,11 @@ fn count(rows: &[&CaseRow], ty: &str, p: impl Fn(&CaseRow) -> bool) -> usize {
         .count()
 }
 
+/// The common point "onset".
+const ONSET: &str = "onset of instability (last equilibrium before failure)";
+/// The common point "end".
+const END: &str = "end of the post-failure stage";
+
 /// F1-F5 over `rows` (the cases of one reading).
 pub fn evaluate(all: &[CaseRow], reading: &str, s: &FindingSettings) -> Vec<Finding> {
     let rows: Vec<&CaseRow> = all
@@ -224,43 +229,68 @@ pub fn evaluate(all: &[CaseRow], reading: &str, s: &FindingSettings) -> Vec<Find
         .filter(|r| r.readings.split(';').any(|x| x == reading) && r.failed == 1)
         .collect();
     let n = (count(&rows, "I", |_| true), count(&rows, "II", |_| true));
-    let onset = "onset of instability (last equilibrium before failure)";
-    let end = "end of the post-failure stage";
-    let mut out = Vec::new();
+    let g = Group {
+        rows: &rows,
+        reading,
+        n,
+        s,
+    };
+    vec![
+        f1_lateral(&g),
+        f2_axial_small(&g),
+        f3_failure_mode(&g),
+        f4_three_stages(all, reading, s),
+        f5_eq7_beats_eq2(&g),
+    ]
+}
 
-    // F1.
+/// The failed cases of one reading, which F1, F2, F3 and F5 evaluate.
+struct Group<'a> {
+    /// The cases that failed.
+    rows: &'a [&'a CaseRow],
+    /// The reading of the joint angles.
+    reading: &'a str,
+    /// Cases per type: (Type-I, Type-II).
+    n: (usize, usize),
+    /// The findings' settings.
+    s: &'a FindingSettings,
+}
+
+/// F1: Type-II monitored rocks move laterally more than Type-I's (failed runs).
+fn f1_lateral(g: &Group) -> Finding {
+    let (rows, reading, n, s) = (g.rows, g.reading, g.n, g.s);
     let m = vec![
         between(
-            &rows,
+            rows,
             "monitored rocks (paper's choice): mean outward lateral displacement",
-            onset,
+            ONSET,
             "mm",
             |r| r.monitored_lateral_onset_m,
             1e3,
             s,
         ),
         between(
-            &rows,
+            rows,
             "all lower-half rocks (outcome-independent): mean outward radial displacement",
-            onset,
+            ONSET,
             "mm",
             |r| r.lower_rocks_radial_onset_m,
             1e3,
             s,
         ),
         between(
-            &rows,
+            rows,
             "monitored rocks (paper's choice): mean outward lateral displacement",
-            end,
+            END,
             "mm",
             |r| r.monitored_lateral_end_m,
             1e3,
             s,
         ),
         between(
-            &rows,
+            rows,
             "all lower-half rocks (outcome-independent): mean outward radial displacement",
-            end,
+            END,
             "mm",
             |r| r.lower_rocks_radial_end_m,
             1e3,
@@ -268,7 +298,7 @@ pub fn evaluate(all: &[CaseRow], reading: &str, s: &FindingSettings) -> Vec<Find
         ),
     ];
     let v: Vec<&str> = m.iter().map(|x| x.verdict.as_str()).collect();
-    out.push(Finding {
+    Finding {
         id: "F1".into(),
         claim: "Type-II monitored rocks move laterally more than Type-I's".into(),
         reading: reading.into(),
@@ -281,14 +311,17 @@ pub fn evaluate(all: &[CaseRow], reading: &str, s: &FindingSettings) -> Vec<Find
         measures: m,
         counts: Vec::new(),
         cases: n,
-    });
+    }
+}
 
-    // F2.
+/// F2: the monitored rocks' axial displacement is small (failed runs).
+fn f2_axial_small(g: &Group) -> Finding {
+    let (rows, reading, n, s) = (g.rows, g.reading, g.n, g.s);
     let m = vec![
         per_type(
-            &rows,
+            rows,
             "monitored rocks: |mean axial| / mean lateral displacement",
-            onset,
+            ONSET,
             "ratio",
             |r| r.axial_over_lateral_onset,
             1.0,
@@ -296,9 +329,9 @@ pub fn evaluate(all: &[CaseRow], reading: &str, s: &FindingSettings) -> Vec<Find
             s,
         ),
         per_type(
-            &rows,
+            rows,
             "monitored rocks: |mean axial| / specimen shortening (axial strain × height)",
-            onset,
+            ONSET,
             "ratio",
             |r| r.axial_over_shortening_onset,
             0.5,
@@ -306,7 +339,7 @@ pub fn evaluate(all: &[CaseRow], reading: &str, s: &FindingSettings) -> Vec<Find
             s,
         ),
     ];
-    out.push(Finding {
+    Finding {
         id: "F2".into(),
         claim: "the monitored rocks' axial displacement is small in both types".into(),
         reading: reading.into(),
@@ -320,37 +353,40 @@ pub fn evaluate(all: &[CaseRow], reading: &str, s: &FindingSettings) -> Vec<Find
         measures: m,
         counts: Vec::new(),
         cases: n,
-    });
+    }
+}
 
-    // F3.
+/// F3: the failure mode per type at the end (failed runs).
+fn f3_failure_mode(g: &Group) -> Finding {
+    let (rows, reading, n, s) = (g.rows, g.reading, g.n, g.s);
     let counts = vec![
         (
             "slip (|slip| >= |opening|) at the end".to_string(),
-            count(&rows, "I", |r| r.mode_end == "slip"),
-            count(&rows, "II", |r| r.mode_end == "slip"),
+            count(rows, "I", |r| r.mode_end == "slip"),
+            count(rows, "II", |r| r.mode_end == "slip"),
         ),
         (
             "opening at the end".to_string(),
-            count(&rows, "I", |r| r.mode_end == "opening"),
-            count(&rows, "II", |r| r.mode_end == "opening"),
+            count(rows, "I", |r| r.mode_end == "opening"),
+            count(rows, "II", |r| r.mode_end == "opening"),
         ),
         (
             "closing joint (opening < 0) at the end".to_string(),
-            count(&rows, "I", |r| r.opening_end_m < 0.0),
-            count(&rows, "II", |r| r.opening_end_m < 0.0),
+            count(rows, "I", |r| r.opening_end_m < 0.0),
+            count(rows, "II", |r| r.opening_end_m < 0.0),
         ),
         (
             "slip at the onset".to_string(),
-            count(&rows, "I", |r| r.mode_onset == "slip"),
-            count(&rows, "II", |r| r.mode_onset == "slip"),
+            count(rows, "I", |r| r.mode_onset == "slip"),
+            count(rows, "II", |r| r.mode_onset == "slip"),
         ),
     ];
     let i_slip = 2 * counts[0].1 > n.0;
     let ii_open = 2 * counts[1].2 > n.1;
     let m = vec![between(
-        &rows,
+        rows,
         "dilatancy angle atan2(opening, |slip|)",
-        end,
+        END,
         "deg",
         |r| r.dilatancy_end_deg,
         1.0,
@@ -363,7 +399,7 @@ pub fn evaluate(all: &[CaseRow], reading: &str, s: &FindingSettings) -> Vec<Find
     } else {
         "not reproduced"
     };
-    out.push(Finding {
+    Finding {
         id: "F3".into(),
         claim: "failure mode: slip along the joint in Type-I, opening (tension) in Type-II".into(),
         reading: reading.into(),
@@ -375,9 +411,11 @@ pub fn evaluate(all: &[CaseRow], reading: &str, s: &FindingSettings) -> Vec<Find
         measures: m,
         counts,
         cases: n,
-    });
+    }
+}
 
-    // F4: over every run of the reading (failed or not).
+/// F4: three creep stages, over every run of the reading (failed or not).
+fn f4_three_stages(all: &[CaseRow], reading: &str, s: &FindingSettings) -> Finding {
     let all_r: Vec<&CaseRow> = all
         .iter()
         .filter(|r| r.readings.split(';').any(|x| x == reading))
@@ -409,7 +447,7 @@ pub fn evaluate(all: &[CaseRow], reading: &str, s: &FindingSettings) -> Vec<Find
             s,
         ),
     ];
-    out.push(Finding {
+    Finding {
         id: "F4".into(),
         claim: "three creep stages (decelerating, steady, accelerating) in every run".into(),
         reading: reading.into(),
@@ -430,11 +468,14 @@ pub fn evaluate(all: &[CaseRow], reading: &str, s: &FindingSettings) -> Vec<Find
             ("runs with three stages".into(), three.0, three.1),
         ],
         cases: na,
-    });
+    }
+}
 
-    // F5.
+/// F5: eq (7) beats eq (2) by AIC over the accelerating stage (failed runs).
+fn f5_eq7_beats_eq2(g: &Group) -> Finding {
+    let (rows, reading, n, s) = (g.rows, g.reading, g.n, g.s);
     let m = vec![per_type(
-        &rows,
+        rows,
         "ΔAIC = AIC(eq 2) − AIC(eq 7) over the accelerating stage",
         "accelerating stage of the creep curve",
         "AIC units",
@@ -446,21 +487,21 @@ pub fn evaluate(all: &[CaseRow], reading: &str, s: &FindingSettings) -> Vec<Find
     let counts = vec![
         (
             "ΔAIC > 0 (eq 7 better)".to_string(),
-            count(&rows, "I", |r| r.delta_aic_acc > 0.0),
-            count(&rows, "II", |r| r.delta_aic_acc > 0.0),
+            count(rows, "I", |r| r.delta_aic_acc > 0.0),
+            count(rows, "II", |r| r.delta_aic_acc > 0.0),
         ),
         (
             "ΔAIC > 10 (strong evidence)".to_string(),
-            count(&rows, "I", |r| r.delta_aic_acc > 10.0),
-            count(&rows, "II", |r| r.delta_aic_acc > 10.0),
+            count(rows, "I", |r| r.delta_aic_acc > 10.0),
+            count(rows, "II", |r| r.delta_aic_acc > 10.0),
         ),
         (
             "both fits present".to_string(),
-            count(&rows, "I", |r| r.delta_aic_acc.is_finite()),
-            count(&rows, "II", |r| r.delta_aic_acc.is_finite()),
+            count(rows, "I", |r| r.delta_aic_acc.is_finite()),
+            count(rows, "II", |r| r.delta_aic_acc.is_finite()),
         ),
     ];
-    out.push(Finding {
+    Finding {
         id: "F5".into(),
         claim: "eq (7) describes the accelerating stage better than eq (2) (AIC)".into(),
         reading: reading.into(),
@@ -473,6 +514,5 @@ pub fn evaluate(all: &[CaseRow], reading: &str, s: &FindingSettings) -> Vec<Find
         measures: m,
         counts,
         cases: n,
-    });
-    out
+    }
 }

@@ -8,7 +8,7 @@
 //! * [`plan`]: `study plan` (scenarios, job list, Slurm array script);
 //! * [`table`]: one row per case from its folder (`study collect` and the local study
 //!   read the same files);
-//! * [`stats`]: t distribution, Welch's t, bootstrap;
+//! * the statistics (t distribution, Welch's t, bootstrap) are the crate's [`crate::stats`];
 //! * [`findings`]: F1-F5 at stated common points;
 //! * [`report`]: REPRODUCTION.md and its figures (`study report DIR`).
 //!
@@ -21,7 +21,6 @@ pub mod plan;
 pub mod report;
 pub mod run;
 pub mod spec;
-pub mod stats;
 pub mod table;
 
 use crate::error::{Error, Result};

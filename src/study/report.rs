@@ -16,10 +16,10 @@
 use super::StudyJson;
 use super::findings::{Finding, Measure};
 use super::spec::{Study, reading_label};
-use super::stats;
 use super::table::{CaseRow, rock_series};
 use crate::error::{Error, Result};
 use crate::io::output::plot::{self, Figure, Panel, Series, XAxis, YScale};
+use crate::stats;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
@@ -331,12 +331,24 @@ pub fn static_fatigue(rows: &[CaseRow], ty: &str) -> StaticFatigue {
         .fold(None, |m: Option<f64>, v| Some(m.map_or(v, |m| m.max(v))));
     StaticFatigue {
         specimen_type: ty.into(),
-        line: stats::line_fit(&x, &y),
+        line: finite_line(&x, &y),
         failed: f.len(),
         censored: r.len() - f.len(),
         threshold_no_failure: threshold,
         lowest_failing: lowest,
     }
+}
+
+/// `(intercept, slope, r²)` of the least-squares line through the finite pairs of `x`
+/// and `y` (r² as the squared correlation); none below two such pairs or one x value.
+fn finite_line(x: &[f64], y: &[f64]) -> Option<(f64, f64, f64)> {
+    let p: Vec<(f64, f64)> = x
+        .iter()
+        .zip(y)
+        .map(|(a, b)| (*a, *b))
+        .filter(|(a, b)| a.is_finite() && b.is_finite())
+        .collect();
+    stats::fit_line(&p).map(|f| (f.intercept, f.slope, f.r2_correlation))
 }
 
 fn static_fatigue_figure(rows: &[CaseRow], fits: &[StaticFatigue], path: &Path) -> Result<()> {
@@ -393,28 +405,24 @@ fn static_fatigue_figure(rows: &[CaseRow], fits: &[StaticFatigue], path: &Path) 
     )
 }
 
-/// Write the report of the study in `dir` to `report` (default `dir/REPRODUCTION.md`),
-/// figures in `reproduction-figures/` beside it. Returns the report's path.
-pub fn write_report(
-    study: &Study,
-    j: &StudyJson,
-    dir: &Path,
-    report: Option<&Path>,
-) -> Result<PathBuf> {
-    let report = report.map_or_else(|| dir.join("REPRODUCTION.md"), Path::to_path_buf);
-    let parent = report
-        .parent()
-        .filter(|p| !p.as_os_str().is_empty())
-        .unwrap_or(Path::new("."))
-        .to_path_buf();
-    let figs = parent.join("reproduction-figures");
-    std::fs::create_dir_all(&figs).map_err(|e| Error::io(&figs, e))?;
-    let rows = &j.rows;
-    let first = study
+/// The reading Fig. 5 and the scatter show: the study's first.
+fn first_reading(study: &Study) -> &'static str {
+    study
         .spec
         .angle_from
         .first()
-        .map_or("axis", |r| reading_label(*r));
+        .map_or("axis", |r| reading_label(*r))
+}
+
+/// The figures into `figs` (Fig. 5 and the scatter of the `first` reading); the
+/// static-fatigue analyses (none unless the study has more than one stress fraction).
+fn write_figures(
+    study: &Study,
+    rows: &[CaseRow],
+    first: &str,
+    dir: &Path,
+    figs: &Path,
+) -> Result<Vec<StaticFatigue>> {
     let of_first: Vec<&CaseRow> = rows
         .iter()
         .filter(|r| r.readings.split(';').any(|x| x == first))
@@ -441,8 +449,12 @@ pub fn write_report(
     if !sf.is_empty() {
         static_fatigue_figure(rows, &sf, &figs.join("static_fatigue.svg"))?;
     }
+    Ok(sf)
+}
 
-    let mut md = String::new();
+/// The title, the cases finished and the wall-time sum.
+fn head_md(j: &StudyJson, dir: &Path, md: &mut String) {
+    let rows = &j.rows;
     let _ = writeln!(
         md,
         "# Reproduction study{}\n\nWritten by `backfill-creep study report` (backfill-creep {}) \
@@ -470,6 +482,10 @@ pub fn write_report(
          built once per specimen and not included).\n",
         g(wall)
     );
+}
+
+/// The verdicts, the common points, the figures.
+fn verdicts_md(j: &StudyJson, first: &str, md: &mut String) {
     md.push_str(
         "## Verdicts\n\n| finding | reading | claim | verdict |\n| --- | --- | --- | --- |\n",
     );
@@ -497,8 +513,12 @@ pub fn write_report(
     );
     md.push_str("## Findings\n\n");
     for f in &j.findings {
-        finding_md(f, &mut md);
+        finding_md(f, md);
     }
+}
+
+/// The static-fatigue section (if any analysis).
+fn static_fatigue_md(sf: &[StaticFatigue], md: &mut String) {
     if !sf.is_empty() {
         md.push_str(
             "## Static fatigue\n\n![static fatigue](reproduction-figures/static_fatigue.svg)\n\n\
@@ -509,7 +529,7 @@ pub fn write_report(
              no failure at or below | lowest failing σ/UCS |\n\
              | --- | --- | --- | --- | --- | --- | --- | --- |\n",
         );
-        for s in &sf {
+        for s in sf {
             let (a, b, r2) = s.line.unwrap_or((f64::NAN, f64::NAN, f64::NAN));
             let _ = writeln!(
                 md,
@@ -526,6 +546,10 @@ pub fn write_report(
         }
         md.push('\n');
     }
+}
+
+/// The table of the cases.
+fn cases_md(rows: &[CaseRow], md: &mut String) {
     md.push_str(
         "## Cases\n\n| case | readings | status | t_f (s) | UCS (MPa) | mode at end | \
          scenario hash |\n| --- | --- | --- | --- | --- | --- | --- |\n",
@@ -543,6 +567,31 @@ pub fn write_report(
             r.scenario_hash
         );
     }
+}
+
+/// Write the report of the study in `dir` to `report` (default `dir/REPRODUCTION.md`),
+/// figures in `reproduction-figures/` beside it. Returns the report's path.
+pub fn write_report(
+    study: &Study,
+    j: &StudyJson,
+    dir: &Path,
+    report: Option<&Path>,
+) -> Result<PathBuf> {
+    let report = report.map_or_else(|| dir.join("REPRODUCTION.md"), Path::to_path_buf);
+    let parent = report
+        .parent()
+        .filter(|p| !p.as_os_str().is_empty())
+        .unwrap_or(Path::new("."))
+        .to_path_buf();
+    let figs = parent.join("reproduction-figures");
+    std::fs::create_dir_all(&figs).map_err(|e| Error::io(&figs, e))?;
+    let first = first_reading(study);
+    let sf = write_figures(study, &j.rows, first, dir, &figs)?;
+    let mut md = String::new();
+    head_md(j, dir, &mut md);
+    verdicts_md(j, first, &mut md);
+    static_fatigue_md(&sf, &mut md);
+    cases_md(&j.rows, &mut md);
     std::fs::write(&report, md).map_err(|e| Error::io(&report, e))?;
     Ok(report)
 }

@@ -1,4 +1,4 @@
-//! The `calibrate-psc` job's files ([`crate::procedure::calibrate`]): trials.csv (every
+//! The `calibrate-psc` job's files ([`crate::results::calibration`]): trials.csv (every
 //! trial), calibration.json (the fit, β₂ at the target, the seed means, every trial) and
 //! calibration.svg (ln t_f against β₂: each trial a short vertical tick, the fitted line,
 //! the target, β₂* marked).
@@ -6,11 +6,23 @@
 use crate::error::{Error, Result};
 use crate::io::output::csv_err;
 use crate::io::output::plot::{Figure, Panel, Series, XAxis, YScale, draw};
-use crate::procedure::calibrate::Calibration;
+use crate::results::calibration::Calibration;
 use std::path::{Path, PathBuf};
 
 /// trials.csv, calibration.json and calibration.svg.
 pub fn write_outputs(cal: &Calibration, out: &Path) -> Result<()> {
+    write_trials(cal, out)?;
+    let j = out.join("calibration.json");
+    std::fs::write(
+        &j,
+        serde_json::to_string_pretty(cal).expect("a calibration serialises"),
+    )
+    .map_err(|e| Error::io(&j, e))?;
+    write_figure(cal, out)
+}
+
+/// trials.csv: one row per trial.
+fn write_trials(cal: &Calibration, out: &Path) -> Result<()> {
     let p: PathBuf = out.join("trials.csv");
     let mut w = csv::Writer::from_path(&p).map_err(|e| csv_err(&p, e))?;
     let csv_err = |e: csv::Error| csv_err(&p, e);
@@ -50,15 +62,12 @@ pub fn write_outputs(cal: &Calibration, out: &Path) -> Result<()> {
         .map_err(csv_err)?;
     }
     w.flush().map_err(|e| Error::io(&p, e))?;
-    let j = out.join("calibration.json");
-    std::fs::write(
-        &j,
-        serde_json::to_string_pretty(cal).expect("a calibration serialises"),
-    )
-    .map_err(|e| Error::io(&j, e))?;
+    Ok(())
+}
 
-    // ln t_f against β₂: each trial a short vertical tick (the plot draws lines), the
-    // fitted line, and the target.
+/// The series of calibration.svg: each trial a short vertical tick (the plot draws
+/// lines) per role, the fitted line, and the target.
+fn series_of(cal: &Calibration) -> Vec<Series> {
     let mut series = Vec::new();
     for role in ["pilot", "grid", "verify", "other-type"] {
         let pts: Vec<(f64, f64)> = cal
@@ -96,6 +105,12 @@ pub fn write_outputs(cal: &Calibration, out: &Path) -> Result<()> {
         format!("target {:.3e} s", cal.target_time_s),
         vec![(lo, cal.target_time_s.ln()), (hi, cal.target_time_s.ln())],
     ));
+    series
+}
+
+/// calibration.svg: ln t_f against β₂, β₂* marked.
+fn write_figure(cal: &Calibration, out: &Path) -> Result<()> {
+    let series = series_of(cal);
     let mut notes = Vec::new();
     if let (Some(b), Some(se)) = (cal.beta2_at_target, cal.beta2_se) {
         notes.push(format!("β₂ at the target: {b:.2} ± {se:.2}"));

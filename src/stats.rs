@@ -1,6 +1,8 @@
-//! The statistics of a study: sample summaries with a 95 % t interval, Welch's t test
-//! of a difference of means, a one-sample t test, and percentile bootstrap intervals
-//! with a fixed seed (the crate's own generator, [`crate::rng`]).
+//! General statistics, a low leaf (it imports only [`crate::rng`]): sample summaries
+//! with a 95 % t interval, Welch's t test of a difference of means, a one-sample t test,
+//! percentile bootstrap intervals with a fixed seed (the crate's own generator), and the
+//! least-squares line with its covariance. The studies ([`crate::study`]) and the PSC
+//! calibration ([`crate::procedure::calibrate`]) use them.
 //!
 //! Student's t distribution is computed here from the regularised incomplete beta
 //! function (continued fraction, modified Lentz; `ln Γ` from `libm`):
@@ -87,46 +89,41 @@ pub fn inc_beta(a: f64, b: f64, x: f64) -> f64 {
 
 /// The continued fraction of the incomplete beta function (modified Lentz).
 fn beta_cf(a: f64, b: f64, x: f64) -> f64 {
-    const TINY: f64 = 1e-300;
     let (qab, qap, qam) = (a + b, a + 1.0, a - 1.0);
     let mut c = 1.0;
-    let mut d = 1.0 - qab * x / qap;
-    if d.abs() < TINY {
-        d = TINY;
-    }
+    let mut d = away_from_zero(1.0 - qab * x / qap);
     d = 1.0 / d;
     let mut h = d;
     for m in 1..=10_000 {
         let m = m as f64;
         let m2 = 2.0 * m;
         let aa = m * (b - m) * x / ((qam + m2) * (a + m2));
-        d = 1.0 + aa * d;
-        if d.abs() < TINY {
-            d = TINY;
-        }
-        c = 1.0 + aa / c;
-        if c.abs() < TINY {
-            c = TINY;
-        }
-        d = 1.0 / d;
-        h *= d * c;
+        h *= lentz_step(aa, &mut c, &mut d);
         let aa = -(a + m) * (qab + m) * x / ((a + m2) * (qap + m2));
-        d = 1.0 + aa * d;
-        if d.abs() < TINY {
-            d = TINY;
-        }
-        c = 1.0 + aa / c;
-        if c.abs() < TINY {
-            c = TINY;
-        }
-        d = 1.0 / d;
-        let del = d * c;
+        let del = lentz_step(aa, &mut c, &mut d);
         h *= del;
         if (del - 1.0).abs() < 1e-16 {
             break;
         }
     }
     h
+}
+
+/// The smallest magnitude Lentz's method lets a numerator or denominator reach.
+const TINY: f64 = 1e-300;
+
+/// `x`, or [`TINY`] if `|x|` is below it.
+fn away_from_zero(x: f64) -> f64 {
+    if x.abs() < TINY { TINY } else { x }
+}
+
+/// One step of the modified Lentz method with partial numerator `aa`: the new `d` and
+/// `c`, and the factor `d c` of the convergent.
+fn lentz_step(aa: f64, c: &mut f64, d: &mut f64) -> f64 {
+    *d = away_from_zero(1.0 + aa * *d);
+    *c = away_from_zero(1.0 + aa / *c);
+    *d = 1.0 / *d;
+    *d * *c
 }
 
 /// `P(T ≤ t)` for Student's t with `df > 0` degrees of freedom.
@@ -286,34 +283,79 @@ fn percentiles(d: &mut [f64], alpha: f64) -> (f64, f64) {
     (at(0.5 * alpha), at(1.0 - 0.5 * alpha))
 }
 
-/// Least-squares line `y = a + b x` of the finite pairs: `(a, b, r²)`; none below two
-/// distinct x.
-pub fn line_fit(x: &[f64], y: &[f64]) -> Option<(f64, f64, f64)> {
-    let p: Vec<(f64, f64)> = x
-        .iter()
-        .zip(y)
-        .map(|(a, b)| (*a, *b))
-        .filter(|(a, b)| a.is_finite() && b.is_finite())
-        .collect();
-    if p.len() < 2 {
+/// The least-squares line `y = a + b x` and its covariance.
+#[derive(Clone, Debug, Serialize)]
+pub struct LineFit {
+    /// Intercept a.
+    pub intercept: f64,
+    /// Slope b (per unit β₂ in the PSC calibration, where `−b` is the effective bond
+    /// stress ratio ρ_eff).
+    pub slope: f64,
+    /// Standard error of the slope.
+    pub slope_se: f64,
+    /// Residual standard deviation of y (divisor n − 2; in the PSC calibration the seed
+    /// scatter of ln t_f at fixed β₂).
+    pub residual_sd: f64,
+    /// Points fitted.
+    pub n: usize,
+    /// R², `1 − SSE/Syy` (1 when Syy = 0).
+    pub r2: f64,
+    /// Covariance of (a, b): [var a, cov ab, var b].
+    pub covariance: [f64; 3],
+    /// R² as the squared correlation `Sxy²/(Sxx Syy)` (1 when Syy = 0): the same number
+    /// as [`LineFit::r2`] in exact arithmetic but not always in the last bit; the
+    /// study's static-fatigue table reports this one. Not serialised.
+    #[serde(skip)]
+    pub r2_correlation: f64,
+}
+
+/// Ordinary least squares of `y` on `x` over `points`; none below two points or with
+/// one x value. With two points the residual terms divide by n − 2 = 0 (not finite).
+pub fn fit_line(points: &[(f64, f64)]) -> Option<LineFit> {
+    let n = points.len();
+    if n < 2 {
         return None;
     }
-    let n = p.len() as f64;
-    let mx = p.iter().map(|q| q.0).sum::<f64>() / n;
-    let my = p.iter().map(|q| q.1).sum::<f64>() / n;
-    let sxx: f64 = p.iter().map(|q| (q.0 - mx).powi(2)).sum();
-    let sxy: f64 = p.iter().map(|q| (q.0 - mx) * (q.1 - my)).sum();
-    let syy: f64 = p.iter().map(|q| (q.1 - my).powi(2)).sum();
+    let nf = n as f64;
+    let mx = points.iter().map(|p| p.0).sum::<f64>() / nf;
+    let my = points.iter().map(|p| p.1).sum::<f64>() / nf;
+    let sxx: f64 = points.iter().map(|p| (p.0 - mx).powi(2)).sum();
+    let sxy: f64 = points.iter().map(|p| (p.0 - mx) * (p.1 - my)).sum();
+    let syy: f64 = points.iter().map(|p| (p.1 - my).powi(2)).sum();
     if sxx <= 0.0 {
         return None;
     }
     let b = sxy / sxx;
-    let r2 = if syy > 0.0 {
-        sxy * sxy / (sxx * syy)
-    } else {
-        1.0
-    };
-    Some((my - b * mx, b, r2))
+    let a = my - b * mx;
+    let sse: f64 = points.iter().map(|p| (p.1 - a - b * p.0).powi(2)).sum();
+    let s2 = sse / (nf - 2.0);
+    let var_b = s2 / sxx;
+    let var_a = s2 * (1.0 / nf + mx * mx / sxx);
+    let cov_ab = -mx * s2 / sxx;
+    Some(LineFit {
+        intercept: a,
+        slope: b,
+        slope_se: var_b.sqrt(),
+        residual_sd: s2.sqrt(),
+        n,
+        r2: if syy > 0.0 { 1.0 - sse / syy } else { 1.0 },
+        covariance: [var_a, cov_ab, var_b],
+        r2_correlation: if syy > 0.0 {
+            sxy * sxy / (sxx * syy)
+        } else {
+            1.0
+        },
+    })
+}
+
+impl LineFit {
+    /// The x at which the line reaches `y`, and its standard error by the delta method.
+    pub fn inverse(&self, y: f64) -> (f64, f64) {
+        let x = (y - self.intercept) / self.slope;
+        let [va, cab, vb] = self.covariance;
+        let var = (va + x * x * vb + 2.0 * x * cab) / (self.slope * self.slope);
+        (x, var.max(0.0).sqrt())
+    }
 }
 
 #[cfg(test)]
@@ -400,7 +442,30 @@ mod tests {
         );
         let (lo, hi) = bootstrap_mean(&x, 2000, 3, 0.05).unwrap();
         assert!(lo < mean(&x) && mean(&x) < hi);
-        let (a, b, r2) = line_fit(&[0.0, 1.0, 2.0], &[1.0, 3.0, 5.0]).unwrap();
+        let f = fit_line(&[(0.0, 1.0), (1.0, 3.0), (2.0, 5.0)]).unwrap();
+        let (a, b, r2) = (f.intercept, f.slope, f.r2_correlation);
         assert!((a - 1.0).abs() < 1e-15 && (b - 2.0).abs() < 1e-15 && (r2 - 1.0).abs() < 1e-15);
+    }
+
+    #[test]
+    fn line_fit_recovers_an_exact_line_and_its_inverse() {
+        let pts: Vec<(f64, f64)> = (0..6).map(|k| (k as f64, 3.0 - 0.5 * k as f64)).collect();
+        let f = fit_line(&pts).unwrap();
+        assert!((f.slope + 0.5).abs() < 1e-14 && (f.intercept - 3.0).abs() < 1e-14);
+        let (x, se) = f.inverse(1.0);
+        assert!((x - 4.0).abs() < 1e-13 && se < 1e-12);
+    }
+
+    #[test]
+    fn line_fit_standard_errors_match_the_textbook_formula() {
+        // y = 1, 2, 2, 4 at x = 0..3: b = 0.9, a = 0.9, SSE = 0.7, s² = 0.35, Sxx = 5.
+        let pts = [(0.0, 1.0), (1.0, 2.0), (2.0, 2.0), (3.0, 4.0)];
+        let f = fit_line(&pts).unwrap();
+        assert!((f.slope - 0.9).abs() < 1e-14);
+        assert!((f.intercept - 0.9).abs() < 1e-14);
+        assert!((f.slope_se - (0.35f64 / 5.0).sqrt()).abs() < 1e-14);
+        let var_a = 0.35 * (0.25 + 2.25 / 5.0);
+        assert!((f.covariance[0] - var_a).abs() < 1e-14);
+        assert!((f.covariance[1] + 1.5 * 0.35 / 5.0).abs() < 1e-14);
     }
 }
