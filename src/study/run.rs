@@ -23,12 +23,13 @@ use crate::error::{Error, Result};
 use crate::procedure::creep::{
     HistoryRow, RunControl, StatusSlot, obtain_specimen, obtain_ucs, run_creep_with_controlled,
 };
+use crate::procedure::parallel::map_ticking;
 use crate::procedure::ucs::UcsResult;
 use crate::specimen::genesis::Specimen;
 use std::collections::BTreeMap;
 use std::path::Path;
 use std::sync::atomic::{AtomicUsize, Ordering};
-use std::sync::{Arc, Mutex, OnceLock, mpsc};
+use std::sync::{Arc, Mutex, OnceLock};
 use std::time::{Duration, Instant};
 
 type Shared = OnceLock<std::result::Result<Arc<(Specimen, UcsResult)>, String>>;
@@ -81,10 +82,123 @@ pub fn status_line(name: &str, elapsed: Duration, row: Option<&HistoryRow>) -> S
     }
 }
 
-/// Run every unfinished case of `study` into `out` with `jobs` threads, each under
-/// `control` (its checkpoints; past its deadline a running case stops with a
-/// checkpoint, to resume on the next run, and no case starts); every `status_every`
-/// (if given) a [`status_line`] per running case on stderr.
+/// How one case of this sitting ended.
+enum Outcome {
+    /// Finished (the done marker is written).
+    Done,
+    /// Stopped at the deadline with a checkpoint, or not started because it had passed.
+    Paused,
+    /// Stopped with an error (the message; `error.txt` in its folder).
+    Failed(String),
+}
+
+/// The state the cases of one sitting share while they run.
+struct Sitting<'a> {
+    study: &'a Study,
+    out: &'a Path,
+    control: &'a RunControl,
+    t0: Instant,
+    /// Cases in the study.
+    total: usize,
+    /// Cases to run in this sitting.
+    to_run: usize,
+    /// Cases finished (or stopped with an error), the skipped ones included.
+    done: AtomicUsize,
+    /// The running cases, in the order they started: name, start, status slot.
+    running: Mutex<Vec<(String, Instant, StatusSlot)>>,
+    /// The shared specimen and UCS of each specimen key.
+    shared: BTreeMap<&'a str, Shared>,
+}
+
+impl Sitting<'_> {
+    /// A line on stderr with the study's elapsed wall time.
+    fn line(&self, s: String) {
+        eprintln!("[{:8.1} s] study: {s}", self.t0.elapsed().as_secs_f64());
+    }
+
+    fn past_deadline(&self) -> bool {
+        self.control.deadline.is_some_and(|d| Instant::now() >= d)
+    }
+
+    /// One [`status_line`] per running case.
+    fn status_lines(&self) {
+        let now = self.running.lock().expect("no thread panics holding it");
+        for (name, start, slot) in now.iter() {
+            let row = slot.lock().expect("no thread panics holding it").clone();
+            self.line(status_line(name, start.elapsed(), row.as_ref()));
+        }
+    }
+
+    /// Run case `c`, the `k`-th to run, with its start and end lines; running, it is in
+    /// the status list.
+    fn run_one(&self, k: usize, c: &Case) -> Outcome {
+        if self.past_deadline() {
+            return Outcome::Paused;
+        }
+        self.line(format!(
+            "start  {} ({} of {} to run)",
+            c.name,
+            k + 1,
+            self.to_run
+        ));
+        let t = Instant::now();
+        let slot = StatusSlot::default();
+        self.running
+            .lock()
+            .expect("no thread panics holding it")
+            .push((c.name.clone(), t, slot.clone()));
+        let case_control = RunControl {
+            status: Some(slot),
+            ..self.control.clone()
+        };
+        let r = run_case(
+            self.study,
+            c,
+            self.out,
+            &self.shared[c.specimen_key.as_str()],
+            &case_control,
+        );
+        self.running
+            .lock()
+            .expect("no thread panics holding it")
+            .retain(|(name, _, _)| name != &c.name);
+        self.ended(c, t, r)
+    }
+
+    /// The end line of case `c` (started at `t`) and its outcome; an error also goes to
+    /// the case folder's `error.txt`.
+    fn ended(&self, c: &Case, t: Instant, r: Result<String>) -> Outcome {
+        if let Err(e @ Error::Interrupted { .. }) = &r {
+            self.line(format!("paused {}: {e}", c.name));
+            return Outcome::Paused;
+        }
+        let d = self.done.fetch_add(1, Ordering::SeqCst) + 1;
+        let total = self.total;
+        match r {
+            Ok(msg) => {
+                self.line(format!(
+                    "done   {} [{d}/{total}] {msg}, {:.1} s",
+                    c.name,
+                    t.elapsed().as_secs_f64()
+                ));
+                Outcome::Done
+            }
+            Err(e) => {
+                self.line(format!("error  {} [{d}/{total}]: {e}", c.name));
+                let dir = self.out.join("cases").join(&c.name);
+                let _ = std::fs::create_dir_all(&dir);
+                let _ = std::fs::write(dir.join("error.txt"), format!("{e}\n"));
+                Outcome::Failed(e.to_string())
+            }
+        }
+    }
+}
+
+/// Run every unfinished case of `study` into `out` with `jobs` threads
+/// ([`crate::procedure::parallel::map_ticking`]), each under `control` (its
+/// checkpoints; past its deadline a running case stops with a checkpoint, to resume on
+/// the next run, and no case starts); every `status_every` (if given) a [`status_line`]
+/// per running case on stderr.
 pub fn run_cases(
     study: &Study,
     cases: &[Case],
@@ -109,111 +223,33 @@ pub fn run_cases(
     for c in &todo {
         shared.entry(c.specimen_key.as_str()).or_default();
     }
-    let next = AtomicUsize::new(0);
-    let done = AtomicUsize::new(skipped);
-    let errors: Mutex<Vec<(String, String)>> = Mutex::new(Vec::new());
-    let paused: Mutex<Vec<String>> = Mutex::new(Vec::new());
-    let past_deadline = || control.deadline.is_some_and(|d| Instant::now() >= d);
-    let line = |s: String| {
-        eprintln!("[{:8.1} s] study: {s}", t0.elapsed().as_secs_f64());
+    let sitting = Sitting {
+        study,
+        out,
+        control,
+        t0,
+        total,
+        to_run: todo.len(),
+        done: AtomicUsize::new(skipped),
+        running: Mutex::new(Vec::new()),
+        shared,
     };
-    // The running cases, in the order they started: name, start, status slot.
-    let running: Mutex<Vec<(String, Instant, StatusSlot)>> = Mutex::new(Vec::new());
-    std::thread::scope(|scope| {
-        // Each worker holds a sender: the status thread wakes every `status_every` and
-        // ends when the last worker has ended (the channel disconnects).
-        let (alive, ticks) = mpsc::channel::<()>();
-        if let Some(every) = status_every {
-            let (running, line) = (&running, &line);
-            scope.spawn(move || {
-                while let Err(mpsc::RecvTimeoutError::Timeout) = ticks.recv_timeout(every) {
-                    let now = running.lock().expect("no thread panics holding it");
-                    for (name, start, slot) in now.iter() {
-                        let row = slot.lock().expect("no thread panics holding it").clone();
-                        line(status_line(name, start.elapsed(), row.as_ref()));
-                    }
-                }
-            });
+    let outcomes = map_ticking(
+        &todo,
+        jobs,
+        |k, c| sitting.run_one(k, c),
+        status_every,
+        || sitting.status_lines(),
+    );
+    let (mut errors, mut paused) = (Vec::new(), Vec::new());
+    for (c, o) in todo.iter().zip(outcomes) {
+        match o {
+            Outcome::Done => {}
+            Outcome::Paused => paused.push(c.name.clone()),
+            Outcome::Failed(e) => errors.push((c.name.clone(), e)),
         }
-        for _ in 0..jobs.min(todo.len().max(1)) {
-            let alive = alive.clone();
-            let (running, next, todo, done) = (&running, &next, &todo, &done);
-            let (paused, errors, shared) = (&paused, &errors, &shared);
-            let (line, past_deadline) = (&line, &past_deadline);
-            scope.spawn(move || {
-                let _alive = alive;
-                loop {
-                    let k = next.fetch_add(1, Ordering::SeqCst);
-                    let Some(c) = todo.get(k) else { break };
-                    if past_deadline() {
-                        paused
-                            .lock()
-                            .expect("no thread panics holding it")
-                            .push(c.name.clone());
-                        continue;
-                    }
-                    line(format!(
-                        "start  {} ({} of {} to run)",
-                        c.name,
-                        k + 1,
-                        todo.len()
-                    ));
-                    let t = Instant::now();
-                    let slot = StatusSlot::default();
-                    running.lock().expect("no thread panics holding it").push((
-                        c.name.clone(),
-                        t,
-                        slot.clone(),
-                    ));
-                    let case_control = RunControl {
-                        status: Some(slot),
-                        ..control.clone()
-                    };
-                    let r = run_case(
-                        study,
-                        c,
-                        out,
-                        &shared[c.specimen_key.as_str()],
-                        &case_control,
-                    );
-                    running
-                        .lock()
-                        .expect("no thread panics holding it")
-                        .retain(|(name, _, _)| name != &c.name);
-                    if let Err(e @ Error::Interrupted { .. }) = &r {
-                        line(format!("paused {}: {e}", c.name));
-                        paused
-                            .lock()
-                            .expect("no thread panics holding it")
-                            .push(c.name.clone());
-                        continue;
-                    }
-                    let d = done.fetch_add(1, Ordering::SeqCst) + 1;
-                    match r {
-                        Ok(msg) => line(format!(
-                            "done   {} [{d}/{total}] {msg}, {:.1} s",
-                            c.name,
-                            t.elapsed().as_secs_f64()
-                        )),
-                        Err(e) => {
-                            line(format!("error  {} [{d}/{total}]: {e}", c.name));
-                            let dir = out.join("cases").join(&c.name);
-                            let _ = std::fs::create_dir_all(&dir);
-                            let _ = std::fs::write(dir.join("error.txt"), format!("{e}\n"));
-                            errors
-                                .lock()
-                                .expect("no thread panics holding it")
-                                .push((c.name.clone(), e.to_string()));
-                        }
-                    }
-                }
-            });
-        }
-        drop(alive);
-    });
-    let mut errors = errors.into_inner().expect("threads joined");
+    }
     errors.sort();
-    let mut paused = paused.into_inner().expect("threads joined");
     paused.sort();
     Ok(RunReport {
         total,
