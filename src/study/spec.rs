@@ -288,6 +288,43 @@ pub fn merge(base: &mut toml::Table, over: &toml::Table) {
 }
 
 impl StudySpec {
+    /// The name, if given: 1 to 100 letters, digits, `_`, `-`, `.`.
+    fn check_name(&self, v: &Validator) -> Result<()> {
+        if let Some(n) = &self.name
+            && (n.is_empty()
+                || n.len() > 100
+                || !n
+                    .chars()
+                    .all(|c| c.is_ascii_alphanumeric() || matches!(c, '_' | '-' | '.')))
+        {
+            Err(v.error(
+                "name",
+                format!("{n:?} is not accepted; accepted: 1 to 100 letters, digits, `_`, `-`, `.`"),
+            ))
+        } else {
+            Ok(())
+        }
+    }
+
+    /// The number of cases (saturating): per type its joint angles (at least one) times
+    /// the readings, times the seeds, stress fractions (at least one) and resolutions.
+    fn case_count(&self) -> u64 {
+        let n_angles = |t: SpecimenType| {
+            let l = match t {
+                SpecimenType::I => self.joint_angles_deg.type_i.len(),
+                SpecimenType::II => self.joint_angles_deg.type_ii.len(),
+            };
+            l.max(1) as u64
+        };
+        self.types
+            .iter()
+            .map(|&t| n_angles(t) * self.angle_from.len() as u64)
+            .sum::<u64>()
+            .saturating_mul(self.seeds.len() as u64)
+            .saturating_mul(self.stress_fractions.len().max(1) as u64)
+            .saturating_mul(self.resolutions.len() as u64)
+    }
+
     /// Check every field at node `v`: version 1; 1 or 2 distinct types, angle readings
     /// and resolutions (1 to 3); 1 to [`MAX_ITEMS`] seeds, distinct; each joint angle in
     /// `[0, 90]` degrees; each stress fraction in `(0, 1)`; at most [`MAX_CASES`] cases;
@@ -300,18 +337,7 @@ impl StudySpec {
                 format!("{} is not supported; accepted: 1", self.version),
             ));
         }
-        if let Some(n) = &self.name
-            && (n.is_empty()
-                || n.len() > 100
-                || !n
-                    .chars()
-                    .all(|c| c.is_ascii_alphanumeric() || matches!(c, '_' | '-' | '.')))
-        {
-            return Err(v.error(
-                "name",
-                format!("{n:?} is not accepted; accepted: 1 to 100 letters, digits, `_`, `-`, `.`"),
-            ));
-        }
+        self.check_name(v)?;
         v.len("types", self.types.len(), 1, 2)?;
         distinct(v, "types", &self.types)?;
         v.len("angle_from", self.angle_from.len(), 1, 2)?;
@@ -347,21 +373,7 @@ impl StudySpec {
                 ));
             }
         }
-        let n_angles = |t: SpecimenType| {
-            let l = match t {
-                SpecimenType::I => self.joint_angles_deg.type_i.len(),
-                SpecimenType::II => self.joint_angles_deg.type_ii.len(),
-            };
-            l.max(1) as u64
-        };
-        let cases: u64 = self
-            .types
-            .iter()
-            .map(|&t| n_angles(t) * self.angle_from.len() as u64)
-            .sum::<u64>()
-            .saturating_mul(self.seeds.len() as u64)
-            .saturating_mul(self.stress_fractions.len().max(1) as u64)
-            .saturating_mul(self.resolutions.len() as u64);
+        let cases = self.case_count();
         if cases > MAX_CASES {
             return Err(v.error(
                 "seeds",
