@@ -590,8 +590,8 @@ fn run() -> Result<bool, String> {
             let mut numbers_ok = true;
             for name in DOCS {
                 let path = root().join(name);
-                let text =
-                    std::fs::read_to_string(&path).map_err(|e| format!("{}: {e}", path.display()))?;
+                let text = std::fs::read_to_string(&path)
+                    .map_err(|e| format!("{}: {e}", path.display()))?;
                 let problems = check_in(name, &text, &values)?;
                 let n = marks_in(name, &text)?.len();
                 if problems.is_empty() {
@@ -643,8 +643,8 @@ fn run() -> Result<bool, String> {
             let mut ok = true;
             for name in DOCS {
                 let path = root().join(name);
-                let text =
-                    std::fs::read_to_string(&path).map_err(|e| format!("{}: {e}", path.display()))?;
+                let text = std::fs::read_to_string(&path)
+                    .map_err(|e| format!("{}: {e}", path.display()))?;
                 let (new, changed) = render(&text, &values)?;
                 std::fs::write(&path, &new).map_err(|e| format!("{}: {e}", path.display()))?;
                 println!("{name}: {changed} numbers rewritten");
