@@ -10,11 +10,15 @@ use backfill_creep::procedure::simulate::simulate;
 use backfill_creep::procedure::specimen;
 use backfill_creep::procedure::ucs::run_ucs;
 use backfill_creep::specimen::spec::{
-    HomogeneousMaterial, Resolution, RockModel, SpecimenSpec, SpecimenType,
+    HomogeneousMaterial, Resolution, RockModel, SpecimenSpec, SpecimenType, Spellings,
 };
 use backfill_creep::{Result, creep_law};
+use clap::builder::{PossibleValue, PossibleValuesParser, TypedValueParser};
 use clap::{Parser, Subcommand};
-use std::path::PathBuf;
+use std::ffi::OsStr;
+use std::marker::PhantomData;
+use std::path::{Path, PathBuf};
+use std::str::FromStr;
 
 #[derive(Parser)]
 #[command(
@@ -35,135 +39,20 @@ struct Cli {
 #[derive(Subcommand)]
 enum Command {
     /// Run a scenario file: writes balls.csv, contacts.csv, energy.csv, summary.json.
-    Simulate {
-        /// Scenario TOML (see examples/).
-        scenario: PathBuf,
-        /// Output folder.
-        #[arg(long)]
-        out: PathBuf,
-        /// Resume from this checkpoint; the scenario then gives only the run length
-        /// and the outputs.
-        #[arg(long)]
-        resume: Option<PathBuf>,
-        /// Write a checkpoint of the final state here.
-        #[arg(long)]
-        checkpoint: Option<PathBuf>,
-        /// Start from a specimen file written by `specimen`; the scenario then gives
-        /// only the run length and the outputs.
-        #[arg(long, conflicts_with = "resume")]
-        specimen: Option<PathBuf>,
-    },
+    Simulate(SimulateArgs),
     /// Build a Type-I or Type-II specimen: writes specimen.json (for later commands),
     /// report.json and specimen.vtu.
-    Specimen {
-        /// Specimen type.
-        #[arg(long = "type", value_enum)]
-        specimen_type: SpecimenType,
-        /// Resolution preset.
-        #[arg(long, value_enum, default_value = "default")]
-        resolution: Resolution,
-        /// Seed of genesis.
-        #[arg(long, default_value_t = 1)]
-        seed: u64,
-        /// Rock model.
-        #[arg(long, value_enum)]
-        rock_model: Option<RockModel>,
-        /// Output folder.
-        #[arg(long)]
-        out: PathBuf,
-    },
+    Specimen(SpecimenArgs),
     /// Unconfined compression at a constant strain rate: writes ucs.csv and ucs.json.
-    Ucs {
-        /// A specimen file written by `specimen`.
-        #[arg(long, conflicts_with_all = ["specimen_type", "material"])]
-        specimen: Option<PathBuf>,
-        /// Build a Type-I or Type-II specimen first.
-        #[arg(long = "type", value_enum, conflicts_with = "material")]
-        specimen_type: Option<SpecimenType>,
-        /// Build a homogeneous specimen of one material first.
-        #[arg(long, value_enum)]
-        material: Option<HomogeneousMaterial>,
-        /// Resolution preset (with --type or --material).
-        #[arg(long, value_enum, default_value = "default")]
-        resolution: Resolution,
-        /// Seed of genesis (with --type or --material).
-        #[arg(long, default_value_t = 1)]
-        seed: u64,
-        /// Axial strain rate, 1/s.
-        #[arg(long)]
-        strain_rate: Option<f64>,
-        /// Output folder.
-        #[arg(long)]
-        out: PathBuf,
-    },
+    Ucs(UcsArgs),
     /// The creep experiment: specimen, UCS, instantaneous load, PSC creep to failure.
     /// Writes history.csv, rocks.csv, cracks.csv, VTU snapshots (creep.pvd), SVG plots
     /// and summary.json.
-    Creep {
-        /// Specimen type (overrides the scenario's).
-        #[arg(long = "type", value_enum)]
-        specimen_type: Option<SpecimenType>,
-        /// Scenario TOML (default: the built-in one, see --print-default-scenario).
-        #[arg(long)]
-        scenario: Option<PathBuf>,
-        /// Resolution preset (overrides the scenario's).
-        #[arg(long, value_enum)]
-        resolution: Option<Resolution>,
-        /// Seed of genesis (overrides the scenario's).
-        #[arg(long)]
-        seed: Option<u64>,
-        /// Output folder (default: out/creep-[graded-]type-<T>-<resolution>).
-        #[arg(long)]
-        out: Option<PathBuf>,
-        /// Print the built-in default scenario (with --graded: the graded preset) and exit.
-        #[arg(long)]
-        print_default_scenario: bool,
-        /// Graded creep: the built-in preset with stages at 0.5, 0.6, 0.7 UCS for 8 h of
-        /// PSC time each, then 0.8 until failure (examples/creep_graded.toml); eq (7) is
-        /// fitted jointly over the stages, identifying sigma_f.
-        #[arg(long, conflicts_with = "scenario")]
-        graded: bool,
-        #[command(flatten)]
-        sitting: SittingArgs,
-    },
+    Creep(CreepArgs),
     /// PSC time-scale calibration: the β₂ at which the specimen fails at a stress in a
     /// target PSC time (pilot pair, a 5-value grid x seeds, a fit of ln t_f on β₂, and a
     /// verification at the found β₂). Writes trials.csv, calibration.json, calibration.svg.
-    CalibratePsc {
-        /// Specimen type (overrides the scenario's).
-        #[arg(long = "type", value_enum)]
-        specimen_type: Option<SpecimenType>,
-        /// Creep stress as a fraction of each specimen's UCS, in (0, 1).
-        #[arg(long, default_value_t = 0.8)]
-        stress_fraction: f64,
-        /// Target time to failure in PSC time: seconds, or with a unit (s, min, h, d, yr).
-        #[arg(long, default_value = "1d", value_parser = backfill_creep::procedure::calibrate::parse_duration)]
-        target_time: f64,
-        /// Base scenario TOML (default: the built-in one); its stages are replaced.
-        #[arg(long)]
-        scenario: Option<PathBuf>,
-        /// Resolution preset (overrides the scenario's).
-        #[arg(long, value_enum)]
-        resolution: Option<Resolution>,
-        /// Number of seeds (1..N).
-        #[arg(long, default_value_t = 3)]
-        seeds: u64,
-        /// The β₂ grid, comma separated (default: from a pilot pair).
-        #[arg(long, value_delimiter = ',')]
-        beta2: Option<Vec<f64>>,
-        /// Trials run in parallel (default: the number of cores).
-        #[arg(long)]
-        jobs: Option<usize>,
-        /// Skip the verification at the calibrated β₂.
-        #[arg(long)]
-        no_verify: bool,
-        /// Also run the other specimen type at the calibrated β₂.
-        #[arg(long)]
-        other_type: bool,
-        /// Output folder (default: out/calibrate-psc-type-<T>-<resolution>).
-        #[arg(long)]
-        out: Option<PathBuf>,
-    },
+    CalibratePsc(CalibratePscArgs),
     /// Creep laws: evaluate and fit Nishihara eq (2) and the non-stationary eq (7).
     #[command(subcommand)]
     CreepLaw(creep_law::cli::CreepLawCommand),
@@ -196,6 +85,141 @@ enum Command {
     },
 }
 
+// `simulate`: a scenario run, resumed or from a specimen file.
+#[derive(clap::Args)]
+struct SimulateArgs {
+    /// Scenario TOML (see examples/).
+    scenario: PathBuf,
+    /// Output folder.
+    #[arg(long)]
+    out: PathBuf,
+    /// Resume from this checkpoint; the scenario then gives only the run length
+    /// and the outputs.
+    #[arg(long)]
+    resume: Option<PathBuf>,
+    /// Write a checkpoint of the final state here.
+    #[arg(long)]
+    checkpoint: Option<PathBuf>,
+    /// Start from a specimen file written by `specimen`; the scenario then gives
+    /// only the run length and the outputs.
+    #[arg(long, conflicts_with = "resume")]
+    specimen: Option<PathBuf>,
+}
+
+// `specimen`: a preset specimen built into a folder.
+#[derive(clap::Args)]
+struct SpecimenArgs {
+    /// Specimen type.
+    #[arg(long = "type", value_parser = spelled::<SpecimenType>())]
+    specimen_type: SpecimenType,
+    /// Resolution preset.
+    #[arg(long, value_parser = spelled::<Resolution>(), default_value = "default")]
+    resolution: Resolution,
+    /// Seed of genesis.
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// Rock model.
+    #[arg(long, value_parser = spelled::<RockModel>())]
+    rock_model: Option<RockModel>,
+    /// Output folder.
+    #[arg(long)]
+    out: PathBuf,
+}
+
+// `ucs`: unconfined compression of a specimen file or of one built first.
+#[derive(clap::Args)]
+struct UcsArgs {
+    /// A specimen file written by `specimen`.
+    #[arg(long, conflicts_with_all = ["specimen_type", "material"])]
+    specimen: Option<PathBuf>,
+    /// Build a Type-I or Type-II specimen first.
+    #[arg(long = "type", value_parser = spelled::<SpecimenType>(), conflicts_with = "material")]
+    specimen_type: Option<SpecimenType>,
+    /// Build a homogeneous specimen of one material first.
+    #[arg(long, value_parser = spelled::<HomogeneousMaterial>())]
+    material: Option<HomogeneousMaterial>,
+    /// Resolution preset (with --type or --material).
+    #[arg(long, value_parser = spelled::<Resolution>(), default_value = "default")]
+    resolution: Resolution,
+    /// Seed of genesis (with --type or --material).
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// Axial strain rate, 1/s.
+    #[arg(long)]
+    strain_rate: Option<f64>,
+    /// Output folder.
+    #[arg(long)]
+    out: PathBuf,
+}
+
+// `creep`: the creep experiment of a scenario (or prints the built-in one).
+#[derive(clap::Args)]
+struct CreepArgs {
+    /// Specimen type (overrides the scenario's).
+    #[arg(long = "type", value_parser = spelled::<SpecimenType>())]
+    specimen_type: Option<SpecimenType>,
+    /// Scenario TOML (default: the built-in one, see --print-default-scenario).
+    #[arg(long)]
+    scenario: Option<PathBuf>,
+    /// Resolution preset (overrides the scenario's).
+    #[arg(long, value_parser = spelled::<Resolution>())]
+    resolution: Option<Resolution>,
+    /// Seed of genesis (overrides the scenario's).
+    #[arg(long)]
+    seed: Option<u64>,
+    /// Output folder (default: out/creep-[graded-]type-<T>-<resolution>).
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// Print the built-in default scenario (with --graded: the graded preset) and exit.
+    #[arg(long)]
+    print_default_scenario: bool,
+    /// Graded creep: the built-in preset with stages at 0.5, 0.6, 0.7 UCS for 8 h of
+    /// PSC time each, then 0.8 until failure (examples/creep_graded.toml); eq (7) is
+    /// fitted jointly over the stages, identifying sigma_f.
+    #[arg(long, conflicts_with = "scenario")]
+    graded: bool,
+    #[command(flatten)]
+    sitting: SittingArgs,
+}
+
+// `calibrate-psc`: the PSC time-scale calibration.
+#[derive(clap::Args)]
+struct CalibratePscArgs {
+    /// Specimen type (overrides the scenario's).
+    #[arg(long = "type", value_parser = spelled::<SpecimenType>())]
+    specimen_type: Option<SpecimenType>,
+    /// Creep stress as a fraction of each specimen's UCS, in (0, 1).
+    #[arg(long, default_value_t = 0.8)]
+    stress_fraction: f64,
+    /// Target time to failure in PSC time: seconds, or with a unit (s, min, h, d, yr).
+    #[arg(long, default_value = "1d", value_parser = backfill_creep::procedure::calibrate::parse_duration)]
+    target_time: f64,
+    /// Base scenario TOML (default: the built-in one); its stages are replaced.
+    #[arg(long)]
+    scenario: Option<PathBuf>,
+    /// Resolution preset (overrides the scenario's).
+    #[arg(long, value_parser = spelled::<Resolution>())]
+    resolution: Option<Resolution>,
+    /// Number of seeds (1..N).
+    #[arg(long, default_value_t = 3)]
+    seeds: u64,
+    /// The β₂ grid, comma separated (default: from a pilot pair).
+    #[arg(long, value_delimiter = ',')]
+    beta2: Option<Vec<f64>>,
+    /// Trials run in parallel (default: the number of cores).
+    #[arg(long)]
+    jobs: Option<usize>,
+    /// Skip the verification at the calibrated β₂.
+    #[arg(long)]
+    no_verify: bool,
+    /// Also run the other specimen type at the calibrated β₂.
+    #[arg(long)]
+    other_type: bool,
+    /// Output folder (default: out/calibrate-psc-type-<T>-<resolution>).
+    #[arg(long)]
+    out: Option<PathBuf>,
+}
+
 /// When a creep run checkpoints and stops (changes no result).
 #[derive(clap::Args, Clone, Copy, Debug)]
 struct SittingArgs {
@@ -216,6 +240,57 @@ struct SittingArgs {
     /// summary.json's `builds` then lists both.
     #[arg(long)]
     resume_other_build: bool,
+}
+
+/// The value parser of a [`Spellings`] type: its names and aliases, each name with its
+/// description, as clap's `ValueEnum` derive listed them (in `--help` and in the error
+/// for a value that is none of them), parsed through the type's [`FromStr`].
+#[derive(Clone)]
+struct Spelled<T>(PhantomData<T>);
+
+/// [`Spelled`] for `T`.
+fn spelled<T>() -> Spelled<T> {
+    Spelled(PhantomData)
+}
+
+impl<T: Spellings> Spelled<T> {
+    /// Every value of `T` as clap lists it.
+    fn possible() -> impl Iterator<Item = PossibleValue> {
+        T::SPELLINGS.iter().map(|s| {
+            PossibleValue::new(s.name)
+                .help(s.help)
+                .aliases(s.aliases.iter().copied())
+        })
+    }
+}
+
+impl<T> TypedValueParser for Spelled<T>
+where
+    T: Spellings + FromStr + Clone + Send + Sync,
+{
+    type Value = T;
+
+    fn parse_ref(
+        &self,
+        cmd: &clap::Command,
+        arg: Option<&clap::Arg>,
+        value: &OsStr,
+    ) -> std::result::Result<T, clap::Error> {
+        // Text that is not UTF-8 is reported lossily as a value that is none of them,
+        // as `ValueEnum` did.
+        let text = PossibleValuesParser::new(Self::possible()).parse_ref(
+            cmd,
+            arg,
+            OsStr::new(value.to_string_lossy().as_ref()),
+        )?;
+        Ok(text
+            .parse()
+            .unwrap_or_else(|_| unreachable!("`{text}` is a listed spelling")))
+    }
+
+    fn possible_values(&self) -> Option<Box<dyn Iterator<Item = PossibleValue> + '_>> {
+        Some(Box::new(Self::possible()))
+    }
 }
 
 /// A wall time: a duration ([`backfill_creep::procedure::calibrate::parse_duration`])
@@ -278,38 +353,42 @@ enum ExportCommand {
     /// balls, linear contacts, intact parallel bonds (bpm/rotational), planar walls
     /// (moving ones as platens at constant velocity). See VALIDATION.md for what the
     /// export keeps and drops.
-    Lammps {
-        #[command(flatten)]
-        source: ExportSource,
-        /// Output folder.
-        #[arg(long)]
-        out: PathBuf,
-        /// Steps of the LAMMPS run.
-        #[arg(long, default_value_t = 10_000)]
-        steps: u64,
-        /// Time step, s (default: the scenario's, or its automatic step).
-        #[arg(long)]
-        dt: Option<f64>,
-        /// Distinct radii per material kept exact before radius classes are used.
-        #[arg(long, default_value_t = 16)]
-        max_radius_classes: usize,
-        /// Steps between rows of walls.csv.
-        #[arg(long, default_value_t = 100)]
-        output_every: u64,
-        /// Dump every ball each this many steps (0: no dump).
-        #[arg(long, default_value_t = 0)]
-        dump_every: u64,
-        /// One wall fix per wall with the mean ball-wall stiffness instead of one per
-        /// wall and atom type (faster in LAMMPS, approximate with radius classes).
-        #[arg(long)]
-        one_fix_per_wall: bool,
-        /// Specimens: axial strain rate of the UCS loading, 1/s (each platen at ε̇ H/2).
-        #[arg(long, default_value_t = 0.1)]
-        strain_rate: f64,
-        /// Specimens: run until this axial strain (overrides --steps).
-        #[arg(long)]
-        max_strain: Option<f64>,
-    },
+    Lammps(LammpsArgs),
+}
+
+// `export lammps`: the model, the run and the output options.
+#[derive(clap::Args)]
+struct LammpsArgs {
+    #[command(flatten)]
+    source: ExportSource,
+    /// Output folder.
+    #[arg(long)]
+    out: PathBuf,
+    /// Steps of the LAMMPS run.
+    #[arg(long, default_value_t = 10_000)]
+    steps: u64,
+    /// Time step, s (default: the scenario's, or its automatic step).
+    #[arg(long)]
+    dt: Option<f64>,
+    /// Distinct radii per material kept exact before radius classes are used.
+    #[arg(long, default_value_t = 16)]
+    max_radius_classes: usize,
+    /// Steps between rows of walls.csv.
+    #[arg(long, default_value_t = 100)]
+    output_every: u64,
+    /// Dump every ball each this many steps (0: no dump).
+    #[arg(long, default_value_t = 0)]
+    dump_every: u64,
+    /// One wall fix per wall with the mean ball-wall stiffness instead of one per
+    /// wall and atom type (faster in LAMMPS, approximate with radius classes).
+    #[arg(long)]
+    one_fix_per_wall: bool,
+    /// Specimens: axial strain rate of the UCS loading, 1/s (each platen at ε̇ H/2).
+    #[arg(long, default_value_t = 0.1)]
+    strain_rate: f64,
+    /// Specimens: run until this axial strain (overrides --steps).
+    #[arg(long)]
+    max_strain: Option<f64>,
 }
 
 /// Where the exported model comes from: a scenario, a specimen file, or a specimen
@@ -323,10 +402,10 @@ struct ExportSource {
     #[arg(long, conflicts_with = "specimen_type")]
     specimen: Option<PathBuf>,
     /// Build a Type-I or Type-II specimen (exported with a UCS loading).
-    #[arg(long = "type", value_enum)]
+    #[arg(long = "type", value_parser = spelled::<SpecimenType>())]
     specimen_type: Option<SpecimenType>,
     /// Resolution preset (with --type).
-    #[arg(long, value_enum, default_value = "default")]
+    #[arg(long, value_parser = spelled::<Resolution>(), default_value = "default")]
     resolution: Resolution,
     /// Seed of genesis (with --type).
     #[arg(long, default_value_t = 1)]
@@ -360,261 +439,14 @@ impl ExportSource {
     }
 }
 
+/// One command: dispatch to its function.
 fn run(cli: Cli) -> Result<()> {
     match cli.command {
-        Command::Simulate {
-            scenario,
-            out,
-            resume,
-            checkpoint: ckpt,
-            specimen: from_specimen,
-        } => {
-            let (mut world, run) = match (resume, from_specimen) {
-                (Some(p), _) => (checkpoint::load(&p)?, scenario::load_run(&scenario)?),
-                (None, Some(p)) => (
-                    backfill_creep::specimen::genesis::load(&p)?.world,
-                    scenario::load_run(&scenario)?,
-                ),
-                (None, None) => {
-                    let sc = scenario::load(&scenario)?;
-                    (sc.world, sc.run)
-                }
-            };
-            let result = simulate(&mut world, &run, &out);
-            if let Some(p) = ckpt {
-                // Keep the last good state only: a failed run's state is not resumable.
-                if result.is_ok() {
-                    checkpoint::save(&world, &p)?;
-                }
-            }
-            let s = result?;
-            eprintln!(
-                "simulate: {} steps, t = {:e} s, {} balls, energy balance error {:.3e} \
-                 (relative), {:.2} s wall time; outputs in {}",
-                s.steps,
-                s.time_s,
-                s.balls,
-                s.energy.balance_error_relative,
-                s.wall_time_s,
-                out.display()
-            );
-            Ok(())
-        }
-        Command::Specimen {
-            specimen_type,
-            resolution,
-            seed,
-            rock_model,
-            out,
-        } => {
-            let mut spec = SpecimenSpec::preset(specimen_type, resolution);
-            spec.seed = seed;
-            if let Some(m) = rock_model {
-                spec.rock_model = m;
-            }
-            let t0 = std::time::Instant::now();
-            let s = specimen::make_specimen(&spec, &out)?;
-            eprintln!("{}", summary_text(&s));
-            eprintln!(
-                "specimen: {:.1} s wall time; files in {}",
-                t0.elapsed().as_secs_f64(),
-                out.display()
-            );
-            Ok(())
-        }
-        Command::Ucs {
-            specimen: file,
-            specimen_type,
-            material,
-            resolution,
-            seed,
-            strain_rate,
-            out,
-        } => {
-            let t0 = std::time::Instant::now();
-            let s = match (file, specimen_type, material) {
-                (Some(f), _, _) => backfill_creep::specimen::genesis::load(&f)?,
-                (None, Some(t), _) => {
-                    let mut spec = SpecimenSpec::preset(t, resolution);
-                    spec.seed = seed;
-                    specimen::make_specimen(&spec, &out)?
-                }
-                (None, None, Some(m)) => {
-                    let mut spec = SpecimenSpec::homogeneous(m, resolution);
-                    spec.seed = seed;
-                    specimen::make_specimen(&spec, &out)?
-                }
-                (None, None, None) => {
-                    return Err(backfill_creep::Error::argument(
-                        "--specimen",
-                        "give one of --specimen FILE, --type I|II or --material cement|phyllite",
-                    ));
-                }
-            };
-            let mut settings = UcsSettings::default();
-            if let Some(r) = strain_rate {
-                settings.strain_rate_per_s = r;
-            }
-            settings
-                .validate("--strain-rate")
-                .map_err(|e| backfill_creep::Error::argument("--strain-rate", e.to_string()))?;
-            let r = run_ucs(&s, &settings)?;
-            write_ucs(&r, &out)?;
-            eprintln!(
-                "ucs: peak {:.3} MPa at strain {:.3e}, E {:.2} GPa, Poisson {:.3}, cracks {} \
-                 tension + {} shear, {} steps, {:.1} s; files in {}",
-                r.peak_stress_pa / 1e6,
-                r.strain_at_peak,
-                r.youngs_modulus_pa / 1e9,
-                r.poisson_ratio,
-                r.cracks_tension,
-                r.cracks_shear,
-                r.steps,
-                t0.elapsed().as_secs_f64(),
-                out.display()
-            );
-            Ok(())
-        }
-        Command::CalibratePsc {
-            specimen_type,
-            stress_fraction,
-            target_time,
-            scenario: file,
-            resolution,
-            seeds,
-            beta2,
-            jobs,
-            no_verify,
-            other_type,
-            out,
-        } => {
-            use backfill_creep::procedure::calibrate;
-            let (sc, origin) =
-                base_scenario(file.as_deref(), false, specimen_type, resolution, None)?;
-            if seeds == 0 || seeds > 1000 {
-                return Err(backfill_creep::Error::argument(
-                    "--seeds",
-                    format!("{seeds} is out of range; accepted: 1 to 1000"),
-                ));
-            }
-            let jobs =
-                jobs.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
-            let out = out.unwrap_or_else(|| {
-                PathBuf::from(format!(
-                    "out/calibrate-psc-type-{}-{}",
-                    sc.specimen.specimen_type.label(),
-                    format!("{:?}", sc.specimen.resolution).to_lowercase()
-                ))
-            });
-            let set = calibrate::CalibrationSettings {
-                base: sc,
-                stress_fraction,
-                target_time_s: target_time,
-                seeds: (1..=seeds).collect(),
-                beta2_grid: beta2,
-                jobs,
-                verify: !no_verify,
-                other_type,
-            };
-            let cal = calibrate::calibrate(&set, &origin, &out)?;
-            match (cal.beta2_at_target, cal.beta2_se) {
-                (Some(b), Some(se)) => eprintln!(
-                    "calibrate-psc: beta2 = {b:.2} +- {se:.2} gives t_f = {:.4e} s at {} of the \
-                     UCS (type {}); outputs in {}",
-                    cal.target_time_s,
-                    cal.stress_fraction,
-                    cal.specimen_type,
-                    out.display()
-                ),
-                _ => eprintln!(
-                    "calibrate-psc: no beta2 found ({}); outputs in {}",
-                    cal.note.as_deref().unwrap_or("see calibration.json"),
-                    out.display()
-                ),
-            }
-            Ok(())
-        }
-        Command::Creep {
-            specimen_type,
-            scenario: file,
-            resolution,
-            seed,
-            out,
-            print_default_scenario,
-            graded,
-            sitting,
-        } => {
-            if print_default_scenario {
-                if graded {
-                    print!("{}", creep_scenario::GRADED_SCENARIO);
-                } else {
-                    print!("{}", creep_scenario::DEFAULT_SCENARIO);
-                }
-                return Ok(());
-            }
-            let (sc, origin) =
-                base_scenario(file.as_deref(), graded, specimen_type, resolution, seed)?;
-            let out = out.unwrap_or_else(|| {
-                PathBuf::from(format!(
-                    "out/creep-{}type-{}-{}",
-                    if graded { "graded-" } else { "" },
-                    sc.specimen.specimen_type.label(),
-                    format!("{:?}", sc.specimen.resolution).to_lowercase()
-                ))
-            });
-            let run = backfill_creep::procedure::creep::run_creep_controlled(
-                &sc,
-                &origin,
-                &out,
-                &sitting.control(),
-            )?;
-            let s = &run.summary;
-            eprintln!(
-                "creep: {}; time to failure {} s (PSC time), stage {}, axial strain {:.4e}, \
-                 lateral {:.4e}, cracks {} tension + {} shear; monitored rocks: mean lateral \
-                 {:.4} mm, axial {:.4} mm; {:.1} s wall time; outputs in {}",
-                s.status,
-                s.failure_time_s.map_or("-".into(), |t| format!("{t:.4e}")),
-                s.stage_reached,
-                s.axial_strain_at_end,
-                s.lateral_strain_at_end,
-                s.cracks.0,
-                s.cracks.1,
-                s.monitored_mean_lateral_m * 1e3,
-                s.monitored_mean_axial_m * 1e3,
-                s.wall_time_s,
-                out.display()
-            );
-            let p = &s.phase_wall_times_s;
-            eprintln!(
-                "creep: wall time by phase: specimen {:.1} s, UCS {:.1} s, load {:.1} s, creep \
-                 {:.1} s, post-failure {:.1} s, fits {:.1} s; {} equilibria, cycles per \
-                 equilibrium min {} / median {} / max {}",
-                p.specimen,
-                p.ucs,
-                p.load,
-                p.creep,
-                p.post_failure,
-                p.fits,
-                s.equilibrium.count,
-                s.equilibrium.cycles_min,
-                s.equilibrium.cycles_median,
-                s.equilibrium.cycles_max
-            );
-            let k = &s.kinematics_at_end;
-            eprintln!(
-                "creep: at the end ({}): joint slip {:.4} mm, opening {:.4} mm, dilatancy \
-                 {:.1} deg: {}; lower-half rocks move out {:.4} mm, lateral surface {:.4} mm",
-                k.at,
-                k.slip_m * 1e3,
-                k.opening_m * 1e3,
-                k.dilatancy_angle_deg,
-                k.mode,
-                k.lower_rocks_radial_m * 1e3,
-                k.surface_radial_m * 1e3
-            );
-            Ok(())
-        }
+        Command::Simulate(args) => cmd_simulate(args),
+        Command::Specimen(args) => cmd_specimen(args),
+        Command::Ucs(args) => cmd_ucs(args),
+        Command::CalibratePsc(args) => cmd_calibrate_psc(args),
+        Command::Creep(args) => cmd_creep(args),
         Command::CreepLaw(cmd) => creep_law::cli::run(cmd),
         Command::Study {
             study: file,
@@ -623,64 +455,344 @@ fn run(cli: Cli) -> Result<()> {
             status_every,
             sitting,
             action,
-        } => run_study_command(file, out, jobs, status_every, sitting, action),
-        Command::Export(ExportCommand::Lammps {
-            source,
-            out,
-            steps,
-            dt,
-            max_radius_classes,
-            output_every,
-            dump_every,
-            one_fix_per_wall,
-            strain_rate,
-            max_strain,
-        }) => {
-            let mut opts = lammps::ExportOptions {
-                steps,
-                dt,
-                max_radius_classes,
-                output_every,
-                dump_every,
-                wall_fix_per_type: !one_fix_per_wall,
-                header: Vec::new(),
-            };
-            let s = match source.load()? {
-                Exported::World(world) => {
-                    if max_strain.is_some() {
-                        return Err(backfill_creep::Error::argument(
-                            "--max-strain",
-                            "only with a specimen (--specimen or --type)",
-                        ));
-                    }
-                    lammps::export(&world, &opts, &out)?
-                }
-                Exported::Specimen(sp) => {
-                    if let Some(e) = max_strain {
-                        opts.steps = lammps::specimen_steps(&sp, strain_rate, e, dt)?;
-                    }
-                    lammps::export_specimen(&sp, strain_rate, &opts, &out)?
-                }
-            };
-            eprintln!(
-                "export lammps: {} atoms ({} types), {} bonds ({} types), dt = {:e} s, \
-                 largest stiffness error from radius classes {:.2e}; wrote {}/data.lammps \
-                 and {}/in.lammps",
-                s.atoms,
-                s.atom_types,
-                s.bonds,
-                s.bond_types,
-                s.dt,
-                s.max_stiffness_error,
-                out.display(),
-                out.display()
-            );
-            for n in &s.notes {
-                eprintln!("  note: {n}");
-            }
-            Ok(())
+        } => cmd_study(file, out, jobs, status_every, sitting, action),
+        Command::Export(ExportCommand::Lammps(args)) => cmd_export_lammps(args),
+    }
+}
+
+/// `simulate`: the state (a checkpoint, a specimen file or the scenario's), the run, the
+/// final checkpoint if asked, and the summary line.
+fn cmd_simulate(args: SimulateArgs) -> Result<()> {
+    let SimulateArgs {
+        scenario,
+        out,
+        resume,
+        checkpoint: ckpt,
+        specimen: from_specimen,
+    } = args;
+    let (mut world, run) = match (resume, from_specimen) {
+        (Some(p), _) => (checkpoint::load(&p)?, scenario::load_run(&scenario)?),
+        (None, Some(p)) => (
+            backfill_creep::specimen::genesis::load(&p)?.world,
+            scenario::load_run(&scenario)?,
+        ),
+        (None, None) => {
+            let sc = scenario::load(&scenario)?;
+            (sc.world, sc.run)
+        }
+    };
+    let result = simulate(&mut world, &run, &out);
+    if let Some(p) = ckpt {
+        // Keep the last good state only: a failed run's state is not resumable.
+        if result.is_ok() {
+            checkpoint::save(&world, &p)?;
         }
     }
+    let s = result?;
+    eprintln!(
+        "simulate: {} steps, t = {:e} s, {} balls, energy balance error {:.3e} \
+         (relative), {:.2} s wall time; outputs in {}",
+        s.steps,
+        s.time_s,
+        s.balls,
+        s.energy.balance_error_relative,
+        s.wall_time_s,
+        out.display()
+    );
+    Ok(())
+}
+
+/// `specimen`: the preset with the command line's seed and rock model, built into the
+/// output folder.
+fn cmd_specimen(args: SpecimenArgs) -> Result<()> {
+    let SpecimenArgs {
+        specimen_type,
+        resolution,
+        seed,
+        rock_model,
+        out,
+    } = args;
+    let mut spec = SpecimenSpec::preset(specimen_type, resolution);
+    spec.seed = seed;
+    if let Some(m) = rock_model {
+        spec.rock_model = m;
+    }
+    let t0 = std::time::Instant::now();
+    let s = specimen::make_specimen(&spec, &out)?;
+    eprintln!("{}", summary_text(&s));
+    eprintln!(
+        "specimen: {:.1} s wall time; files in {}",
+        t0.elapsed().as_secs_f64(),
+        out.display()
+    );
+    Ok(())
+}
+
+/// `ucs`: the specimen (a file, or a preset or homogeneous one built first), the
+/// settings, the test, its files and its summary line.
+fn cmd_ucs(args: UcsArgs) -> Result<()> {
+    let UcsArgs {
+        specimen: file,
+        specimen_type,
+        material,
+        resolution,
+        seed,
+        strain_rate,
+        out,
+    } = args;
+    let t0 = std::time::Instant::now();
+    let s = match (file, specimen_type, material) {
+        (Some(f), _, _) => backfill_creep::specimen::genesis::load(&f)?,
+        (None, Some(t), _) => {
+            let mut spec = SpecimenSpec::preset(t, resolution);
+            spec.seed = seed;
+            specimen::make_specimen(&spec, &out)?
+        }
+        (None, None, Some(m)) => {
+            let mut spec = SpecimenSpec::homogeneous(m, resolution);
+            spec.seed = seed;
+            specimen::make_specimen(&spec, &out)?
+        }
+        (None, None, None) => {
+            return Err(backfill_creep::Error::argument(
+                "--specimen",
+                "give one of --specimen FILE, --type I|II or --material cement|phyllite",
+            ));
+        }
+    };
+    let mut settings = UcsSettings::default();
+    if let Some(r) = strain_rate {
+        settings.strain_rate_per_s = r;
+    }
+    settings
+        .validate("--strain-rate")
+        .map_err(|e| backfill_creep::Error::argument("--strain-rate", e.to_string()))?;
+    let r = run_ucs(&s, &settings)?;
+    write_ucs(&r, &out)?;
+    eprintln!(
+        "ucs: peak {:.3} MPa at strain {:.3e}, E {:.2} GPa, Poisson {:.3}, cracks {} \
+         tension + {} shear, {} steps, {:.1} s; files in {}",
+        r.peak_stress_pa / 1e6,
+        r.strain_at_peak,
+        r.youngs_modulus_pa / 1e9,
+        r.poisson_ratio,
+        r.cracks_tension,
+        r.cracks_shear,
+        r.steps,
+        t0.elapsed().as_secs_f64(),
+        out.display()
+    );
+    Ok(())
+}
+
+/// `calibrate-psc`: the base scenario, the checked settings, the calibration, and the
+/// line that reports the β₂ found (or why none was).
+fn cmd_calibrate_psc(args: CalibratePscArgs) -> Result<()> {
+    use backfill_creep::procedure::calibrate;
+    let CalibratePscArgs {
+        specimen_type,
+        stress_fraction,
+        target_time,
+        scenario: file,
+        resolution,
+        seeds,
+        beta2,
+        jobs,
+        no_verify,
+        other_type,
+        out,
+    } = args;
+    let (sc, origin) = base_scenario(file.as_deref(), false, specimen_type, resolution, None)?;
+    if seeds == 0 || seeds > 1000 {
+        return Err(backfill_creep::Error::argument(
+            "--seeds",
+            format!("{seeds} is out of range; accepted: 1 to 1000"),
+        ));
+    }
+    let jobs = jobs.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+    let out = out.unwrap_or_else(|| {
+        PathBuf::from(format!(
+            "out/calibrate-psc-type-{}-{}",
+            sc.specimen.specimen_type.label(),
+            format!("{:?}", sc.specimen.resolution).to_lowercase()
+        ))
+    });
+    let set = calibrate::CalibrationSettings {
+        base: sc,
+        stress_fraction,
+        target_time_s: target_time,
+        seeds: (1..=seeds).collect(),
+        beta2_grid: beta2,
+        jobs,
+        verify: !no_verify,
+        other_type,
+    };
+    let cal = calibrate::calibrate(&set, &origin, &out)?;
+    match (cal.beta2_at_target, cal.beta2_se) {
+        (Some(b), Some(se)) => eprintln!(
+            "calibrate-psc: beta2 = {b:.2} +- {se:.2} gives t_f = {:.4e} s at {} of the \
+             UCS (type {}); outputs in {}",
+            cal.target_time_s,
+            cal.stress_fraction,
+            cal.specimen_type,
+            out.display()
+        ),
+        _ => eprintln!(
+            "calibrate-psc: no beta2 found ({}); outputs in {}",
+            cal.note.as_deref().unwrap_or("see calibration.json"),
+            out.display()
+        ),
+    }
+    Ok(())
+}
+
+/// `creep`: the built-in scenario printed, or the scenario run (the one call into
+/// `procedure::creep`) and its summary lines ([`print_creep_summary`]).
+fn cmd_creep(args: CreepArgs) -> Result<()> {
+    let CreepArgs {
+        specimen_type,
+        scenario: file,
+        resolution,
+        seed,
+        out,
+        print_default_scenario,
+        graded,
+        sitting,
+    } = args;
+    if print_default_scenario {
+        if graded {
+            print!("{}", creep_scenario::GRADED_SCENARIO);
+        } else {
+            print!("{}", creep_scenario::DEFAULT_SCENARIO);
+        }
+        return Ok(());
+    }
+    let (sc, origin) = base_scenario(file.as_deref(), graded, specimen_type, resolution, seed)?;
+    let out = out.unwrap_or_else(|| {
+        PathBuf::from(format!(
+            "out/creep-{}type-{}-{}",
+            if graded { "graded-" } else { "" },
+            sc.specimen.specimen_type.label(),
+            format!("{:?}", sc.specimen.resolution).to_lowercase()
+        ))
+    });
+    let run = backfill_creep::procedure::creep::run_creep_controlled(
+        &sc,
+        &origin,
+        &out,
+        &sitting.control(),
+    )?;
+    print_creep_summary(&run.summary, &out);
+    Ok(())
+}
+
+/// The three summary lines of a creep run: the outcome, the wall time by phase and the
+/// equilibria, and the kinematics at the end.
+fn print_creep_summary(s: &backfill_creep::procedure::creep::CreepSummary, out: &Path) {
+    eprintln!(
+        "creep: {}; time to failure {} s (PSC time), stage {}, axial strain {:.4e}, \
+         lateral {:.4e}, cracks {} tension + {} shear; monitored rocks: mean lateral \
+         {:.4} mm, axial {:.4} mm; {:.1} s wall time; outputs in {}",
+        s.status,
+        s.failure_time_s.map_or("-".into(), |t| format!("{t:.4e}")),
+        s.stage_reached,
+        s.axial_strain_at_end,
+        s.lateral_strain_at_end,
+        s.cracks.0,
+        s.cracks.1,
+        s.monitored_mean_lateral_m * 1e3,
+        s.monitored_mean_axial_m * 1e3,
+        s.wall_time_s,
+        out.display()
+    );
+    let p = &s.phase_wall_times_s;
+    eprintln!(
+        "creep: wall time by phase: specimen {:.1} s, UCS {:.1} s, load {:.1} s, creep \
+         {:.1} s, post-failure {:.1} s, fits {:.1} s; {} equilibria, cycles per \
+         equilibrium min {} / median {} / max {}",
+        p.specimen,
+        p.ucs,
+        p.load,
+        p.creep,
+        p.post_failure,
+        p.fits,
+        s.equilibrium.count,
+        s.equilibrium.cycles_min,
+        s.equilibrium.cycles_median,
+        s.equilibrium.cycles_max
+    );
+    let k = &s.kinematics_at_end;
+    eprintln!(
+        "creep: at the end ({}): joint slip {:.4} mm, opening {:.4} mm, dilatancy \
+         {:.1} deg: {}; lower-half rocks move out {:.4} mm, lateral surface {:.4} mm",
+        k.at,
+        k.slip_m * 1e3,
+        k.opening_m * 1e3,
+        k.dilatancy_angle_deg,
+        k.mode,
+        k.lower_rocks_radial_m * 1e3,
+        k.surface_radial_m * 1e3
+    );
+}
+
+/// `export lammps`: the model ([`ExportSource::load`]), the export (a specimen's run
+/// length from `--max-strain` if given), and the summary with its notes.
+fn cmd_export_lammps(args: LammpsArgs) -> Result<()> {
+    let LammpsArgs {
+        source,
+        out,
+        steps,
+        dt,
+        max_radius_classes,
+        output_every,
+        dump_every,
+        one_fix_per_wall,
+        strain_rate,
+        max_strain,
+    } = args;
+    let mut opts = lammps::ExportOptions {
+        steps,
+        dt,
+        max_radius_classes,
+        output_every,
+        dump_every,
+        wall_fix_per_type: !one_fix_per_wall,
+        header: Vec::new(),
+    };
+    let s = match source.load()? {
+        Exported::World(world) => {
+            if max_strain.is_some() {
+                return Err(backfill_creep::Error::argument(
+                    "--max-strain",
+                    "only with a specimen (--specimen or --type)",
+                ));
+            }
+            lammps::export(&world, &opts, &out)?
+        }
+        Exported::Specimen(sp) => {
+            if let Some(e) = max_strain {
+                opts.steps = lammps::specimen_steps(&sp, strain_rate, e, dt)?;
+            }
+            lammps::export_specimen(&sp, strain_rate, &opts, &out)?
+        }
+    };
+    eprintln!(
+        "export lammps: {} atoms ({} types), {} bonds ({} types), dt = {:e} s, \
+         largest stiffness error from radius classes {:.2e}; wrote {}/data.lammps \
+         and {}/in.lammps",
+        s.atoms,
+        s.atom_types,
+        s.bonds,
+        s.bond_types,
+        s.dt,
+        s.max_stiffness_error,
+        out.display(),
+        out.display()
+    );
+    for n in &s.notes {
+        eprintln!("  note: {n}");
+    }
+    Ok(())
 }
 
 fn print_verdicts(j: &backfill_creep::study::StudyJson) {
@@ -692,7 +804,8 @@ fn print_verdicts(j: &backfill_creep::study::StudyJson) {
     }
 }
 
-fn run_study_command(
+/// `study` and its actions: run, plan, collect, report.
+fn cmd_study(
     file: Option<PathBuf>,
     out: Option<PathBuf>,
     jobs: Option<usize>,

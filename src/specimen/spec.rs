@@ -13,17 +13,106 @@ use crate::dem::world::material::{Material, Stiffness};
 use crate::error::Result;
 use crate::validate::{self, BondFieldNames, MAX_BALLS, MAX_ITEMS, MAX_STEPS, Range, Validator};
 use serde::{Deserialize, Serialize};
+use std::fmt;
+use std::str::FromStr;
+
+/// One value's spellings: its name, the other spellings accepted for it, and a
+/// one-line description (its doc's summary) that `--help` lists.
+#[derive(Clone, Copy, Debug)]
+pub struct Spelling<T> {
+    /// The value.
+    pub value: T,
+    /// Its name (what [`fmt::Display`] writes).
+    pub name: &'static str,
+    /// Other spellings accepted for it.
+    pub aliases: &'static [&'static str],
+    /// One line on what it is.
+    pub help: &'static str,
+}
+
+/// A closed set of values with fixed spellings (the command line's). [`FromStr`]
+/// accepts exactly the names and aliases, case sensitive; [`fmt::Display`] writes the
+/// name.
+pub trait Spellings: Copy + PartialEq + 'static {
+    /// What a value is, for error messages (e.g. "specimen type").
+    const WHAT: &'static str;
+    /// Every value's spellings, in the order they are listed.
+    const SPELLINGS: &'static [Spelling<Self>];
+    /// The value's name.
+    fn name(self) -> &'static str {
+        Self::SPELLINGS
+            .iter()
+            .find(|s| s.value == self)
+            .map_or("", |s| s.name)
+    }
+}
+
+/// A spelling that names no value of a [`Spellings`] set.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct UnknownSpelling {
+    /// The text given.
+    pub given: String,
+    /// What a value is ([`Spellings::WHAT`]).
+    pub what: &'static str,
+    /// The accepted names ([`Spellings::name`] of every value).
+    pub accepted: Vec<&'static str>,
+}
+
+impl fmt::Display for UnknownSpelling {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(
+            f,
+            "`{}` is not a {}; accepted: {}",
+            self.given,
+            self.what,
+            self.accepted.join(", ")
+        )
+    }
+}
+
+impl std::error::Error for UnknownSpelling {}
+
+/// The value of `T` that `text` spells (its name or an alias, case sensitive).
+pub fn parse_spelling<T: Spellings>(text: &str) -> std::result::Result<T, UnknownSpelling> {
+    T::SPELLINGS
+        .iter()
+        .find(|s| s.name == text || s.aliases.contains(&text))
+        .map(|s| s.value)
+        .ok_or_else(|| UnknownSpelling {
+            given: text.to_string(),
+            what: T::WHAT,
+            accepted: T::SPELLINGS.iter().map(|s| s.name).collect(),
+        })
+}
+
+/// [`FromStr`] through [`parse_spelling`] and [`fmt::Display`] through
+/// [`Spellings::name`], for each type listed.
+macro_rules! spelled {
+    ($($t:ty),+) => {$(
+        impl FromStr for $t {
+            type Err = UnknownSpelling;
+            fn from_str(text: &str) -> std::result::Result<Self, UnknownSpelling> {
+                parse_spelling(text)
+            }
+        }
+        impl fmt::Display for $t {
+            fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+                f.write_str(self.name())
+            }
+        }
+    )+};
+}
+
+spelled!(SpecimenType, Resolution, RockModel, HomogeneousMaterial);
 
 /// Specimen type (paper, Fig. 2).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 pub enum SpecimenType {
     /// Steep centre joint (40-50° from the axis), rocks left and right: slip.
     #[serde(rename = "I")]
-    #[value(name = "I", alias = "i", alias = "1")]
     I,
     /// Flat centre joint (60-70° from the axis), rocks above and below: tension.
     #[serde(rename = "II")]
-    #[value(name = "II", alias = "ii", alias = "2")]
     II,
 }
 
@@ -44,8 +133,26 @@ impl SpecimenType {
     }
 }
 
+impl Spellings for SpecimenType {
+    const WHAT: &'static str = "specimen type";
+    const SPELLINGS: &'static [Spelling<Self>] = &[
+        Spelling {
+            value: SpecimenType::I,
+            name: "I",
+            aliases: &["i", "1"],
+            help: "Steep centre joint (40-50° from the axis), rocks left and right: slip",
+        },
+        Spelling {
+            value: SpecimenType::II,
+            name: "II",
+            aliases: &["ii", "2"],
+            help: "Flat centre joint (60-70° from the axis), rocks above and below: tension",
+        },
+    ];
+}
+
 /// Resolution preset.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Resolution {
     /// About a thousand balls: a full creep run to failure in one to three minutes (tests).
@@ -74,8 +181,33 @@ impl Resolution {
     }
 }
 
+impl Spellings for Resolution {
+    const WHAT: &'static str = "resolution";
+    const SPELLINGS: &'static [Spelling<Self>] = &[
+        Spelling {
+            value: Resolution::Test,
+            name: "test",
+            aliases: &[],
+            help: "About a thousand balls: a full creep run to failure in one to three minutes \
+                   (tests)",
+        },
+        Spelling {
+            value: Resolution::Default,
+            name: "default",
+            aliases: &[],
+            help: "About four thousand balls: the main job, about 20 minutes on one core",
+        },
+        Spelling {
+            value: Resolution::Fine,
+            name: "fine",
+            aliases: &[],
+            help: "About twenty thousand balls, close to PFC practice",
+        },
+    ];
+}
+
 /// How waste rocks are modelled.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum RockModel {
     /// Rigid clumps of pebbles (the paper's "clump functions"): rocks cannot crack.
@@ -84,14 +216,50 @@ pub enum RockModel {
     Cluster,
 }
 
+impl Spellings for RockModel {
+    const WHAT: &'static str = "rock model";
+    const SPELLINGS: &'static [Spelling<Self>] = &[
+        Spelling {
+            value: RockModel::Clump,
+            name: "clump",
+            aliases: &[],
+            help: "Rigid clumps of pebbles (the paper's \"clump functions\"): rocks cannot crack",
+        },
+        Spelling {
+            value: RockModel::Cluster,
+            name: "cluster",
+            aliases: &[],
+            help: "Balls bonded with the phyllite bond: rocks can crack",
+        },
+    ];
+}
+
 /// A Table 1 material for homogeneous specimens.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum HomogeneousMaterial {
     /// Cement-tailings backfill particles and bonds.
     Cement,
     /// Phyllite (waste rock) particles and bonds.
     Phyllite,
+}
+
+impl Spellings for HomogeneousMaterial {
+    const WHAT: &'static str = "homogeneous material";
+    const SPELLINGS: &'static [Spelling<Self>] = &[
+        Spelling {
+            value: HomogeneousMaterial::Cement,
+            name: "cement",
+            aliases: &[],
+            help: "Cement-tailings backfill particles and bonds",
+        },
+        Spelling {
+            value: HomogeneousMaterial::Phyllite,
+            name: "phyllite",
+            aliases: &[],
+            help: "Phyllite (waste rock) particles and bonds",
+        },
+    ];
 }
 
 /// How the joint angle is measured.
@@ -344,38 +512,7 @@ impl SpecimenSpec {
             self.ball_radius_ratio,
             Range::closed(1.0, 10.0),
         )?;
-        let rmax = self.ball_radius_min_m * self.ball_radius_ratio;
-        if rmax * 4.0 > self.radius_m || rmax * 4.0 > self.height_m {
-            return Err(v.error(
-                "ball_radius_min_m",
-                format!(
-                    "balls up to {rmax} m do not fit a specimen of radius {} m and height {} m \
-                     (accepted: largest ball radius at most a quarter of either)",
-                    self.radius_m, self.height_m
-                ),
-            ));
-        }
-        v.real("porosity", self.porosity, Range::open(0.2, 0.8))?;
-        // The ball count genesis would create: the vessel's solid volume over the mean
-        // ball volume of radii uniform in [R_min, ratio R_min].
-        let (r0, r1) = (self.ball_radius_min_m, rmax);
-        let mean_r3 = if r1 > r0 {
-            (r1.powi(4) - r0.powi(4)) / (4.0 * (r1 - r0))
-        } else {
-            r0.powi(3)
-        };
-        let balls =
-            (1.0 - self.porosity) * self.radius_m.powi(2) * self.height_m / ((4.0 / 3.0) * mean_r3);
-        if balls.is_nan() || balls > MAX_BALLS as f64 {
-            return Err(v.error(
-                "ball_radius_min_m",
-                format!(
-                    "{} m makes about {balls:.3e} balls, out of range; accepted: at most \
-                     {MAX_BALLS} balls",
-                    self.ball_radius_min_m
-                ),
-            ));
-        }
+        self.check_ball_count(v)?;
         v.real(
             "isotropic_stress_pa",
             self.isotropic_stress_pa,
@@ -419,6 +556,45 @@ impl SpecimenSpec {
         )?;
         v.real("platen_friction", self.platen_friction, Range::NON_NEGATIVE)?;
         self.genesis.check(&v.at("genesis"))
+    }
+
+    /// The ball sizes against the specimen, for [`SpecimenSpec::check`]: the largest ball
+    /// against the specimen's radius and height, the porosity, and the ball count genesis
+    /// would create against [`MAX_BALLS`].
+    fn check_ball_count(&self, v: &Validator) -> Result<()> {
+        let rmax = self.ball_radius_min_m * self.ball_radius_ratio;
+        if rmax * 4.0 > self.radius_m || rmax * 4.0 > self.height_m {
+            return Err(v.error(
+                "ball_radius_min_m",
+                format!(
+                    "balls up to {rmax} m do not fit a specimen of radius {} m and height {} m \
+                     (accepted: largest ball radius at most a quarter of either)",
+                    self.radius_m, self.height_m
+                ),
+            ));
+        }
+        v.real("porosity", self.porosity, Range::open(0.2, 0.8))?;
+        // The ball count genesis would create: the vessel's solid volume over the mean
+        // ball volume of radii uniform in [R_min, ratio R_min].
+        let (r0, r1) = (self.ball_radius_min_m, rmax);
+        let mean_r3 = if r1 > r0 {
+            (r1.powi(4) - r0.powi(4)) / (4.0 * (r1 - r0))
+        } else {
+            r0.powi(3)
+        };
+        let balls =
+            (1.0 - self.porosity) * self.radius_m.powi(2) * self.height_m / ((4.0 / 3.0) * mean_r3);
+        if balls.is_nan() || balls > MAX_BALLS as f64 {
+            return Err(v.error(
+                "ball_radius_min_m",
+                format!(
+                    "{} m makes about {balls:.3e} balls, out of range; accepted: at most \
+                     {MAX_BALLS} balls",
+                    self.ball_radius_min_m
+                ),
+            ));
+        }
+        Ok(())
     }
 }
 
@@ -477,5 +653,45 @@ mod tests {
                 assert_eq!(s.phyllite_bond.psc.unwrap().beta2, b, "{r:?} {t:?}");
             }
         }
+    }
+
+    /// The spellings the command line accepted (clap's `ValueEnum` names and aliases)
+    /// parse to their values, are case sensitive, and the names round-trip through
+    /// `Display`.
+    #[test]
+    fn spellings_are_the_command_lines() {
+        let t = |x: &str| x.parse::<SpecimenType>().ok();
+        assert_eq!(t("I"), Some(SpecimenType::I));
+        assert_eq!(t("i"), Some(SpecimenType::I));
+        assert_eq!(t("1"), Some(SpecimenType::I));
+        assert_eq!(t("II"), Some(SpecimenType::II));
+        assert_eq!(t("ii"), Some(SpecimenType::II));
+        assert_eq!(t("2"), Some(SpecimenType::II));
+        assert_eq!(t("Ii"), None);
+        assert_eq!(
+            "fine".parse::<Resolution>().ok(),
+            Some(Resolution::Fine),
+            "resolution"
+        );
+        assert!("Fine".parse::<Resolution>().is_err());
+        assert_eq!(
+            "cluster".parse::<RockModel>().ok(),
+            Some(RockModel::Cluster)
+        );
+        assert_eq!(
+            "phyllite".parse::<HomogeneousMaterial>().ok(),
+            Some(HomogeneousMaterial::Phyllite)
+        );
+        for r in Resolution::SPELLINGS {
+            assert_eq!(
+                r.value.to_string().parse::<Resolution>().ok(),
+                Some(r.value)
+            );
+        }
+        assert_eq!(SpecimenType::II.to_string(), SpecimenType::II.label());
+        assert_eq!(
+            "coarse".parse::<Resolution>().unwrap_err().to_string(),
+            "`coarse` is not a resolution; accepted: test, default, fine"
+        );
     }
 }
