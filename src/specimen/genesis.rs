@@ -174,34 +174,90 @@ fn settle(w: &mut World, spec: &SpecimenSpec, loose: f64) -> Result<u64> {
     Ok(w.step - s0)
 }
 
-/// Build the specimen `spec` describes.
+/// The sizes genesis works with, from the spec.
+struct Sizes {
+    /// Specimen (vessel) radius, m.
+    rc: f64,
+    /// Specimen height, m.
+    h: f64,
+    /// Vessel volume, m³.
+    v_vessel: f64,
+    /// Smallest ball radius, m.
+    rmin: f64,
+    /// Largest ball radius, m.
+    rmax: f64,
+}
+
+impl Sizes {
+    fn of(spec: &SpecimenSpec) -> Self {
+        let (rc, h) = (spec.radius_m, spec.height_m);
+        let v_vessel = PI * rc * rc * h;
+        let rmin = spec.ball_radius_min_m;
+        let rmax = rmin * spec.ball_radius_ratio;
+        Sizes {
+            rc,
+            h,
+            v_vessel,
+            rmin,
+            rmax,
+        }
+    }
+}
+
+/// Build the specimen `spec` describes: the steps of the module doc, in order.
 pub fn build(spec: &SpecimenSpec) -> Result<Specimen> {
     spec.validate("specimen")?;
-    let g = &spec.genesis;
-    let (rc, h) = (spec.radius_m, spec.height_m);
-    let v_vessel = PI * rc * rc * h;
-    let rmin = spec.ball_radius_min_m;
-    let rmax = rmin * spec.ball_radius_ratio;
+    let sz = Sizes::of(spec);
     let mut rng = Rng::new(spec.seed);
+    let radii = draw_radii(spec, &sz, &mut rng);
+    let mut w = vessel(spec, &sz);
+    place_cloud(&mut w, spec, &sz, &radii, &mut rng);
+    expand_radii(&mut w, spec, &radii)?;
+    let mut stats = GenesisStats::default();
+    pack_to_stress(&mut w, spec, &sz, &mut stats)?;
+    let layout = carve_rocks(&mut w, spec, &sz, &mut stats);
+    delete_floaters(&mut w, spec, &sz, &mut stats);
+    prepare_bonding(&mut w, spec, &sz, &layout);
+    install_bonds(&mut w, spec, &sz);
+    release(&mut w, spec, &mut stats)?;
+    let lateral = LateralGauge::outer_balls(&w, DVec3::ZERO, DVec3::Z, sz.rc, 2.0 * sz.rmax);
+    let height_ref_m = (w.walls[TOP].point - w.walls[BOTTOM].point).dot(DVec3::Z);
+    let report = report::report(&w, spec, &layout, stats);
+    Ok(Specimen {
+        spec: spec.clone(),
+        world: w,
+        layout,
+        lateral,
+        height_ref_m,
+        report,
+    })
+}
 
-    // 2. Radii with the exact target solid volume.
-    let target = (1.0 - spec.porosity) * v_vessel;
+/// 2. Radii with the exact target solid volume.
+fn draw_radii(spec: &SpecimenSpec, sz: &Sizes, rng: &mut Rng) -> Vec<f64> {
+    let target = (1.0 - spec.porosity) * sz.v_vessel;
     let mut radii = Vec::new();
     let mut vol = 0.0;
     while vol < target {
-        let r = rng.uniform_in(rmin, rmax);
+        let r = rng.uniform_in(sz.rmin, sz.rmax);
         vol += 4.0 / 3.0 * PI * r * r * r;
         radii.push(r);
     }
     let scale = libm::cbrt(target / vol);
     radii.iter_mut().for_each(|r| *r *= scale);
+    radii
+}
 
+/// 1. The vessel: a world with genesis settings, the frictionless cement, the phyllite
+/// and the platen materials, the two platens and the cylinder.
+fn vessel(spec: &SpecimenSpec, sz: &Sizes) -> World {
+    let (rc, h) = (sz.rc, sz.h);
     let mut w = World::new(Settings {
         timestep: TimeStep::Auto {
-            safety: g.timestep_safety,
+            safety: spec.genesis.timestep_safety,
         },
         damping: 0.7,
-        skin: 0.25 * rmin,
+        skin: 0.25 * sz.rmin,
         ..Settings::default()
     });
     let mut cement = spec.cement.clone();
@@ -232,7 +288,14 @@ pub fn build(spec: &SpecimenSpec) -> Result<Specimen> {
     ));
     w.walls
         .push(Wall::cylinder(3, DVec3::ZERO, DVec3::Z, rc, PLATEN));
-    let f0 = g.initial_radius_fraction;
+    w
+}
+
+/// 2. The cloud: centres uniform in the vessel (each final sphere inside it), radii
+/// shrunk to the initial fraction.
+fn place_cloud(w: &mut World, spec: &SpecimenSpec, sz: &Sizes, radii: &[f64], rng: &mut Rng) {
+    let (rc, h) = (sz.rc, sz.h);
+    let f0 = spec.genesis.initial_radius_fraction;
     for (k, &r) in radii.iter().enumerate() {
         let rho_max = rc - r;
         let rho = rho_max * libm::sqrt(rng.uniform());
@@ -250,62 +313,87 @@ pub fn build(spec: &SpecimenSpec) -> Result<Specimen> {
             Fixity::FREE,
         );
     }
+}
 
-    // 3. Radius expansion.
+/// 3. Radius expansion in stages back to the final radii, calm after each, then a
+/// loose settle.
+fn expand_radii(w: &mut World, spec: &SpecimenSpec, radii: &[f64]) -> Result<()> {
+    let g = &spec.genesis;
+    let f0 = g.initial_radius_fraction;
     w.prepare()?;
     for stage in 1..=g.expansion_stages {
         let f = f0 + (1.0 - f0) * stage as f64 / g.expansion_stages as f64;
         for (i, &r) in radii.iter().enumerate() {
-            set_radius(&mut w, i, r * f);
+            set_radius(w, i, r * f);
         }
         let mut done = 0;
         while done < g.steps_per_stage {
             w.run(5)?;
             done += 5;
         }
-        calm(&mut w);
+        calm(w);
     }
-    settle(&mut w, spec, 10.0)?;
-    // 3b-4. Grain scaling to the isotropic stress, then floaters grown; twice, as a
-    // grown floater loads its neighbours.
-    let mut stats = GenesisStats::default();
-    let need = g.floater_contacts as usize;
-    let install_gap = spec.install_gap_ratio * rmin;
-    scale_to_stress(&mut w, spec, v_vessel)?;
+    settle(w, spec, 10.0)?;
+    Ok(())
+}
+
+/// 3b-4. Grain scaling to the isotropic stress, then floaters grown; twice, as a
+/// grown floater loads its neighbours; grain scaling once more; the stress and porosity
+/// reached.
+fn pack_to_stress(
+    w: &mut World,
+    spec: &SpecimenSpec,
+    sz: &Sizes,
+    stats: &mut GenesisStats,
+) -> Result<()> {
+    let need = spec.genesis.floater_contacts as usize;
+    let install_gap = spec.install_gap_ratio * sz.rmin;
+    let rmax = sz.rmax;
+    scale_to_stress(w, spec, sz.v_vessel)?;
     for round in 0..3 {
-        let t = near(&w, install_gap, 2.0 * rmax);
+        let t = near(w, install_gap, 2.0 * rmax);
         let floaters: Vec<usize> = (0..w.balls.len())
             .filter(|&i| (t[i] as usize) < need)
             .collect();
         if floaters.is_empty() || round == 2 {
             break;
         }
-        let gaps = surface_gaps(&w, &floaters, 2.0 * rmax);
+        let gaps = surface_gaps(w, &floaters, 2.0 * rmax);
         for (i, gs) in floaters.iter().zip(gaps) {
             if gs.len() >= need {
                 let grow = (gs[need - 1].0 - 0.5 * install_gap).max(0.0);
                 let r = w.balls.radius[*i] + grow;
                 if r <= rmax * 1.25 {
-                    set_radius(&mut w, *i, r);
+                    set_radius(w, *i, r);
                     stats.floaters_grown += 1;
                 }
             }
         }
-        settle(&mut w, spec, 10.0)?;
+        settle(w, spec, 10.0)?;
     }
     // Grown floaters load their neighbours (the packing ended at 0.24-0.5 MPa against
     // 0.1 MPa without this): grain scaling once more brings it back into the band.
-    scale_to_stress(&mut w, spec, v_vessel)?;
-    stats.isotropic_stress_pa = vessel_stress(&w, rc, h);
+    scale_to_stress(w, spec, sz.v_vessel)?;
+    stats.isotropic_stress_pa = vessel_stress(w, sz.rc, sz.h);
     stats.porosity_before_release = 1.0
         - w.balls
             .radius
             .iter()
             .map(|r| 4.0 / 3.0 * PI * r * r * r)
             .sum::<f64>()
-            / v_vessel;
+            / sz.v_vessel;
+    Ok(())
+}
 
-    // 5. Rocks.
+/// 5. Rocks: the layout searched for the carved balls' rock fraction, the carved balls
+/// made phyllite and members of their rocks; the real cement material restored.
+fn carve_rocks(
+    w: &mut World,
+    spec: &SpecimenSpec,
+    sz: &Sizes,
+    stats: &mut GenesisStats,
+) -> RockLayout {
+    let (rc, h) = (sz.rc, sz.h);
     let joint = JointGeometry::new(
         DVec3::new(0.0, 0.0, 0.5 * h),
         spec.joint_angle_from_axis(),
@@ -322,21 +410,22 @@ pub fn build(spec: &SpecimenSpec) -> Result<Specimen> {
         rock_size: spec.rock_size_m,
         rock_volume_fraction_target: spec.rock_volume_fraction,
         seed: spec.seed ^ 0x5eed_0f0c_u64,
-        wall_margin: 0.5 * rmin,
+        wall_margin: 0.5 * sz.rmin,
         wall_planes: 32,
         min_rock_volume_ratio: 0.15,
     };
+    let wr: &World = w;
     // The carved rocks, kept to the gaps (rocks::trim_to_gaps), and the number trimmed.
     let carve = |layout: &RockLayout| {
-        let mut rock_of = assign(layout, &w.balls.pos, &w.balls.radius);
+        let mut rock_of = assign(layout, &wr.balls.pos, &wr.balls.radius);
         let trimmed = trim_to_gaps(
             layout,
             &joint,
             rc,
             h,
             spec.rock_gap_min_m,
-            &w.balls.pos,
-            &w.balls.radius,
+            &wr.balls.pos,
+            &wr.balls.radius,
             &mut rock_of,
         );
         (rock_of, trimmed)
@@ -345,9 +434,9 @@ pub fn build(spec: &SpecimenSpec) -> Result<Specimen> {
     // ball volume), not the polyhedra's: trimming makes it the smaller.
     let layout = layout_rocks_measured(&layout_spec, |l| {
         let (rock_of, _) = carve(l);
-        let vol = |i: usize| w.balls.radius[i].powi(3);
-        let all: f64 = (0..w.balls.len()).map(vol).sum();
-        let rock: f64 = (0..w.balls.len())
+        let vol = |i: usize| wr.balls.radius[i].powi(3);
+        let all: f64 = (0..wr.balls.len()).map(vol).sum();
+        let rock: f64 = (0..wr.balls.len())
             .filter(|&i| rock_of[i].is_some())
             .map(vol)
             .sum();
@@ -361,16 +450,22 @@ pub fn build(spec: &SpecimenSpec) -> Result<Specimen> {
             w.balls.rock[i] = *r;
             w.balls.material[i] = PHYLLITE;
             let rad = w.balls.radius[i];
-            set_radius(&mut w, i, rad);
+            set_radius(w, i, rad);
         }
     }
-    // Floaters left after growth are deleted now, with the positions the bonds will
-    // see (no cycling between this check and the bonding). Here only bonding
-    // neighbours count: a ball just touching a platen may lose that contact as the
-    // specimen settles.
+    layout
+}
+
+/// Floaters left after growth are deleted now, with the positions the bonds will
+/// see (no cycling between this check and the bonding). Here only bonding
+/// neighbours count: a ball just touching a platen may lose that contact as the
+/// specimen settles.
+fn delete_floaters(w: &mut World, spec: &SpecimenSpec, sz: &Sizes, stats: &mut GenesisStats) {
+    let need = spec.genesis.floater_contacts as usize;
+    let install_gap = spec.install_gap_ratio * sz.rmin;
     // Deleting a floater can leave a neighbour with too few: repeat until none.
     loop {
-        let t = near_balls(&w, install_gap, 2.0 * rmax);
+        let t = near_balls(w, install_gap, 2.0 * sz.rmax);
         let keep: Vec<bool> = (0..w.balls.len())
             .map(|i| (t[i] as usize) >= need)
             .collect();
@@ -379,11 +474,16 @@ pub fn build(spec: &SpecimenSpec) -> Result<Specimen> {
             break;
         }
         stats.floaters_deleted += deleted;
-        retain_balls(&mut w, &keep);
+        retain_balls(w, &keep);
     }
+}
+
+/// Before bonding: the storage order from here on, contact lists dropped for the new
+/// materials, and the clumps of a clump rock model.
+fn prepare_bonding(w: &mut World, spec: &SpecimenSpec, sz: &Sizes, layout: &RockLayout) {
     // The storage order from here on (no bond, clump, load or servo exists yet).
     if spec.genesis.ball_order == BallOrder::Spatial {
-        let order = crate::dem::world::order::spatial_order(&w.balls.pos, 2.0 * rmax);
+        let order = crate::dem::world::order::spatial_order(&w.balls.pos, 2.0 * sz.rmax);
         w.reorder_balls(&order);
     }
     // New materials: contact parameters are taken afresh at the next build.
@@ -393,15 +493,17 @@ pub fn build(spec: &SpecimenSpec) -> Result<Specimen> {
     w.initialized = false;
 
     if spec.rock_model == RockModel::Clump {
-        make_clumps(&mut w, &layout, spec.phyllite.density);
+        make_clumps(w, layout, spec.phyllite.density);
     }
+}
 
-    // 6. Bonds.
+/// 6. Bonds: phyllite inside a cluster rock, cement-tailings everywhere else.
+fn install_bonds(w: &mut World, spec: &SpecimenSpec, sz: &Sizes) {
     w.bond_materials.push(spec.cement_bond.clone());
     w.bond_materials.push(spec.phyllite_bond.clone());
     let cluster = spec.rock_model == RockModel::Cluster;
     w.install_bonds_with(
-        spec.install_gap_ratio * rmin,
+        spec.install_gap_ratio * sz.rmin,
         spec.linear_at_bonding,
         spec.seed ^ 0xb00d5,
         |w, a, b| {
@@ -413,31 +515,24 @@ pub fn build(spec: &SpecimenSpec) -> Result<Specimen> {
             }
         },
     );
+}
 
-    // 7. Release.
+/// 7. Release: the cylinder removed, the specimen equilibrated and calmed, and the
+/// reference state restarted from there.
+fn release(w: &mut World, spec: &SpecimenSpec, stats: &mut GenesisStats) -> Result<()> {
     w.walls.truncate(2);
     w.wall_contacts = Default::default();
     w.neighbor.dirty = true;
     w.initialized = false;
     w.prepare()?;
-    settle(&mut w, spec, 1.0)?;
-    calm(&mut w);
+    settle(w, spec, 1.0)?;
+    calm(w);
     w.prepare()?;
     stats.final_equilibrium_ratio = w.equilibrium_ratio();
     stats.cycles = w.step;
-    reset_reference(&mut w);
+    reset_reference(w);
     w.prepare()?;
-    let lateral = LateralGauge::outer_balls(&w, DVec3::ZERO, DVec3::Z, rc, 2.0 * rmax);
-    let height_ref_m = (w.walls[TOP].point - w.walls[BOTTOM].point).dot(DVec3::Z);
-    let report = report::report(&w, spec, &layout, stats);
-    Ok(Specimen {
-        spec: spec.clone(),
-        world: w,
-        layout,
-        lateral,
-        height_ref_m,
-        report,
-    })
+    Ok(())
 }
 
 /// Grain scaling (FishTank, pfc-psc.md §5, 4b) until the vessel's mean stress is
