@@ -396,21 +396,58 @@ fn layout_with_cell(spec: &RockLayoutSpec, d_cell: f64) -> RockLayout {
     assert!(0.0 < spec.gap_min && spec.gap_min <= spec.gap_max);
     assert!(spec.joint.penetration > 0.0 && spec.joint.penetration <= 1.0);
     let mut rng = Rng::new(spec.seed);
-    let joint = &spec.joint;
     let boundary = boundary_planes(spec);
     let g_mean = 0.5 * (spec.gap_min + spec.gap_max);
     let v_cell = PI / 6.0 * d_cell.powi(3);
     let r_in = (spec.radius - spec.wall_margin) * libm::cos(PI / boundary.len() as f64);
     let r_in = r_in.min(spec.radius - spec.wall_margin);
 
-    // (1) seeds.
-    let mut seeds: Vec<(DVec3, i8)> = Vec::new();
     let mut stats = LayoutStats {
         cylinder_volume: PI * spec.radius * spec.radius * spec.height,
         ..LayoutStats::default()
     };
+    let seeds = place_seeds(spec, &boundary, v_cell, r_in, &mut rng, &mut stats);
+    let tiling = Tiling {
+        spec,
+        boundary,
+        seeds,
+    };
+    let nbrs = tiling.neighbours();
+    let gaps = draw_gaps(spec, &nbrs, &mut rng);
+    let cells = tiling.shrink_cells(&nbrs, &gaps, &mut stats);
+    stats.tiled_volume = cells.unshrunk_volumes.iter().sum();
+
+    // (5) slivers.
+    let v_small = spec.min_rock_volume_ratio * PI / 6.0 * (d_cell - g_mean).max(0.0).powi(3);
+    let keep: Vec<Option<f64>> = cells
+        .shrunk
+        .iter()
+        .map(|c| {
+            c.as_ref()
+                .map(|(p, _)| p.volume())
+                .filter(|&v| v >= v_small)
+        })
+        .collect();
+    stats.dropped_small = keep.iter().filter(|k| k.is_none()).count();
+    stats.cell_diameter = d_cell;
+    make_rocks(tiling.seeds, cells, &keep, &gaps.pair, stats)
+}
+
+/// (1) Seeds: per side, `n_s = round(V_s / V_c)` placed uniformly in the side's part of
+/// the inscribed cylinder (radius `r_in`) by rejection with a minimum spacing, eased by
+/// 3 % after every 1000 failed tries. Records the side volumes and seed counts.
+fn place_seeds(
+    spec: &RockLayoutSpec,
+    boundary: &[Plane],
+    v_cell: f64,
+    r_in: f64,
+    rng: &mut Rng,
+    stats: &mut LayoutStats,
+) -> Vec<(DVec3, i8)> {
+    let joint = &spec.joint;
+    let mut seeds: Vec<(DVec3, i8)> = Vec::new();
     for (si, s) in [-1i8, 1].into_iter().enumerate() {
-        let mut region = boundary.clone();
+        let mut region = boundary.to_vec();
         region.push(side_plane(joint, s, 0.0));
         let v_s = ConvexPolyhedron::from_planes(region).map_or(0.0, |p| p.volume());
         stats.region_volume += v_s;
@@ -442,129 +479,183 @@ fn layout_with_cell(spec: &RockLayoutSpec, d_cell: f64) -> RockLayout {
         }
         stats.seeds_per_side[si] = n_s;
     }
-    let ns = seeds.len();
+    seeds
+}
 
-    let cell_planes = |i: usize, nbrs: &[usize]| {
-        let mut planes = boundary.clone();
-        planes.push(side_plane(joint, seeds[i].1, 0.0));
-        for &j in nbrs {
-            planes.push(bisector(&seeds, i, j, i));
-        }
-        planes
-    };
+/// The seeds of one layout and what their cells are cut by.
+struct Tiling<'a> {
+    spec: &'a RockLayoutSpec,
+    boundary: Vec<Plane>,
+    seeds: Vec<(DVec3, i8)>,
+}
 
-    // (2) neighbours.
-    let mut nbrs: Vec<BTreeSet<usize>> = vec![BTreeSet::new(); ns];
-    for i in 0..ns {
-        let mut others: Vec<(f64, usize)> = (0..ns)
-            .filter(|&j| j != i && seeds[j].1 == seeds[i].1)
-            .map(|j| ((seeds[j].0 - seeds[i].0).length(), j))
-            .collect();
-        others.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
-        let mut k = others.len().min(16);
-        loop {
-            let list: Vec<usize> = others[..k].iter().map(|o| o.1).collect();
-            let rho = ConvexPolyhedron::from_planes(cell_planes(i, &list)).map_or(0.0, |p| {
-                p.vertices
-                    .iter()
-                    .fold(0.0f64, |m, v| m.max((*v - seeds[i].0).length()))
-            });
-            let reach = 2.0 * rho + 2.0 * spec.gap_max;
-            let need = others.partition_point(|o| o.0 < reach);
-            if need <= k {
-                break;
-            }
-            k = need;
-        }
-        for o in &others[..k] {
-            nbrs[i].insert(o.1);
-        }
-    }
-    for i in 0..ns {
-        let list: Vec<usize> = nbrs[i].iter().copied().collect();
-        for j in list {
-            nbrs[j].insert(i);
-        }
-    }
+/// The gap draws of one layout: one per neighbour pair `(a, b)`, `a < b`, and one per
+/// cell for the joint.
+struct GapDraws {
+    pair: BTreeMap<(usize, usize), f64>,
+    cell: Vec<f64>,
+}
 
-    // (4) gap draws: pairs in (a, b) order, then one per cell for the joint.
+/// The cells of one layout before the sliver test.
+struct Cells {
+    /// Volume of each cell before shrinking (0 for an empty cell).
+    unshrunk_volumes: Vec<f64>,
+    /// Neighbour pairs `(a, b)`, `a < b`, whose unshrunk cells share a face.
+    shared: BTreeSet<(usize, usize)>,
+    /// Each shrunk cell with its bisector faces, if not empty.
+    shrunk: Vec<Option<ShrunkCell>>,
+}
+
+/// (4) Gap draws: pairs in (a, b) order, then one per cell for the joint.
+fn draw_gaps(spec: &RockLayoutSpec, nbrs: &[BTreeSet<usize>], rng: &mut Rng) -> GapDraws {
     let mut pair_gap: BTreeMap<(usize, usize), f64> = BTreeMap::new();
     for (a, set) in nbrs.iter().enumerate() {
         for &b in set.range(a + 1..) {
             pair_gap.insert((a, b), rng.uniform_in(spec.gap_min, spec.gap_max));
         }
     }
-    let cell_gap: Vec<f64> = (0..ns)
+    let cell_gap: Vec<f64> = (0..nbrs.len())
         .map(|_| rng.uniform_in(spec.gap_min, spec.gap_max))
         .collect();
+    GapDraws {
+        pair: pair_gap,
+        cell: cell_gap,
+    }
+}
 
-    // (3) cells, shared faces, (4) shrinking.
-    let e_u = joint.dip_direction();
-    let u_end = joint.slab_end(spec.radius, spec.height);
-    let n_fixed = boundary.len() + 1;
-    let mut unshrunk_volumes = vec![0.0; ns];
-    let mut shared: BTreeSet<(usize, usize)> = BTreeSet::new();
-    let mut shrunk: Vec<Option<ShrunkCell>> = Vec::new();
-    for i in 0..ns {
-        let list: Vec<usize> = nbrs[i].iter().copied().collect();
-        let planes = cell_planes(i, &list);
-        let Some(cell) = ConvexPolyhedron::from_planes(planes.clone()) else {
-            shrunk.push(None);
-            continue;
-        };
-        unshrunk_volumes[i] = cell.volume();
-        for (k, _) in cell.faces() {
-            if k >= n_fixed {
-                let j = list[k - n_fixed];
-                shared.insert((i.min(j), i.max(j)));
+impl Tiling<'_> {
+    /// The planes of seed `i`'s cell with neighbours `nbrs`: the boundary, its side of
+    /// the joint, and the bisectors.
+    fn cell_planes(&self, i: usize, nbrs: &[usize]) -> Vec<Plane> {
+        let mut planes = self.boundary.clone();
+        planes.push(side_plane(&self.spec.joint, self.seeds[i].1, 0.0));
+        for &j in nbrs {
+            planes.push(bisector(&self.seeds, i, j, i));
+        }
+        planes
+    }
+
+    /// (2) Each seed's same-side neighbours: the nearest-first list grown until it holds
+    /// every seed closer than `2ρ + 2 gap_max`, then the relation made symmetric.
+    fn neighbours(&self) -> Vec<BTreeSet<usize>> {
+        let seeds = &self.seeds;
+        let ns = seeds.len();
+        let mut nbrs: Vec<BTreeSet<usize>> = vec![BTreeSet::new(); ns];
+        for i in 0..ns {
+            let mut others: Vec<(f64, usize)> = (0..ns)
+                .filter(|&j| j != i && seeds[j].1 == seeds[i].1)
+                .map(|j| ((seeds[j].0 - seeds[i].0).length(), j))
+                .collect();
+            others.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+            let mut k = others.len().min(16);
+            loop {
+                let list: Vec<usize> = others[..k].iter().map(|o| o.1).collect();
+                let rho =
+                    ConvexPolyhedron::from_planes(self.cell_planes(i, &list)).map_or(0.0, |p| {
+                        p.vertices
+                            .iter()
+                            .fold(0.0f64, |m, v| m.max((*v - seeds[i].0).length()))
+                    });
+                let reach = 2.0 * rho + 2.0 * self.spec.gap_max;
+                let need = others.partition_point(|o| o.0 < reach);
+                if need <= k {
+                    break;
+                }
+                k = need;
+            }
+            for o in &others[..k] {
+                nbrs[i].insert(o.1);
             }
         }
-        let s = seeds[i].1;
-        let mut slab = planes.clone();
-        slab.push(Plane {
-            n: e_u,
-            d: e_u.dot(joint.centre) + u_end,
-        });
-        slab.push(side_plane(joint, -s, -0.5 * joint.thickness));
-        let meets_slab = ConvexPolyhedron::from_planes(slab).is_some();
-        let joint_offset = if meets_slab {
-            0.5 * joint.thickness
-        } else {
-            0.5 * cell_gap[i]
-        };
-        let mut sp = planes;
-        sp[n_fixed - 1] = side_plane(joint, s, joint_offset);
-        for (m, &j) in list.iter().enumerate() {
-            sp[n_fixed + m].d -= 0.5 * pair_gap[&(i.min(j), i.max(j))];
+        for i in 0..ns {
+            let list: Vec<usize> = nbrs[i].iter().copied().collect();
+            for j in list {
+                nbrs[j].insert(i);
+            }
         }
-        let bis = list
-            .iter()
-            .enumerate()
-            .map(|(m, &j)| (j, n_fixed + m))
-            .collect();
-        shrunk.push(ConvexPolyhedron::from_planes(sp).map(|p| (p, bis)));
-        if meets_slab {
-            stats.slab_rocks += 1;
+        nbrs
+    }
+
+    /// (3) The cells and their shared faces, (4) each shrunk by its gaps: the bisectors
+    /// by half the pair's gap, the joint plane by half the slab thickness for a cell
+    /// meeting the slab (counted in `stats`), by half the cell's gap otherwise.
+    fn shrink_cells(
+        &self,
+        nbrs: &[BTreeSet<usize>],
+        gaps: &GapDraws,
+        stats: &mut LayoutStats,
+    ) -> Cells {
+        let (spec, joint, seeds) = (self.spec, &self.spec.joint, &self.seeds);
+        let ns = seeds.len();
+        let e_u = joint.dip_direction();
+        let u_end = joint.slab_end(spec.radius, spec.height);
+        let n_fixed = self.boundary.len() + 1;
+        let mut unshrunk_volumes = vec![0.0; ns];
+        let mut shared: BTreeSet<(usize, usize)> = BTreeSet::new();
+        let mut shrunk: Vec<Option<ShrunkCell>> = Vec::new();
+        for i in 0..ns {
+            let list: Vec<usize> = nbrs[i].iter().copied().collect();
+            let planes = self.cell_planes(i, &list);
+            let Some(cell) = ConvexPolyhedron::from_planes(planes.clone()) else {
+                shrunk.push(None);
+                continue;
+            };
+            unshrunk_volumes[i] = cell.volume();
+            for (k, _) in cell.faces() {
+                if k >= n_fixed {
+                    let j = list[k - n_fixed];
+                    shared.insert((i.min(j), i.max(j)));
+                }
+            }
+            let s = seeds[i].1;
+            let mut slab = planes.clone();
+            slab.push(Plane {
+                n: e_u,
+                d: e_u.dot(joint.centre) + u_end,
+            });
+            slab.push(side_plane(joint, -s, -0.5 * joint.thickness));
+            let meets_slab = ConvexPolyhedron::from_planes(slab).is_some();
+            let joint_offset = if meets_slab {
+                0.5 * joint.thickness
+            } else {
+                0.5 * gaps.cell[i]
+            };
+            let mut sp = planes;
+            sp[n_fixed - 1] = side_plane(joint, s, joint_offset);
+            for (m, &j) in list.iter().enumerate() {
+                sp[n_fixed + m].d -= 0.5 * gaps.pair[&(i.min(j), i.max(j))];
+            }
+            let bis = list
+                .iter()
+                .enumerate()
+                .map(|(m, &j)| (j, n_fixed + m))
+                .collect();
+            shrunk.push(ConvexPolyhedron::from_planes(sp).map(|p| (p, bis)));
+            if meets_slab {
+                stats.slab_rocks += 1;
+            }
+        }
+        Cells {
+            unshrunk_volumes,
+            shared,
+            shrunk,
         }
     }
-    stats.tiled_volume = unshrunk_volumes.iter().sum();
+}
 
-    // (5) slivers.
-    let v_small = spec.min_rock_volume_ratio * PI / 6.0 * (d_cell - g_mean).max(0.0).powi(3);
-    let keep: Vec<Option<f64>> = shrunk
-        .iter()
-        .map(|c| {
-            c.as_ref()
-                .map(|(p, _)| p.volume())
-                .filter(|&v| v >= v_small)
-        })
-        .collect();
-    stats.dropped_small = keep.iter().filter(|k| k.is_none()).count();
-    stats.cell_diameter = d_cell;
-
+/// The layout: a rock of every kept cell (`keep[i]` is `Some`), in seed order; the
+/// gaps of the rock pairs that share a face; the rock volume, fraction and mean size.
+fn make_rocks(
+    seeds: Vec<(DVec3, i8)>,
+    cells: Cells,
+    keep: &[Option<f64>],
+    pair_gap: &BTreeMap<(usize, usize), f64>,
+    mut stats: LayoutStats,
+) -> RockLayout {
+    let ns = seeds.len();
     let mut rocks = Vec::new();
     let mut rock_of_seed = vec![usize::MAX; ns];
-    for (i, c) in shrunk.into_iter().enumerate() {
+    for (i, c) in cells.shrunk.into_iter().enumerate() {
         if keep[i].is_none() {
             continue;
         }
@@ -578,7 +669,8 @@ fn layout_with_cell(spec: &RockLayoutSpec, d_cell: f64) -> RockLayout {
             bisectors,
         });
     }
-    let pair_gaps = shared
+    let pair_gaps = cells
+        .shared
         .iter()
         .filter(|(a, b)| rock_of_seed[*a] != usize::MAX && rock_of_seed[*b] != usize::MAX)
         .map(|&(a, b)| (rock_of_seed[a], rock_of_seed[b], pair_gap[&(a, b)]))
@@ -598,7 +690,7 @@ fn layout_with_cell(spec: &RockLayoutSpec, d_cell: f64) -> RockLayout {
         rocks,
         pair_gaps,
         seeds,
-        unshrunk_volumes,
+        unshrunk_volumes: cells.unshrunk_volumes,
         stats,
     }
 }
