@@ -26,6 +26,7 @@
 
 mod bondkit;
 mod measured;
+use approx::assert_abs_diff_eq;
 use backfill_creep::World;
 use backfill_creep::laws::parallel_bond::BondForce;
 use bondkit::{PairSpec, prescribe};
@@ -153,8 +154,6 @@ fn bond_loads_are_objective_under_rigid_rotation() {
         shear_ratio > 3.0,
         "shear error is not second order: ratio {shear_ratio}"
     );
-    assert!(
-        (ratio - 2.0).abs() < 1e-3,
-        "drift does not shrink as dt: {ratio}"
-    );
+    // The drift must shrink as dt.
+    assert_abs_diff_eq!(ratio, 2.0, epsilon = 1e-3);
 }

@@ -3,6 +3,7 @@
 //! rotated body recovered.
 
 mod measured;
+use approx::{assert_abs_diff_eq, assert_relative_eq};
 use backfill_creep::dem::world::mass::{MassProperties, mass_properties, principal_axes};
 use glam::{DMat3, DQuat, DVec3};
 use std::f64::consts::PI;
@@ -52,7 +53,7 @@ fn one_sphere_is_exact() {
     let r = [0.012];
     let p = mass_properties(&c, &r, RHO, 0.01);
     let m = RHO * sphere_vol(0.012);
-    assert!((p.mass - m).abs() <= 1e-14 * m);
+    assert_relative_eq!(p.mass, m, max_relative = 1e-14);
     assert!((p.centroid - c[0]).length() <= 1e-15);
     let want = DMat3::from_diagonal(DVec3::splat(0.4 * m * 0.012 * 0.012));
     let e = mat_rel_err(p.inertia, want);
@@ -77,7 +78,7 @@ fn two_touching_spheres_are_exact() {
         "two touching: mass rel err {:.2e}, inertia {e:.2e}",
         (p.mass / want.mass - 1.0).abs()
     );
-    assert!((p.mass - want.mass).abs() <= 1e-13 * want.mass);
+    assert_relative_eq!(p.mass, want.mass, max_relative = 1e-13);
     assert!((p.centroid - want.centroid).length() <= 1e-15);
     measured::record("clump01_mass.two_touching", e);
     assert!(e <= 1e-12);
@@ -126,10 +127,7 @@ fn two_overlapping_spheres_lens_and_inertia() {
             / (12.0 * d);
         let v_union = sphere_vol(r1) + sphere_vol(r2) - lens;
         let (v, mz, izz, ixx) = two_sphere_union_axial(r1, r2, d);
-        assert!(
-            (v - v_union).abs() <= 1e-12 * v_union,
-            "quadrature agrees with the lens"
-        );
+        assert_relative_eq!(v, v_union, max_relative = 1e-12); // the quadrature agrees with the lens
         let zg = mz / v;
         // About the centroid, body axes (z along the line of centres).
         let ixx_g = RHO * (ixx - v * zg * zg);
@@ -156,7 +154,7 @@ fn two_overlapping_spheres_lens_and_inertia() {
         assert!(ev < 1e-3, "volume within 0.1 %");
         assert!(ei < 1e-3, "inertia within 0.1 %");
         assert!(eg < 1e-3);
-        assert!((p.mass - RHO * p.volume).abs() <= 1e-12 * p.mass);
+        assert_relative_eq!(p.mass, RHO * p.volume, max_relative = 1e-12);
         (worst_v, worst_i, worst_g) = (worst_v.max(ev), worst_i.max(ei), worst_g.max(eg));
     }
     measured::record("clump01_mass.lens_volume", worst_v);
@@ -183,7 +181,7 @@ fn touching_lattice_block_is_exact() {
     let e = mat_rel_err(p.inertia, want.inertia);
     println!("touching 4x3x2 lattice: inertia rel err {e:.2e}");
     measured::record("clump01_mass.touching_lattice", e);
-    assert!((p.mass - want.mass).abs() <= 1e-13 * want.mass);
+    assert_relative_eq!(p.mass, want.mass, max_relative = 1e-13);
     assert!((p.centroid - want.centroid).length() <= 1e-15);
     assert!(e <= 1e-12);
 }
@@ -295,10 +293,13 @@ fn principal_axes_of_a_rotated_body_are_recovered() {
         (mom - lam).abs().max_element() / lam.max_element(),
     );
     assert!((mom - lam).abs().max_element() < 1e-12, "{mom}");
-    assert!((r.determinant() - 1.0).abs() < 1e-12);
+    assert_abs_diff_eq!(r.determinant(), 1.0, epsilon = 1e-12);
     for k in 0..3 {
         let dot = r.col(k).dot(rq.col(k)).abs();
-        assert!((dot - 1.0).abs() < 1e-12, "axis {k} recovered up to sign");
+        assert!(
+            approx::abs_diff_eq!(dot, 1.0, epsilon = 1e-12),
+            "axis {k} recovered up to sign"
+        );
     }
     assert!(mat_rel_err(r * DMat3::from_diagonal(mom) * r.transpose(), i) < 1e-12);
 
@@ -331,6 +332,6 @@ fn principal_axes_of_a_rotated_body_are_recovered() {
         let dot = (rt * r0.col(k)).dot(r1.col(k)).abs();
         assert!(dot > 1.0 - 1e-3, "axis {k}: |cos| = {dot}");
     }
-    assert!((r1.determinant() - 1.0).abs() < 1e-12);
+    assert_abs_diff_eq!(r1.determinant(), 1.0, epsilon = 1e-12);
     assert!((p1.centroid - (turn * p0.centroid + shift)).length() < 1e-3 * 0.008);
 }

@@ -12,6 +12,7 @@
 //!    time-reversible rule).
 
 mod measured;
+use approx::assert_abs_diff_eq;
 use backfill_creep::dem::world::ball::Fixity;
 use backfill_creep::dem::world::material::{Material, Stiffness};
 use backfill_creep::dem::world::{Settings, TimeStep, World};
@@ -85,10 +86,7 @@ fn precession_error(dt: f64) -> f64 {
     // The cone angle between the axis and L stays fixed.
     let cone0 = (tilt * DVec3::Z).dot(lh);
     let cone1 = (w.clumps[0].orient * DVec3::Z).dot(lh);
-    assert!(
-        (cone0 - cone1).abs() < 1e-6,
-        "cone angle drifted {cone0} -> {cone1}"
-    );
+    assert_abs_diff_eq!(cone0, cone1, epsilon = 1e-6); // the cone angle must not drift
     assert!((w.clumps[0].ang_mom - l).length() < 1e-12 * l.length());
     (rate - omega_p) / omega_p
 }

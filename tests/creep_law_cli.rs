@@ -2,6 +2,7 @@
 //! written out here by hand, fitting through files, and the bad-input messages.
 
 mod measured;
+use approx::assert_relative_eq;
 use std::process::Command;
 
 const BIN: &str = env!("CARGO_BIN_EXE_backfill-creep");
@@ -101,7 +102,7 @@ fn eval_prints_csv_with_17_digits() {
         let (e, r) = eq7(row[0]);
         worst = worst.max(((row[1] - e) / e).abs());
         assert!(
-            ((row[1] - e) / e).abs() < 1e-14,
+            approx::relative_eq!(row[1], e, max_relative = 1e-14),
             "t={}: {} vs {e}",
             row[0],
             row[1]
@@ -109,7 +110,7 @@ fn eval_prints_csv_with_17_digits() {
         if row[0] > 0.0 {
             worst = worst.max(((row[2] - r) / r).abs());
             assert!(
-                ((row[2] - r) / r).abs() < 1e-14,
+                approx::relative_eq!(row[2], r, max_relative = 1e-14),
                 "t={}: {} vs {r}",
                 row[0],
                 row[2]
@@ -139,7 +140,11 @@ fn eval_stages_superpose() {
         };
         e += s / 1000.0;
         worst = worst.max(((row[1] - e) / e).abs());
-        assert!(((row[1] - e) / e).abs() < 1e-14, "t={t}: {} vs {e}", row[1]);
+        assert!(
+            approx::relative_eq!(row[1], e, max_relative = 1e-14),
+            "t={t}: {} vs {e}",
+            row[1]
+        );
     }
     println!("CLI eval --stages vs hand superposition: max rel error {worst:.2e}");
     measured::record("creep_law_cli.stages", worst);
@@ -218,7 +223,10 @@ fn fit_prints_json_report() {
     ] {
         let got = v["params"][n].as_f64().unwrap();
         worst_fit = worst_fit.max(((got - want) / want).abs());
-        assert!(((got - want) / want).abs() < 1e-6, "{n}: {got}");
+        assert!(
+            approx::relative_eq!(got, want, max_relative = 1e-6),
+            "{n}: {got}"
+        );
     }
     // one graded record (--stages): 1.5 then 5 from t = 50, by hand superposition
     let kv = |ds: f64, e: f64, eta: f64, tau: f64| ds / e * (1.0 - (-e * tau / eta).exp());
@@ -249,7 +257,7 @@ fn fit_prints_json_report() {
     assert!(ok, "{err}");
     let v: serde_json::Value = serde_json::from_str(&out).unwrap();
     let eta4 = v["params"]["eta4"].as_f64().unwrap();
-    assert!((eta4 / 2e6 - 1.0).abs() < 1e-6, "eta4 {eta4}");
+    assert_relative_eq!(eta4, 2e6, max_relative = 1e-6);
     println!(
         "CLI fit: eq2 max rel parameter error {worst_fit:.2e}; graded eta4 {:.2e}",
         (eta4 / 2e6 - 1.0).abs()
@@ -266,7 +274,7 @@ fn fit_prints_json_report() {
         (sf / 2.0 - 1.0).abs()
     );
     measured::record("creep_law_cli.fit_sigma_f", (sf / 2.0 - 1.0).abs());
-    assert!((sf / 2.0 - 1.0).abs() < 1e-6, "sigma_f {sf}");
+    assert_relative_eq!(sf, 2.0, max_relative = 1e-6);
     // --stress alongside a stress column is not needed and does not change the fit
     let (ok, out2, err) = run(&["creep-law", "fit", &f2, "--model", "eq2", "--stress", "5"]);
     assert!(ok, "{err}");

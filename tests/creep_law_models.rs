@@ -2,6 +2,7 @@
 //! invariance, and the edges (t = 0, huge t, sigma at sigma_f) against hand-derived limits.
 
 mod measured;
+use approx::assert_relative_eq;
 use backfill_creep::creep_law::{Model, Params, StressHistory, response, strain, strain_rate};
 
 const P7: [(&str, f64); 9] = [
@@ -231,19 +232,22 @@ fn edges_are_exact_and_never_nan() {
     v[5].1 = 1.0;
     let p1 = Params::from_pairs(Model::Eq7, &v).unwrap();
     let expect = 5.0 / 2000.0 + 5.0 / 30000.0 + 3.0 / 2.0e6;
-    assert!((strain_rate(&p1, 5.0, 0.0) - expect).abs() <= 1e-15 * expect);
+    assert_relative_eq!(strain_rate(&p1, 5.0, 0.0), expect, max_relative = 1e-15);
     for model in [Model::Eq2, Model::Eq7, Model::Eq7Printed, Model::Eq7Ode] {
         let p = params(model);
         let lim = 1.5 / 1000.0 + 1.5 / 2000.0 + 1.5 / 1500.0;
         assert!(
-            (strain(&p, 1.5, 1e300) - lim).abs() <= 1e-15 * lim,
+            approx::relative_eq!(strain(&p, 1.5, 1e300), lim, max_relative = 1e-15),
             "{model}"
         );
         assert_eq!(strain_rate(&p, 1.5, 1e300), 0.0, "{model}");
         // continuity at sigma_f: no viscoplastic contribution at S = sigma_f
         let at = strain(&p, 2.0, 100.0);
         let below = strain(&p, 2.0 * (1.0 - 1e-15), 100.0);
-        assert!((at - below).abs() <= 2e-15 * at, "{model}: {at} vs {below}");
+        assert!(
+            approx::relative_eq!(at, below, max_relative = 2e-15),
+            "{model}: {at} vs {below}"
+        );
         for k in [0.0, 1e-300, 1e-9, 1.0] {
             for alpha in [1e-3, 0.5, 1.0] {
                 let mut v = p.values().to_vec();
@@ -296,7 +300,7 @@ fn eq6_is_a_substitution_not_the_ode_solution() {
         ((ode_code - ode) / ode).abs(),
     );
     measured::record("creep_law_models.eq6_excess_percent", 100.0 * d_hand / eq6);
-    assert!(((ode_code - ode) / ode).abs() < 1e-11);
-    assert!(((d_code - d_hand) / d_hand).abs() < 1e-11);
+    assert_relative_eq!(ode_code, ode, max_relative = 1e-11);
+    assert_relative_eq!(d_code, d_hand, max_relative = 1e-11);
     assert!(d_hand / eq6 > 0.1);
 }

@@ -14,6 +14,7 @@
 
 mod common;
 mod measured;
+use approx::assert_abs_diff_eq;
 use backfill_creep::World;
 
 struct Impact {
@@ -83,6 +84,6 @@ fn contact_duration_and_restitution() {
     );
     measured::record("dem01_collision.restitution_err_half", b.restitution - 1.0);
     assert!((3.0..5.0).contains(&ratio), "error ratio {ratio} is not ~4");
-    assert!((a.restitution - 1.0).abs() < wdt * wdt);
-    assert!((b.restitution - 1.0).abs() < (wdt / 2.0).powi(2));
+    assert_abs_diff_eq!(a.restitution, 1.0, epsilon = wdt * wdt);
+    assert_abs_diff_eq!(b.restitution, 1.0, epsilon = (wdt / 2.0).powi(2));
 }

@@ -12,6 +12,7 @@
 
 mod common;
 mod measured;
+use approx::assert_relative_eq;
 use backfill_creep::World;
 
 fn setup() -> World {
@@ -35,24 +36,16 @@ fn shear_grows_elastically_then_slips_at_mu_fn() {
         w.cycle().unwrap();
         let c = &w.wall_contacts;
         assert!(c.rec[0].active);
-        assert!(
-            (c.rec[0].fn_ - fn_).abs() < 1e-9 * fn_,
-            "Fn = {}",
-            c.rec[0].fn_
-        );
+        assert_relative_eq!(c.rec[0].fn_, fn_, max_relative = 1e-9);
         let x = w.balls.disp[0].x;
         let fs = c.rec[0].fs.length();
         assert!(c.rec[0].fs.x <= 0.0, "shear force must oppose the drag");
         if x < x_slip * (1.0 - 1e-6) {
-            assert!(
-                (fs - ks * x).abs() < 1e-9 * ks * x,
-                "elastic: {fs} vs {}",
-                ks * x
-            );
+            assert_relative_eq!(fs, ks * x, max_relative = 1e-9); // elastic
             assert!(!c.rec[0].slipping);
             saw_elastic += 1;
         } else if x > x_slip * (1.0 + 1e-6) {
-            assert!((fs - mu * fn_).abs() < 1e-12 * mu * fn_, "slip: {fs}");
+            assert_relative_eq!(fs, mu * fn_, max_relative = 1e-12); // slip
             assert!(c.rec[0].slipping);
             saw_slip += 1;
         }

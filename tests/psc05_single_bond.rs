@@ -23,6 +23,7 @@
 //! static-fatigue curve `oracles/psc/static_fatigue.csv` from these runs.
 
 mod measured;
+use approx::assert_relative_eq;
 use backfill_creep::World;
 use backfill_creep::dem::corrosion::{PscEnd, PscSettings, StepControl, run_psc};
 use backfill_creep::dem::world::Load;
@@ -165,7 +166,7 @@ fn static_fatigue_curve_decreases_over_0_25_to_0_9() {
         assert_eq!(end, PscEnd::Failure, "P/Pc = {level}");
         eprintln!("P/Pc = {level}: t_f = {t:.4e} s (quadrature {exact:.4e} s)");
         assert!(
-            ((t - exact) / exact).abs() < 1e-2,
+            approx::relative_eq!(t, exact, max_relative = 1e-2),
             "P/Pc = {level}: {t} vs {exact}"
         );
         assert!(
@@ -204,7 +205,7 @@ fn the_bond_breaks_in_tension_at_the_predicted_radius() {
         c.mode,
         backfill_creep::laws::parallel_bond::FailureMode::Tension
     );
-    assert!((c.bond_radius - rf).abs() < 1e-3 * rf);
+    assert_relative_eq!(c.bond_radius, rf, max_relative = 1e-3);
     // Oracle 7: the ledger balances through thousands of corrosion increments and the
     // break (the corrosion channel books the strain energy each increment removes).
     let e = w.energy();

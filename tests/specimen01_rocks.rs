@@ -2,6 +2,7 @@
 //! Voronoi tiling, containment, joint sides, gaps, joint angle, volume fraction.
 
 mod measured;
+use approx::{assert_abs_diff_eq, assert_relative_eq};
 use backfill_creep::specimen::polyhedron::ConvexPolyhedron;
 use backfill_creep::specimen::rocks::{
     JointGeometry, RockLayout, RockLayoutSpec, assign, layout_rocks, measured_gaps,
@@ -192,11 +193,15 @@ fn joint_angle_is_measured_back() {
         assert!(e < 1e-9);
         // The normal makes 90 deg - theta with the axis.
         let a = spec.joint.normal.dot(DVec3::Z).acos();
-        assert!((a - (90.0 - deg).to_radians()).abs() < 1e-9);
+        assert_abs_diff_eq!(a, (90.0 - deg).to_radians(), epsilon = 1e-9);
     }
     for deg in [0.0f64, 10.0, 40.0, 50.0, 60.0, 70.0, 89.0, 90.0] {
         let j = JointGeometry::new(DVec3::ZERO, deg.to_radians(), 1.3, 0.008, 0.8);
-        assert!((j.measured_angle_from_axis() - deg.to_radians()).abs() < 1e-12);
+        assert_abs_diff_eq!(
+            j.measured_angle_from_axis(),
+            deg.to_radians(),
+            epsilon = 1e-12
+        );
     }
     measured::record("specimen01_rocks.angle_err", worst);
 }
@@ -247,8 +252,8 @@ fn volume_fraction_close_to_target() {
             s.mean_equivalent_diameter
         );
         assert!(l.rocks.iter().any(|r| r.side == 1) && l.rocks.iter().any(|r| r.side == -1));
-        assert!((frac - spec.rock_volume_fraction_target).abs() < 0.02);
-        assert!((frac - s.volume_fraction).abs() < 0.01);
+        assert_abs_diff_eq!(frac, spec.rock_volume_fraction_target, epsilon = 0.02);
+        assert_abs_diff_eq!(frac, s.volume_fraction, epsilon = 0.01);
     }
 }
 
@@ -292,7 +297,7 @@ fn assign_carves_balls_by_centre() {
         "grid points in rocks: {frac:.4} (layout volume fraction {:.4})",
         l.stats.volume_fraction
     );
-    assert!((frac - l.stats.volume_fraction).abs() < 0.02);
+    assert_abs_diff_eq!(frac, l.stats.volume_fraction, epsilon = 0.02);
 }
 
 #[test]
@@ -346,6 +351,6 @@ fn polyhedron_volume_of_a_prism_region() {
     let p = ConvexPolyhedron::from_planes(planes).unwrap();
     let want = n as f64 * 0.03 * 0.03 * (PI / n as f64).tan() * 0.1;
     assert_eq!(p.vertices.len(), 2 * n);
-    assert!((p.volume() / want - 1.0).abs() < 1e-12);
+    assert_relative_eq!(p.volume(), want, max_relative = 1e-12);
     assert!((p.centroid() - DVec3::new(0.0, 0.0, 0.05)).length() < 1e-12);
 }
