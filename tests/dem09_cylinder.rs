@@ -12,6 +12,7 @@
 //!    (the balance closes to 1e-6 of the work).
 
 mod measured;
+use approx::assert_abs_diff_eq;
 use backfill_creep::dem::world::ball::Fixity;
 use backfill_creep::dem::world::material::{Material, Stiffness};
 use backfill_creep::dem::world::wall::{Wall, WallShape};
@@ -19,6 +20,21 @@ use backfill_creep::dem::world::{Load, Settings, TimeStep, World};
 use glam::DVec3;
 
 const KN: f64 = 1e5;
+/// The vessel: axis through `CENTRE` along `AXIS` (normalised by the wall), radius `RADIUS`.
+const CENTRE: DVec3 = DVec3::new(0.1, -0.2, 0.0);
+const AXIS: DVec3 = DVec3::new(1.0, 1.0, 2.0);
+const RADIUS: f64 = 0.05;
+
+/// The test's own overlap of a ball of radius `r` centred at `x` with the inside of the
+/// vessel: the distance of the centre from the axis is `rho = |d − (d·â)â|`
+/// (`d = x − CENTRE`, `â = AXIS/|AXIS|`), the centre lies `RADIUS − rho` inside the
+/// surface, so the overlap is `r − (RADIUS − rho)`.
+fn overlap_inside(x: DVec3, r: f64) -> f64 {
+    let a = AXIS.normalize();
+    let d = x - CENTRE;
+    let rho = (d - a * d.dot(a)).length();
+    r - (RADIUS - rho)
+}
 
 fn world(damping: f64, dt: Option<f64>) -> World {
     let mut w = World::new(Settings {
@@ -37,23 +53,17 @@ fn world(damping: f64, dt: Option<f64>) -> World {
             },
         });
     }
-    w.walls.push(Wall::cylinder(
-        1,
-        DVec3::new(0.1, -0.2, 0.0),
-        DVec3::new(1.0, 1.0, 2.0),
-        0.05,
-        1,
-    ));
+    w.walls.push(Wall::cylinder(1, CENTRE, AXIS, RADIUS, 1));
     w
 }
 
 #[test]
 fn radial_load_gives_overlap_f_over_kn() {
     let mut w = world(0.7, None);
-    let axis = w.walls[0].normal;
+    let axis = AXIS.normalize();
     let out = axis.any_orthonormal_vector();
     let r = 0.004;
-    let x = DVec3::new(0.1, -0.2, 0.0) + axis * 0.03 + out * (0.05 - r - 1e-4);
+    let x = CENTRE + axis * 0.03 + out * (RADIUS - r - 1e-4);
     w.balls
         .push(1, x, DVec3::ZERO, DVec3::ZERO, r, 2000.0, 0, Fixity::FREE);
     let f = 2.0;
@@ -66,8 +76,10 @@ fn radial_load_gives_overlap_f_over_kn() {
     });
     w.prepare().unwrap();
     w.run(40_000).unwrap();
-    let (n, h) = w.walls[0].geometry(w.balls.pos[0]);
-    let overlap = r - h;
+    // The overlap from the ball's position and the vessel's radius (not from the wall's
+    // own geometry), so a wrong cylinder geometry in the library would show here.
+    let overlap = overlap_inside(w.balls.pos[0], r);
+    let (n, _) = w.walls[0].geometry(w.balls.pos[0]);
     let e_o = (overlap - f / KN).abs() / (f / KN);
     let e_f = (w.walls[0].normal_force - f).abs() / f;
     eprintln!("overlap error {e_o:.3e}, normal force error {e_f:.3e}");
@@ -124,7 +136,7 @@ fn ball_bouncing_inside_keeps_its_energy() {
     assert!(contacts > 10, "only {contacts} impacts");
     let bound = 0.25 * 0.02f64.powi(2) * contacts as f64;
     assert!(max_err < bound, "energy error {max_err:e} > {bound:e}");
-    assert!((va - v.dot(axis)).abs() < 1e-12, "axial velocity changed");
+    assert_abs_diff_eq!(va, v.dot(axis), epsilon = 1e-12); // the axial velocity must not change
     assert!(max_rho < 0.05, "ball centre left the vessel");
 }
 
