@@ -6,6 +6,7 @@
 //! reach 0.99); seeded noisy data within 3 standard errors of the truth.
 
 mod measured;
+use approx::assert_relative_eq;
 use backfill_creep::creep_law::{
     Curve, FitOptions, FitReport, Model, Params, StressHistory, Weights, fit, response,
 };
@@ -40,16 +41,25 @@ fn times() -> Vec<f64> {
 }
 
 fn curve(p: &Params, hist: StressHistory, noise: Option<(&mut ChaCha8Rng, f64)>) -> Curve {
-    let ts = times();
-    let mut y: Vec<f64> = ts
-        .iter()
-        .map(|&t| response(p, &hist, t).unwrap().strain)
-        .collect();
-    if let Some((rng, rel)) = noise {
-        for v in &mut y {
-            *v *= 1.0 + rel * normal(rng);
-        }
+    match noise {
+        Some((rng, rel)) => curve_at(p, hist, times(), rel, || normal(rng)),
+        None => curve_at(p, hist, times(), 0.0, || 0.0),
     }
+}
+
+/// The model's strains at `ts`, each times `1 + rel z` with `z` a standard normal deviate
+/// from `deviate`.
+fn curve_at(
+    p: &Params,
+    hist: StressHistory,
+    ts: Vec<f64>,
+    rel: f64,
+    mut deviate: impl FnMut() -> f64,
+) -> Curve {
+    let y: Vec<f64> = ts
+        .iter()
+        .map(|&t| response(p, &hist, t).unwrap().strain * (1.0 + rel * deviate()))
+        .collect();
     Curve::new(hist, ts, y).unwrap()
 }
 
@@ -162,7 +172,7 @@ fn exact_eq7_printed_is_recovered_with_alpha_held() {
         "creep_law_fit.eq7_printed_product",
         (prod / 18000.0 - 1.0).abs(),
     );
-    assert!((prod / 18000.0 - 1.0).abs() < 1e-6, "alpha*eta30 = {prod}");
+    assert_relative_eq!(prod, 18000.0, max_relative = 1e-6); // alpha*eta30
 }
 
 #[test]
@@ -307,4 +317,147 @@ fn below_sigma_f_holds_the_viscoplastic_parameters() {
     println!("below sigma_f: max rel error of the viscoelastic parameters {worst:.2e}");
     measured::record("creep_law_fit.below_sigma_f", worst);
     assert!(worst < 1e-6);
+}
+
+/// The acceptance region `[lo, hi]` of a count `X ~ Binomial(n, p)` at two-sided level
+/// `alpha`: the largest `lo` with `P(X < lo) <= alpha/2` and the smallest `hi` with
+/// `P(X > hi) <= alpha/2`, from the probability mass function summed in logs.
+fn binomial_region(n: usize, p: f64, alpha: f64) -> (usize, usize) {
+    let ln_pmf = |k: usize| {
+        let (nf, kf) = (n as f64, k as f64);
+        libm::lgamma(nf + 1.0) - libm::lgamma(kf + 1.0) - libm::lgamma(nf - kf + 1.0)
+            + kf * libm::log(p)
+            + (nf - kf) * libm::log1p(-p)
+    };
+    let pmf: Vec<f64> = (0..=n).map(|k| libm::exp(ln_pmf(k))).collect();
+    let (mut lo, mut below) = (0, 0.0);
+    while below + pmf[lo] <= alpha / 2.0 {
+        below += pmf[lo];
+        lo += 1;
+    }
+    let (mut hi, mut above) = (n, 0.0);
+    while above + pmf[hi] <= alpha / 2.0 {
+        above += pmf[hi];
+        hi -= 1;
+    }
+    (lo, hi)
+}
+
+/// Per free parameter: how many of the fits' `±1 se` and `±3 se` Wald intervals
+/// (`se` times `se_scale`) contain the truth.
+struct Coverage {
+    fits: usize,
+    inside: Vec<(String, usize, usize)>,
+}
+
+/// Fit `n` synthetic curves (seeded `backfill_creep::rng::Rng`, relative Gaussian noise
+/// `rel`, sampled at `ts`) of `truth` under `hist`, with `opts`, and count the intervals.
+fn coverage(
+    model: Model,
+    truth: &Params,
+    hist: &StressHistory,
+    ts: &[f64],
+    rel: f64,
+    opts: &FitOptions,
+    n: usize,
+    se_scale: f64,
+) -> Coverage {
+    let mut rng = backfill_creep::rng::Rng::new(20270127);
+    let free: Vec<&str> = model
+        .param_names()
+        .iter()
+        .copied()
+        .filter(|n| !opts.fixed.iter().any(|(f, _)| f == n))
+        .collect();
+    let mut inside: Vec<(String, usize, usize)> =
+        free.iter().map(|n| (n.to_string(), 0, 0)).collect();
+    for _ in 0..n {
+        let c = curve_at(truth, hist.clone(), ts.to_vec(), rel, || rng.normal());
+        let rep = fit(model, &[c], opts).unwrap();
+        assert!(rep.converged, "{}", serde_json::to_string(&rep).unwrap());
+        for (name, one, three) in &mut inside {
+            let got = *rep.params.get(name).unwrap();
+            let se = se_scale * *rep.stderr.get(name).unwrap();
+            let z = (got - truth.get(name).unwrap()).abs() / se;
+            assert!(se.is_finite() && se > 0.0, "{name}: stderr {se}");
+            *one += usize::from(z <= 1.0);
+            *three += usize::from(z <= 3.0);
+        }
+    }
+    Coverage { fits: n, inside }
+}
+
+/// The coverage check: for every free parameter the `±1 se` count must lie in the
+/// two-sided 99.9 % acceptance region of `Binomial(n, erf(1/√2) = 0.6827)`, and the
+/// `±3 se` count at or above the lower end of that of `Binomial(n, erf(3/√2) = 0.9973)`
+/// (at most that many truths outside). A too small standard error fails both; an
+/// inflated one (coverage → 1) fails the `±1 se` upper bound. 99.9 % per check, at most
+/// 14 checks: a correct covariance passes all of them with probability above 98.6 %
+/// (Bonferroni); the seed is fixed, so the outcome is deterministic.
+fn check_coverage(cov: &Coverage, what: &str) {
+    let n = cov.fits;
+    let p1 = libm::erf(1.0 / std::f64::consts::SQRT_2);
+    let p3 = libm::erf(3.0 / std::f64::consts::SQRT_2);
+    let (lo1, hi1) = binomial_region(n, p1, 1e-3);
+    let (lo3, _) = binomial_region(n, p3, 1e-3);
+    let mut fails = Vec::new();
+    for (name, one, three) in &cov.inside {
+        let (c1, c3) = (*one as f64 / n as f64, *three as f64 / n as f64);
+        println!(
+            "{what} {name}: ±1 se covers {one}/{n} = {c1:.3} (region {lo1}..={hi1}), \
+             ±3 se {three}/{n} = {c3:.3} (at least {lo3})"
+        );
+        if !(lo1..=hi1).contains(one) || *three < lo3 {
+            fails.push(format!("{name}: {one} and {three} of {n}"));
+        }
+    }
+    assert!(fails.is_empty(), "{what}: coverage off for {fails:?}");
+}
+
+/// Coverage of the standard errors: 200 synthetic eq (2) curves (sigma_f held; 6 free
+/// parameters) of the P2 parameters at 5 stress units, 121 times from 0 to 200, relative
+/// noise 0.2 % as in `noisy_eq7_within_three_standard_errors`, each fitted back; the
+/// share of Wald intervals containing the truth must be the nominal one within binomial
+/// error (`check_coverage`). This is what a single `within three standard errors` check
+/// cannot see: it passes with standard errors inflated to any size.
+#[test]
+fn eq2_wald_intervals_cover_at_their_nominal_rates() {
+    let p = Params::from_pairs(Model::Eq2, &P2).unwrap();
+    let cov = coverage(
+        Model::Eq2,
+        &p,
+        &StressHistory::constant(5.0).unwrap(),
+        &times(),
+        2e-3,
+        &fixed(&[("sigma_f", 2.0)]),
+        200,
+        1.0,
+    );
+    check_coverage(&cov, "eq2");
+}
+
+/// The same for eq (7) (sigma_f held; 8 free parameters, correlations up to 0.99). It
+/// fails, so it is ignored (and at ~25 s it would be too slow for `cargo test` anyway).
+/// Measured (seed 20270127, 200 curves): the ±1 se intervals cover 0.635-0.730 for all
+/// eight parameters (nominal 0.683, region 114..=157 of 200), but the ±3 se intervals
+/// of eta40 miss the truth 6 times in 200 (coverage 0.970; at most 4 allowed, nominal
+/// 0.9973) and those of k 4 times (0.980, at the bound): the viscoplastic pair's
+/// estimates have heavier tails than the linearised (Wald) covariance says, as issue 30
+/// expects of eq (7)'s ill-conditioned parameterisation. E1 0.995, E3 0.990, the rest
+/// 1.000 at ±3 se.
+#[test]
+#[ignore = "eq (7)'s Wald intervals undercover for eta40 (0.970 at ±3 se): issue 30"]
+fn eq7_wald_intervals_cover_at_their_nominal_rates() {
+    let p = Params::from_pairs(Model::Eq7, &P7).unwrap();
+    let cov = coverage(
+        Model::Eq7,
+        &p,
+        &StressHistory::constant(5.0).unwrap(),
+        &times(),
+        2e-3,
+        &fixed(&[("sigma_f", 2.0)]),
+        200,
+        1.0,
+    );
+    check_coverage(&cov, "eq7");
 }
