@@ -247,13 +247,17 @@ fn ignored_value(key: &str) -> f64 {
         .unwrap_or_else(|| panic!("{} lacks {key}: rerun creep04_convergence", p.display()))
 }
 
-/// C14's fast representative row: the load ramp halved (0.1 → 0.05 /s) on the Type-I
-/// seed-1 specimen, against the default run. One seed cannot give a seed mean, so the
-/// bound is the ensemble's own: the 0.1 tolerance of C14 plus three standard deviations
-/// of the per-seed paired change of ln t_f that the C14 ensemble measured for this row
-/// (`validation/ignored.json`).
+/// A regression record, not an oracle: C14's representative row (the load ramp halved,
+/// 0.1 → 0.05 /s) run on one specimen, the Type-I seed-1 one, against the default run.
+/// A single seed cannot show that the ramp leaves the seed mean of ln t_f unchanged:
+/// that oracle is the C14 convergence ensemble (`tests/creep04_convergence.rs`, paired
+/// runs over three seeds, `#[ignore]`d for its cost; its measured values are in
+/// `validation/ignored.json`). This test records Δ ln t_f of the one seed for
+/// VALIDATION.md and keeps a sanity bound on it: the 0.1 tolerance of C14 plus three
+/// standard deviations of the per-seed paired change the ensemble measured for this row
+/// (an order of 25 % in t_f), which only a gross change of the creep path would exceed.
 #[test]
-fn halved_load_ramp_changes_ln_tf_within_the_ensemble_scatter() {
+fn halved_load_ramp_single_seed_record() {
     let (s, u) = prepared(SpecimenType::I);
     let mut sc = scenario(SpecimenType::I, 0.8);
     sc.creep.post_failure_strain = 0.0;
@@ -383,8 +387,14 @@ fn after_crack_floor_waits_a_crossing_after_every_break() {
     );
 }
 
+/// A regression record, not an oracle: the times to failure of one specimen (Type-I,
+/// seed 1) at 0.75, 0.8 and 0.85 of the UCS, recorded for VALIDATION.md. Their strict
+/// order is kept as a sanity bound only: the three differ by about four decades, so the
+/// order says nothing about the slope of ln t_f against the stress, and one seed says
+/// nothing about the seed scatter. The ensemble oracle for the effect of a change on
+/// ln t_f is the C14 convergence ensemble (`tests/creep04_convergence.rs`, `#[ignore]`d).
 #[test]
-fn higher_creep_stress_fails_sooner() {
+fn creep_stress_order_single_seed_record() {
     let lo = run(SpecimenType::I, 0.75, "type_i_0.75", false);
     let mid = run_i();
     let hi = run(SpecimenType::I, 0.85, "type_i_0.85", false);
