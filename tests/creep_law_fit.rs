@@ -350,18 +350,15 @@ struct Coverage {
     inside: Vec<(String, usize, usize)>,
 }
 
-/// Fit `n` synthetic curves (seeded `backfill_creep::rng::Rng`, relative Gaussian noise
-/// `rel`, sampled at `ts`) of `truth` under `hist`, with `opts`, and count the intervals.
-fn coverage(
-    model: Model,
-    truth: &Params,
-    hist: &StressHistory,
-    ts: &[f64],
-    rel: f64,
-    opts: &FitOptions,
-    n: usize,
-    se_scale: f64,
-) -> Coverage {
+/// Fit 200 synthetic curves of the parameters `pairs` of `model` (seeded
+/// `backfill_creep::rng::Rng`, relative Gaussian noise 0.2 % as in
+/// `noisy_eq7_within_three_standard_errors`, constant stress 5, the 121 `times`,
+/// sigma_f held at its true 2) and count the intervals.
+fn coverage(model: Model, pairs: &[(&str, f64)], se_scale: f64) -> Coverage {
+    let (n, rel, ts) = (200, 2e-3, times());
+    let truth = Params::from_pairs(model, pairs).unwrap();
+    let hist = StressHistory::constant(5.0).unwrap();
+    let opts = fixed(&[("sigma_f", 2.0)]);
     let mut rng = backfill_creep::rng::Rng::new(20270127);
     let free: Vec<&str> = model
         .param_names()
@@ -372,8 +369,8 @@ fn coverage(
     let mut inside: Vec<(String, usize, usize)> =
         free.iter().map(|n| (n.to_string(), 0, 0)).collect();
     for _ in 0..n {
-        let c = curve_at(truth, hist.clone(), ts.to_vec(), rel, || rng.normal());
-        let rep = fit(model, &[c], opts).unwrap();
+        let c = curve_at(&truth, hist.clone(), ts.clone(), rel, || rng.normal());
+        let rep = fit(model, &[c], &opts).unwrap();
         assert!(rep.converged, "{}", serde_json::to_string(&rep).unwrap());
         for (name, one, three) in &mut inside {
             let got = *rep.params.get(name).unwrap();
@@ -422,18 +419,7 @@ fn check_coverage(cov: &Coverage, what: &str) {
 /// cannot see: it passes with standard errors inflated to any size.
 #[test]
 fn eq2_wald_intervals_cover_at_their_nominal_rates() {
-    let p = Params::from_pairs(Model::Eq2, &P2).unwrap();
-    let cov = coverage(
-        Model::Eq2,
-        &p,
-        &StressHistory::constant(5.0).unwrap(),
-        &times(),
-        2e-3,
-        &fixed(&[("sigma_f", 2.0)]),
-        200,
-        1.0,
-    );
-    check_coverage(&cov, "eq2");
+    check_coverage(&coverage(Model::Eq2, &P2, 1.0), "eq2");
 }
 
 /// The same for eq (7) (sigma_f held; 8 free parameters, correlations up to 0.99). It
@@ -448,16 +434,5 @@ fn eq2_wald_intervals_cover_at_their_nominal_rates() {
 #[test]
 #[ignore = "eq (7)'s Wald intervals undercover for eta40 (0.970 at ±3 se): issue 30"]
 fn eq7_wald_intervals_cover_at_their_nominal_rates() {
-    let p = Params::from_pairs(Model::Eq7, &P7).unwrap();
-    let cov = coverage(
-        Model::Eq7,
-        &p,
-        &StressHistory::constant(5.0).unwrap(),
-        &times(),
-        2e-3,
-        &fixed(&[("sigma_f", 2.0)]),
-        200,
-        1.0,
-    );
-    check_coverage(&cov, "eq7");
+    check_coverage(&coverage(Model::Eq7, &P7, 1.0), "eq7");
 }
