@@ -471,6 +471,7 @@ fn marks_in(doc: &str, text: &str) -> Result<Vec<Mark>, String> {
     Ok(out)
 }
 
+#[cfg(test)]
 fn check(text: &str, values: &BTreeMap<String, Recorded>) -> Result<Vec<String>, String> {
     check_in("VALIDATION.md", text, values)
 }

@@ -17,33 +17,32 @@
 //! continuous one.
 //!
 //! ## Data flow
-//! descriptions ([`io::input`]) → [`world::World`] → solver cycles ([`solver`]) →
-//! procedures ([`procedure`]) → outputs ([`io::output`]) and exports ([`io::peers`]).
-//! Nothing downstream reaches back upstream; the creep laws ([`creep_law`]) know
-//! nothing of DEM.
+//! descriptions ([`io::input`]) → [`specimen`] → [`dem::World`] → solver cycles
+//! ([`dem::solver`], [`dem::corrosion`]) → procedures ([`procedure`]) → records
+//! ([`results`]) → outputs ([`io::output`]) and exports ([`io::peers`]). Nothing
+//! downstream reaches back upstream; the creep laws ([`creep_law`]) know nothing of DEM.
+//! ARCHITECTURE.md draws the rooms and their imports.
 //!
 //! ## Modules
-//! * [`world`]: state (balls, walls, materials, loads, settings, servo state).
-//! * [`contact`]: contact geometry, the linear law, the contact store.
-//! * [`neighbor`]: cell list with a Verlet skin.
-//! * [`motion`]: law of motion and local damping.
-//! * [`energy`]: the energy ledger.
-//! * [`solver`]: the cycle.
-//! * [`corrosion`]: parallel-bond stress corrosion (PSC) and its outer loop.
-//! * [`equilibrium`]: equilibrium ratio, equilibrate, density scaling.
-//! * [`io`]: by direction: [`io::input`] (scenarios, creep and specimen descriptions,
-//!   the validator, UCS settings, checkpoints), [`io::output`] (CSV, JSON, VTU, SVG, the
-//!   jobs' writers), [`io::peers`] (the LAMMPS export).
-//! * [`procedure`]: commands over a world (`simulate`, `specimen`, `ucs`, `creep`).
-//! * [`packing`]: reproducible dense packings for benchmarks and cross-checks.
-//! * [`servo`]: the wall servo's control law (its state is [`world::servo::Servo`]).
-//! * [`rng`]: the pinned random number generator and sampling.
-//! * [`creep_law`]: Nishihara eq (2) and the non-stationary eq (7), and their fitting.
-//! * [`specimen`]: specimen geometry: the centre joint and polyhedral waste rocks.
+//! * [`laws`]: the contact and bond laws (geometry, linear with slip, parallel bond).
+//! * [`dem`]: the solver in one room: the world state, contact lists, neighbour search,
+//!   motion and damping, the servo, the energy ledger, the cycle, equilibrium, PSC.
+//! * [`validate`]: the one validator of every description.
 //! * [`monitor`]: strain gauges and rock displacements (the paper's Fig. 5).
+//! * [`packing`]: reproducible dense packings for benchmarks and cross-checks.
+//! * [`specimen`]: specimen geometry: the centre joint and polyhedral waste rocks.
+//! * [`results`]: the records the procedures produce (creep runs, UCS, calibrations).
+//! * [`io`]: by direction: [`io::input`] (scenarios, creep descriptions, checkpoints),
+//!   [`io::output`] (CSV, JSON, VTU, SVG, the jobs' writers), [`io::peers`] (LAMMPS).
+//! * [`procedure`]: commands over a world (`simulate`, `specimen`, `ucs`, `creep`,
+//!   `calibrate-psc`) and the runner of independent runs.
 //! * [`study`]: reproduction studies: case matrices run locally or on a cluster,
 //!   findings with statistics, the report.
-//! * [`error`]: the one error type.
+//! * [`creep_law`]: Nishihara eq (2) and the non-stationary eq (7), and their fitting.
+//! * [`stats`]: t distribution, Welch's t, bootstrap, the least-squares line.
+//! * [`fingerprint`]: the physics fingerprint of the stored records.
+//! * [`rng`], [`hash`], [`nullable`], [`error`]: the pinned generator, the one hash,
+//!   JSON null as NaN, the one error type.
 #![forbid(unsafe_code)]
 
 pub mod creep_law;
