@@ -233,7 +233,7 @@ pub fn build(spec: &SpecimenSpec) -> Result<Specimen> {
     })
 }
 
-/// 2. Radii with the exact target solid volume.
+/// Step 2, the radii: drawn until the exact target solid volume, then scaled to it.
 fn draw_radii(spec: &SpecimenSpec, sz: &Sizes, rng: &mut Rng) -> Vec<f64> {
     let target = (1.0 - spec.porosity) * sz.v_vessel;
     let mut radii = Vec::new();
@@ -248,7 +248,7 @@ fn draw_radii(spec: &SpecimenSpec, sz: &Sizes, rng: &mut Rng) -> Vec<f64> {
     radii
 }
 
-/// 1. The vessel: a world with genesis settings, the frictionless cement, the phyllite
+/// Step 1, the vessel: a world with genesis settings, the frictionless cement, the phyllite
 /// and the platen materials, the two platens and the cylinder.
 fn vessel(spec: &SpecimenSpec, sz: &Sizes) -> World {
     let (rc, h) = (sz.rc, sz.h);
@@ -291,7 +291,7 @@ fn vessel(spec: &SpecimenSpec, sz: &Sizes) -> World {
     w
 }
 
-/// 2. The cloud: centres uniform in the vessel (each final sphere inside it), radii
+/// Step 2, the cloud: centres uniform in the vessel (each final sphere inside it), radii
 /// shrunk to the initial fraction.
 fn place_cloud(w: &mut World, spec: &SpecimenSpec, sz: &Sizes, radii: &[f64], rng: &mut Rng) {
     let (rc, h) = (sz.rc, sz.h);
@@ -315,7 +315,7 @@ fn place_cloud(w: &mut World, spec: &SpecimenSpec, sz: &Sizes, radii: &[f64], rn
     }
 }
 
-/// 3. Radius expansion in stages back to the final radii, calm after each, then a
+/// Step 3, radius expansion: in stages back to the final radii, calm after each, then a
 /// loose settle.
 fn expand_radii(w: &mut World, spec: &SpecimenSpec, radii: &[f64]) -> Result<()> {
     let g = &spec.genesis;
@@ -337,7 +337,7 @@ fn expand_radii(w: &mut World, spec: &SpecimenSpec, radii: &[f64]) -> Result<()>
     Ok(())
 }
 
-/// 3b-4. Grain scaling to the isotropic stress, then floaters grown; twice, as a
+/// Steps 3b-4, grain scaling to the isotropic stress, then floaters grown; twice, as a
 /// grown floater loads its neighbours; grain scaling once more; the stress and porosity
 /// reached.
 fn pack_to_stress(
@@ -385,7 +385,7 @@ fn pack_to_stress(
     Ok(())
 }
 
-/// 5. Rocks: the layout searched for the carved balls' rock fraction, the carved balls
+/// Step 5, rocks: the layout searched for the carved balls' rock fraction, the carved balls
 /// made phyllite and members of their rocks; the real cement material restored.
 fn carve_rocks(
     w: &mut World,
@@ -497,7 +497,7 @@ fn prepare_bonding(w: &mut World, spec: &SpecimenSpec, sz: &Sizes, layout: &Rock
     }
 }
 
-/// 6. Bonds: phyllite inside a cluster rock, cement-tailings everywhere else.
+/// Step 6, bonds: phyllite inside a cluster rock, cement-tailings everywhere else.
 fn install_bonds(w: &mut World, spec: &SpecimenSpec, sz: &Sizes) {
     w.bond_materials.push(spec.cement_bond.clone());
     w.bond_materials.push(spec.phyllite_bond.clone());
@@ -517,7 +517,7 @@ fn install_bonds(w: &mut World, spec: &SpecimenSpec, sz: &Sizes) {
     );
 }
 
-/// 7. Release: the cylinder removed, the specimen equilibrated and calmed, and the
+/// Step 7, release: the cylinder removed, the specimen equilibrated and calmed, and the
 /// reference state restarted from there.
 fn release(w: &mut World, spec: &SpecimenSpec, stats: &mut GenesisStats) -> Result<()> {
     w.walls.truncate(2);
