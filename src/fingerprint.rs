@@ -62,7 +62,7 @@
 //! `check` passes.
 //!
 //! **Determinism.** The run is single-threaded and seeded, as every run of the crate;
-//! two calls give the same fingerprint ([`tests`] and `tests/record01_fingerprint.rs`).
+//! two calls give the same fingerprint (its unit tests and `tests/record01_fingerprint.rs`).
 
 use crate::dem::corrosion::{PscOutcome, PscSettings, StepControl, run_psc};
 use crate::dem::equilibrium::{Criterion, EquilibriumTest};

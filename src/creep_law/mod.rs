@@ -74,7 +74,7 @@
 //! Each file imports only from the ones above it in this list: [`history`] (the stress
 //! staircase), `kernel` (crate-internal: the element laws in one form, their evaluation and
 //! gradient), [`models`] (the four models and their parameters, mapped onto the kernel),
-//! [`graded`] (checked evaluation), [`fit`], [`record`], [`cli`].
+//! [`graded`] (checked evaluation), [`mod@fit`], [`record`], [`cli`].
 
 pub mod cli;
 pub mod fit;

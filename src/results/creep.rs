@@ -106,7 +106,7 @@ pub struct CreepSummary {
     /// Seed.
     pub seed: u64,
     /// FNV-1a hash of the scenario's canonical TOML and its resolved specimen
-    /// description ([`cache::scenario_hash`]).
+    /// description ([`crate::procedure::creep::cache::scenario_hash`]).
     pub scenario_hash: String,
     /// Time to failure in PSC time, s (none if it did not fail).
     pub failure_time_s: Option<f64>,
@@ -160,7 +160,7 @@ pub struct CreepSummary {
     /// over its sittings.
     pub wall_time_s: f64,
     /// Command runs the creep run took: 1, or more when it was stopped and resumed
-    /// from a checkpoint ([`checkpoint`]).
+    /// from a checkpoint ([`crate::procedure::creep::checkpoint`]).
     pub sittings: u32,
     /// Source hashes of the builds that ran it (build.rs): one, unless a checkpoint
     /// was resumed by another build (`--resume-other-build`).
@@ -367,7 +367,7 @@ impl CrackSummary {
     }
 }
 /// Creep-stage boundaries detected from the strain rate (PSC time, s; see
-/// [`detect_stages`]).
+/// [`crate::procedure::creep::detect_stages`]).
 #[derive(Clone, Debug, Default, Serialize, Deserialize, PartialEq)]
 pub struct CreepStages {
     /// End of decelerating (primary) creep.
@@ -421,7 +421,7 @@ pub struct CrackClass {
     pub tension: bool,
 }
 
-/// The creep curve as [`fit_creep_record`] takes it: time from the end of loading, total
+/// The creep curve as [`crate::creep_law::record::fit_creep_record`] takes it: time from the end of loading, total
 /// axial strain (the first creep row is the end of loading), the stages' stresses on that
 /// clock, the detected accelerating stage.
 pub fn creep_record(

@@ -2,7 +2,7 @@
 //!
 //! Bonds are kept in a list sorted by `(a, b)` (ball indices, `a < b`) that never
 //! reorders: a broken bond stays in the list, flagged, so its linear-contact reference
-//! overlap (see [`BondList::linear_ref`]) survives, as PFC keeps a contact's reference
+//! overlap (see [`BondRec::linear_ref`]) survives, as PFC keeps a contact's reference
 //! gap after its bond breaks.
 
 use crate::laws::parallel_bond::BondForce;

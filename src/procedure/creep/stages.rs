@@ -1,5 +1,5 @@
 //! The creep stage loop: for each stage the servo target is set and
-//! [`run_psc_until`] runs until the stage's end in PSC time (corrosion steps clipped at
+//! [`crate::dem::corrosion::run_psc_from`] runs until the stage's end in PSC time (corrosion steps clipped at
 //! the boundary) or failure; a stage in which no bond is above σ_a (static-fatigue
 //! limit) jumps to its end. Failure is a lost equilibrium (PSC's rule) or an axial
 //! strain beyond `failure_strain_factor` times the strain at the UCS peak. A row is
