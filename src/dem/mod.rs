@@ -9,6 +9,8 @@
 //! * [`energy`]: the energy ledger.
 //! * [`solver`]: the cycle (`World::cycle`, the force loop, the critical time step).
 //! * [`equilibrium`]: unbalanced-force ratios, `World::equilibrate`, density scaling.
+//! * [`implicit`]: the quasi-static equilibrium by Newton iterations on the tangent
+//!   stiffness (faer's sparse Cholesky), with the explicit cycle as fallback.
 //! * [`corrosion`]: parallel-bond stress corrosion (PSC) and its outer loop.
 //!
 //! The contact and bond laws it applies are in [`crate::laws`]; nothing here knows a
@@ -18,6 +20,7 @@ pub mod contacts;
 pub mod corrosion;
 pub mod energy;
 pub mod equilibrium;
+pub mod implicit;
 pub mod motion;
 pub mod neighbor;
 pub mod servo;

@@ -448,7 +448,7 @@ impl World {
     /// The passes run in this order and accumulate in this order (bitwise
     /// determinism): ball-ball pairs with their bonds, then ball-wall pairs; one slip
     /// sum runs through both.
-    fn forces(&mut self, dt_incr: f64) {
+    pub(crate) fn forces(&mut self, dt_incr: f64) {
         self.clear_forces();
         let mut slip = 0.0;
         let mut released = 0.0;

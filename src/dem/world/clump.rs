@@ -209,7 +209,7 @@ impl Clump {
 
 /// The rotation by angle `|w| dt` about `w`.
 #[inline]
-fn rotation(w: DVec3, dt: f64) -> DQuat {
+pub(crate) fn rotation(w: DVec3, dt: f64) -> DQuat {
     let a = w * dt;
     let angle = a.length();
     if angle > 0.0 {

@@ -168,6 +168,8 @@ pub struct World {
     pub(crate) bond_keys: Vec<(u32, u32)>,
     #[serde(skip)]
     pub(crate) clump_loads: Vec<clump::ClumpLoad>,
+    #[serde(skip)]
+    pub(crate) implicit: crate::dem::implicit::Workspace,
 }
 
 impl World {
@@ -197,6 +199,7 @@ impl World {
             spare: ContactList::default(),
             bond_keys: Vec::new(),
             clump_loads: Vec::new(),
+            implicit: Default::default(),
         }
     }
 

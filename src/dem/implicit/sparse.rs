@@ -1,0 +1,103 @@
+//! The stiffness as a scalar sparse matrix and its Cholesky factor (faer's sparse
+//! `LLᵀ`, with its fill-reducing AMD ordering; faer is built without threads here, so
+//! the factor is sequential and bitwise repeatable).
+
+use super::assemble::Blocks;
+use faer::linalg::solvers::SolveCore;
+use faer::sparse::linalg::LltError;
+use faer::sparse::linalg::solvers::{Llt, SymbolicLlt};
+use faer::sparse::{SparseColMatRef, SymbolicSparseColMatRef};
+use faer::{Conj, MatMut, Side};
+
+/// The lower triangle in compressed columns, and the factor of the last matrix.
+#[derive(Clone, Debug, Default)]
+pub(crate) struct Factor {
+    /// Order.
+    pub n: usize,
+    col_ptr: Vec<usize>,
+    row_idx: Vec<usize>,
+    val: Vec<f64>,
+    /// The block keys the symbolic factor was made for.
+    symbolic_keys: Vec<(u32, u32)>,
+    symbolic: Option<SymbolicLlt<usize>>,
+    numeric: Option<Llt<usize, f64>>,
+    /// Symbolic analyses made (the cache misses).
+    pub analyses: u64,
+}
+
+impl Factor {
+    /// Expand `blocks` to scalars (degrees of freedom in `pinned`, one bit per entry of
+    /// the body's six, get a unit row and column scaled by `pin_value`), raise every
+    /// other diagonal entry by the relative `shift`, and factor.
+    pub fn factor(
+        &mut self,
+        blocks: &Blocks,
+        pinned: &[u8],
+        pin_value: f64,
+        shift: f64,
+    ) -> Result<(), LltError> {
+        let nb = pinned.len();
+        self.n = 6 * nb;
+        self.col_ptr.clear();
+        self.row_idx.clear();
+        self.val.clear();
+        self.col_ptr.push(0);
+        let mut first = 0usize;
+        for col in 0..nb {
+            let mut last = first;
+            while last < blocks.keys.len() && blocks.keys[last].0 as usize == col {
+                last += 1;
+            }
+            for jc in 0..6 {
+                let cpin = pinned[col] & (1 << jc) != 0;
+                for k in first..last {
+                    let row = blocks.keys[k].1 as usize;
+                    let start = if row == col { jc } else { 0 };
+                    for ic in start..6 {
+                        let rpin = pinned[row] & (1 << ic) != 0;
+                        let diag = row == col && ic == jc;
+                        let v = if diag && cpin {
+                            pin_value
+                        } else if cpin || rpin {
+                            0.0
+                        } else if diag {
+                            blocks.vals[k][ic][jc] * (1.0 + shift)
+                        } else {
+                            blocks.vals[k][ic][jc]
+                        };
+                        self.row_idx.push(6 * row + ic);
+                        self.val.push(v);
+                    }
+                }
+                self.col_ptr.push(self.row_idx.len());
+            }
+            first = last;
+        }
+        let sym = SymbolicSparseColMatRef::new_checked(
+            self.n,
+            self.n,
+            &self.col_ptr,
+            None,
+            &self.row_idx,
+        );
+        if self.symbolic.is_none() || self.symbolic_keys != blocks.keys {
+            self.symbolic =
+                Some(SymbolicLlt::try_new(sym, Side::Lower).map_err(LltError::Generic)?);
+            self.symbolic_keys.clone_from(&blocks.keys);
+            self.analyses += 1;
+        }
+        let mat = SparseColMatRef::new(sym, &self.val);
+        self.numeric = None;
+        let symbolic = self.symbolic.clone().expect("analysed");
+        self.numeric = Some(Llt::try_new_with_symbolic(symbolic, mat, Side::Lower)?);
+        Ok(())
+    }
+
+    /// Solve `K x = b` in place with the last factor.
+    pub fn solve(&self, b: &mut [f64]) {
+        let llt = self.numeric.as_ref().expect("factored");
+        let n = b.len();
+        let rhs = MatMut::from_column_major_slice_mut(b, n, 1);
+        llt.solve_in_place_with_conj(Conj::No, rhs);
+    }
+}
