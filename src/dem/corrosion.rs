@@ -36,7 +36,8 @@
 //! tiny step; gravity keeps acting on the physical mass ([`World::apply_density_scaling`],
 //! in [`crate::dem::equilibrium`]).
 
-use crate::dem::equilibrium::{Criterion, EquilibriumTest, Ratios};
+use crate::dem::equilibrium::{Criterion, Equilibration, EquilibriumTest, Ratios};
+use crate::dem::implicit::{Fallback, ImplicitSettings};
 use crate::dem::world::{Crack, World};
 use crate::error::{Error, Result};
 use crate::laws::parallel_bond::{self, FailureMode};
@@ -85,6 +86,12 @@ pub struct PscSettings {
     /// scenario field.
     #[serde(skip)]
     pub settle_after_crack: u64,
+    /// How each equilibrium is found: by cycling (PFC's way, the default) or by the
+    /// implicit quasi-static solve with the explicit cycle as fallback
+    /// ([`crate::dem::implicit`]). Not a scenario field here: the creep experiment sets it
+    /// from `creep.equilibrium`.
+    #[serde(skip)]
+    pub equilibrium: Equilibrium,
     /// Step control.
     pub control: StepControl,
     /// PSC time limit, s.
@@ -120,12 +127,27 @@ impl Default for PscSettings {
             check_interval: 50,
             max_eq_steps: 50_000,
             settle_after_crack: 0,
+            equilibrium: Equilibrium::Explicit,
             control: StepControl::Accuracy { bound: 0.01 },
             time_limit: f64::INFINITY,
             max_psc_steps: 1_000_000,
             density_scaling: false,
         }
     }
+}
+
+/// How the PSC loop finds each equilibrium.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case", tag = "method")]
+pub enum Equilibrium {
+    /// Cycle until the equilibrium test passes.
+    #[default]
+    Explicit,
+    /// The implicit solve ([`World::solve_static`]). A bond broken in the corrosion step
+    /// or during the solve is redistributed by cycling first (the test with its settle
+    /// time), then the solve finishes; any other fallback leaves the equilibrium to the
+    /// cycle. Counted in [`World::implicit_counts`].
+    Implicit(ImplicitSettings),
 }
 
 /// Why a PSC run ended.
@@ -377,7 +399,8 @@ pub fn run_psc_from(
     };
     loop {
         if !skip_equilibrium {
-            let eq = world.equilibrate_by(&test)?;
+            let cracked = world.cracks.len() != s.cracks_seen;
+            let eq = equilibrate(world, settings.equilibrium, &test, cracked)?;
             let ok = eq.reached;
             if ok {
                 s.equilibria.push((eq.cycles, eq.ratios));
@@ -405,6 +428,50 @@ pub fn run_psc_from(
         world.corrode(&active, dt);
         s.steps += 1;
     }
+}
+
+/// One equilibrium of the loop by `method`; `cracked`: a bond broke since the last one.
+fn equilibrate(
+    world: &mut World,
+    method: Equilibrium,
+    test: &EquilibriumTest,
+    cracked: bool,
+) -> Result<Equilibration> {
+    let Equilibrium::Implicit(set) = method else {
+        return world.equilibrate_by(test);
+    };
+    let start = world.step;
+    let mut cycle_first = cracked;
+    // A cascade of breaks alternates the two; each round's cycling has the test's cap.
+    for _ in 0..64 {
+        if cycle_first {
+            let eq = world.equilibrate_by(test)?;
+            if !eq.reached {
+                return Ok(Equilibration {
+                    cycles: world.step - start,
+                    ..eq
+                });
+            }
+        }
+        let solve = world.solve_static(&set)?;
+        world.implicit_counts.add(&solve);
+        match solve.fallback {
+            None => {
+                return Ok(Equilibration {
+                    reached: true,
+                    cycles: world.step - start,
+                    ratios: world.equilibrium_ratios(),
+                });
+            }
+            Some(Fallback::Crack) => cycle_first = true,
+            Some(_) => break,
+        }
+    }
+    let eq = world.equilibrate_by(test)?;
+    Ok(Equilibration {
+        cycles: world.step - start,
+        ..eq
+    })
 }
 
 /// The next corrosion step of the loop in state `s` over the `active` bonds: by the

@@ -214,6 +214,10 @@ pub struct CreepRun {
 /// ratios reached.
 #[derive(Clone, Debug, Default, Serialize, Deserialize)]
 pub struct EquilibriumSummary {
+    /// The implicit solve's counts (`creep.equilibrium = "implicit"` only): solves,
+    /// iterations, factorisations and each kind of fallback to cycling.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub implicit: Option<crate::dem::implicit::ImplicitCounts>,
     /// The criterion and its limits.
     pub criterion: Criterion,
     /// Limit of the average ratio.

@@ -155,6 +155,11 @@ pub struct ImplicitCounts {
 }
 
 impl ImplicitCounts {
+    /// Nothing counted yet?
+    pub fn is_zero(&self) -> bool {
+        *self == ImplicitCounts::default()
+    }
+
     /// Count one solve's outcome.
     pub fn add(&mut self, s: &StaticSolve) {
         self.solves += 1;

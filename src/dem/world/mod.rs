@@ -162,6 +162,13 @@ pub struct World {
     pub dt_prev: f64,
     /// Forces are consistent with the positions (set by [`World::prepare`]).
     pub initialized: bool,
+    /// What the implicit equilibrium has done so far ([`crate::dem::implicit`]); absent
+    /// from files (and from the physics fingerprint's hash) while it has done nothing.
+    #[serde(
+        default,
+        skip_serializing_if = "crate::dem::implicit::ImplicitCounts::is_zero"
+    )]
+    pub implicit_counts: crate::dem::implicit::ImplicitCounts,
     #[serde(skip)]
     pub(crate) spare: ContactList,
     #[serde(skip)]
@@ -196,6 +203,7 @@ impl World {
             dt: 0.0,
             dt_prev: 0.0,
             initialized: false,
+            implicit_counts: Default::default(),
             spare: ContactList::default(),
             bond_keys: Vec::new(),
             clump_loads: Vec::new(),

@@ -93,6 +93,24 @@ pub struct StageSpec {
     pub duration_s: Option<f64>,
 }
 
+/// How the creep stages find their equilibria (`creep.equilibrium`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum EquilibriumMethod {
+    /// Cycle to the equilibrium test (PFC's way).
+    #[default]
+    Explicit,
+    /// The implicit quasi-static solve, the cycle as fallback.
+    Implicit,
+}
+
+impl EquilibriumMethod {
+    /// The default, explicit?
+    pub fn is_explicit(&self) -> bool {
+        *self == EquilibriumMethod::Explicit
+    }
+}
+
 /// Loading and corrosion.
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields)]
@@ -117,6 +135,17 @@ pub struct CreepSettings {
     /// Which equilibria the wave-crossing minimum applies to ([`WaveFloor`]).
     #[serde(default)]
     pub eq_wave_floor: WaveFloor,
+    /// How each creep equilibrium is found: `"explicit"` (cycling, the default) or
+    /// `"implicit"` (the quasi-static solve of [`crate::dem::implicit`], cycling only
+    /// after a bond breaks, with the wave-crossing settle time then, and on a fallback).
+    /// Under `"implicit"` the wave floor applies only after breaks, whatever
+    /// `eq_wave_floor` says.
+    #[serde(default, skip_serializing_if = "EquilibriumMethod::is_explicit")]
+    pub equilibrium: EquilibriumMethod,
+    /// Residual limit of the implicit solve (every ratio of
+    /// [`crate::dem::implicit`], step 4); default 1e-9.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub implicit_tolerance: Option<f64>,
     /// The instantaneous load stage ends when the platen force is within this
     /// fraction of its target and the equilibrium ratio is below the PSC limit.
     #[serde(default = "default_load_tolerance")]
@@ -372,6 +401,9 @@ impl CreepSettings {
             Range::closed(0.0, 10.0),
         )?;
         v.real("load_tolerance", self.load_tolerance, Range::OPEN_UNIT)?;
+        if let Some(t) = self.implicit_tolerance {
+            v.real("implicit_tolerance", t, Range::closed(1e-14, 1e-3))?;
+        }
         v.count("max_load_steps", self.max_load_steps, 1, MAX_STEPS)?;
         v.real(
             "failure_strain_factor",

@@ -424,12 +424,10 @@ impl<'j> Job<'j> {
             ),
             kinematics_at_end: Kinematics::of(mon.history.last().expect("rows"), "end of the run"),
             crack_classes: CrackSummary::of(&mon.crack_classes),
-            equilibrium: EquilibriumSummary::of(
-                sc,
-                &run.equilibria,
-                b.state.eq_floor,
-                b.state.wave_cycles,
-            ),
+            equilibrium: EquilibriumSummary {
+                implicit: (!sc.creep.equilibrium.is_explicit()).then_some(w.implicit_counts),
+                ..EquilibriumSummary::of(sc, &run.equilibria, b.state.eq_floor, b.state.wave_cycles)
+            },
             wall_time_s: b.state.wall_s + self.t0.elapsed().as_secs_f64(),
             sittings: b.state.sittings,
             builds: b.state.builds,
@@ -633,7 +631,14 @@ fn start_fresh<'a>(
         }
         wave_cycles = wave_crossing_cycles(&w, specimen, ucs.youngs_modulus_pa);
         let crossing = libm::ceil(sc.creep.eq_min_wave_crossings * wave_cycles) as u64;
-        eq_floor = match sc.creep.eq_wave_floor {
+        // Under the implicit equilibrium only the cycling after a break needs the
+        // wave's crossing (the solve has no wave).
+        let floor = if sc.creep.equilibrium.is_explicit() {
+            sc.creep.eq_wave_floor
+        } else {
+            WaveFloor::AfterCrack
+        };
+        eq_floor = match floor {
             WaveFloor::Every => (eq_floor.0.max(crossing), 0),
             WaveFloor::AfterCrack => (eq_floor.0, crossing),
         };

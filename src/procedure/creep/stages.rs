@@ -8,8 +8,9 @@
 
 use super::Sinks;
 use super::checkpoint::{Checkpointer, StagesState};
-use crate::dem::corrosion::{PscEnd, PscOutcome, PscSettings, PscState, run_psc_from};
+use crate::dem::corrosion::{Equilibrium, PscEnd, PscOutcome, PscSettings, PscState, run_psc_from};
 use crate::dem::equilibrium::Ratios;
+use crate::dem::implicit::ImplicitSettings;
 use crate::dem::world::World;
 use crate::error::{Error, Result};
 use crate::io::input::creep_scenario::CreepScenario;
@@ -64,6 +65,13 @@ impl StagePlan<'_> {
         let mut psc = sc.creep.psc.clone();
         psc.min_eq_steps = self.eq_floor.0;
         psc.settle_after_crack = self.eq_floor.1;
+        if !sc.creep.equilibrium.is_explicit() {
+            let mut set = ImplicitSettings::default();
+            if let Some(t) = sc.creep.implicit_tolerance {
+                set.tolerance = t;
+            }
+            psc.equilibrium = Equilibrium::Implicit(set);
+        }
         psc.time_limit = stage_end.min(sc.creep.psc.time_limit);
         psc.max_psc_steps = sc
             .creep

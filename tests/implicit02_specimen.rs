@@ -1,0 +1,135 @@
+//! The implicit solve on a test-resolution Type-I specimen (issue 28, point 2): after
+//! the specimen is loaded (servo platen at 5 MPa, cycled to the explicit default's
+//! average ratio 1e-4), the implicit state is compared with the explicit state cycled on
+//! to a tight ratio, and the explicit default's own error is measured the same way.
+//!
+//! Quantities: ball positions (against the loading displacement scale), the platen
+//! position, and the bonds' Formula (1) tensile stress σ̄ relative to their strength
+//! σ̄_c (what sets a bond's corrosion rate, `exp(β₂ σ̄/σ̄_c)` with β₂ = 54.8: an error
+//! of 1e-3 in σ̄/σ̄_c changes a bond's rate by 5.6 %).
+//!
+//! Tolerance: the explicit reference is cycled to an average ratio of 1e-9 and a maximum
+//! ratio of 1e-7; its own distance to the exact state scales with its ratio, so the
+//! implicit state must agree with it to 1e-5 in σ̄/σ̄_c and 1e-4 of the loading
+//! displacement (a hundred times below the default's error measured here, and at the
+//! reference's own residual level). No bond breaks on either path at this stress; if one
+//! did, the paths would be incomparable and the test says so.
+
+mod measured;
+
+use backfill_creep::World;
+use backfill_creep::dem::equilibrium::{Criterion, EquilibriumTest};
+use backfill_creep::dem::implicit::ImplicitSettings;
+use backfill_creep::dem::world::servo::Servo;
+use backfill_creep::laws::parallel_bond;
+use backfill_creep::specimen::genesis::{self, TOP};
+use backfill_creep::specimen::spec::{Resolution, SpecimenSpec, SpecimenType};
+use glam::DVec3;
+
+fn test(avg: f64, max: f64, cap: u64) -> EquilibriumTest {
+    EquilibriumTest {
+        criterion: Criterion::Both,
+        average_limit: avg,
+        maximum_limit: max,
+        min_steps: 10,
+        interval: 50,
+        max_steps: cap,
+        settle_after_crack: 0,
+    }
+}
+
+fn stresses(w: &World) -> Vec<f64> {
+    w.bonds
+        .rec
+        .iter()
+        .map(|r| {
+            if r.intact {
+                parallel_bond::stresses(&r.force, r.radius).0 / r.sigma_c
+            } else {
+                f64::NAN
+            }
+        })
+        .collect()
+}
+
+/// Largest difference of σ̄/σ̄_c over bonds intact in both, and of ball positions.
+fn distance(a: &World, b: &World) -> (f64, f64) {
+    let (sa, sb) = (stresses(a), stresses(b));
+    let ds = sa
+        .iter()
+        .zip(&sb)
+        .filter(|(x, y)| x.is_finite() && y.is_finite())
+        .map(|(x, y)| (x - y).abs())
+        .fold(0.0, f64::max);
+    let dx = a
+        .balls
+        .pos
+        .iter()
+        .zip(&b.balls.pos)
+        .map(|(x, y)| (*x - *y).length())
+        .fold(0.0, f64::max);
+    (ds, dx)
+}
+
+#[test]
+fn loaded_specimen_implicit_against_tightly_cycled_explicit() {
+    let s = genesis::build(&SpecimenSpec::preset(SpecimenType::I, Resolution::Test)).unwrap();
+    let mut w = s.world.clone();
+    w.settings.damping = 0.7;
+    for wall in &mut w.walls {
+        wall.velocity = DVec3::ZERO;
+    }
+    let area = std::f64::consts::PI * s.spec.radius_m.powi(2);
+    w.servos.clear();
+    w.servos.push(Servo::new(TOP as u32, 5.0e6 * area, 0.05));
+    w.prepare().unwrap();
+    let x0: Vec<DVec3> = w.balls.pos.clone();
+    let loaded = w.equilibrate_by(&test(1e-4, 1e-2, 400_000)).unwrap();
+    assert!(loaded.reached, "{loaded:?}");
+    w.run(2000).unwrap();
+    let default = w.equilibrate_by(&test(1e-4, 1e-2, 400_000)).unwrap();
+    assert!(default.reached);
+    let cracks = w.cracks.len();
+    let scale = w
+        .balls
+        .pos
+        .iter()
+        .zip(&x0)
+        .map(|(x, y)| (*x - *y).length())
+        .fold(0.0, f64::max);
+
+    let mut imp = w.clone();
+    let solve = imp.solve_static(&ImplicitSettings::default()).unwrap();
+    eprintln!("implicit: {solve:?}");
+    assert_eq!(solve.fallback, None);
+
+    let mut exp = w.clone();
+    let tight = exp.equilibrate_by(&test(1e-9, 1e-7, 2_000_000)).unwrap();
+    eprintln!("explicit to 1e-9: {tight:?}");
+    assert!(tight.reached);
+    assert_eq!(
+        exp.cracks.len(),
+        cracks,
+        "a bond broke on the explicit path"
+    );
+    assert_eq!(
+        imp.cracks.len(),
+        cracks,
+        "a bond broke on the implicit path"
+    );
+
+    let (ds_default, dx_default) = distance(&w, &exp);
+    let (ds, dx) = distance(&imp, &exp);
+    let platen = (imp.walls[TOP].point - exp.walls[TOP].point).length();
+    eprintln!(
+        "loading displacement scale {scale:e} m; explicit default vs tight: sigma/sigma_c {ds_default:e}, \
+         position {dx_default:e} m; implicit vs tight: sigma/sigma_c {ds:e}, position {dx:e} m, platen {platen:e} m"
+    );
+    measured::record("implicit02.default_sigma_error", ds_default);
+    measured::record("implicit02.implicit_sigma_error", ds);
+    measured::record("implicit02.implicit_position_error", dx / scale);
+    measured::record("implicit02.newton_iterations", solve.iterations as f64);
+    assert!(ds <= 1e-5, "sigma/sigma_c differs by {ds:e}");
+    assert!(dx <= 1e-4 * scale, "positions differ by {dx:e} m");
+    assert!(platen <= 1e-4 * scale, "platen differs by {platen:e} m");
+}
