@@ -245,3 +245,39 @@ fn regenerate() {
         std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("oracles/psc/static_fatigue.csv");
     std::fs::write(path, csv).unwrap();
 }
+
+/// The same oracle with the implicit equilibrium between corrosion steps
+/// (`backfill_creep::dem::implicit`, issue 28): the single bond re-equilibrated exactly
+/// after each corrosion step carries P again, so t_f is the quadrature's within the same
+/// 5e-3, and it is the explicit loop's t_f (same step control) within 1e-4: both loops
+/// integrate the same rate law over the same steps, and differ only by the explicit
+/// equilibrium's residual (ratio 1e-5, a relative bond-stress error of that order,
+/// times β₂ = 8 in the rate). A solve that saw a corrosion step's change of the bond
+/// force one step late would be off by about half the accuracy bound, 5e-4.
+#[test]
+fn implicit_equilibrium_time_to_failure_matches_quadrature() {
+    use backfill_creep::dem::corrosion::Equilibrium;
+    use backfill_creep::dem::implicit::ImplicitSettings;
+    for level in [0.5, 0.8] {
+        let p = p_of(level);
+        let exact = quadrature(p);
+        let mut w = pair(p);
+        let settings = PscSettings {
+            control: StepControl::Accuracy { bound: 1e-3 },
+            equilibrium: Equilibrium::Implicit(ImplicitSettings::default()),
+            ..PscSettings::default()
+        };
+        let out = run_psc(&mut w, &settings, |_| {}).unwrap();
+        let err = (w.psc_time - exact) / exact;
+        let (_, t_explicit, _) = solve(p, StepControl::Accuracy { bound: 1e-3 });
+        let against = (w.psc_time - t_explicit) / t_explicit;
+        eprintln!(
+            "implicit, P/Pc = {level}: error {err:.3e}, against explicit {against:.3e}, {:?}",
+            w.implicit_counts
+        );
+        assert!(against.abs() < 1e-4, "{against} from the explicit loop");
+        assert_eq!(out.end, PscEnd::Failure);
+        assert!(err.abs() < 5e-3, "error {err} at P/Pc = {level}");
+        assert!(w.implicit_counts.converged > 0);
+    }
+}

@@ -480,6 +480,7 @@ impl World {
             psc_time: self.psc_time,
         };
         let mut pass = PairPass {
+            hold: self.hold_bonds,
             b: &mut self.balls,
             c: &mut self.contacts,
             bonds: &mut self.bonds,
@@ -633,6 +634,8 @@ struct CrackStamp {
 /// What the ball-ball pass works on: the balls, their contact list and bonds, and the
 /// crack log.
 struct PairPass<'a> {
+    /// Bonds are not tested for failure (the implicit solve's iterates).
+    hold: bool,
     b: &'a mut Balls,
     c: &'a mut ContactList,
     bonds: &'a mut BondList,
@@ -716,7 +719,7 @@ impl PairPass<'_> {
         let mut m_pure = DVec3::ZERO;
         if bonded {
             let br = &mut self.bonds.rec[bk as usize];
-            match bond_part(br, lin_rot, &m, (wj - wi) * self.dt_incr) {
+            match bond_part(br, lin_rot, &m, (wj - wi) * self.dt_incr, self.hold) {
                 BondOutcome::Carries(fb, mb) => {
                     f += fb;
                     m_pure = mb;
@@ -818,6 +821,7 @@ fn bond_part(
     lin_rot: Option<(DVec3, PlaneRotation)>,
     m: &PairMotion,
     dth: DVec3,
+    hold: bool,
 ) -> BondOutcome {
     let n = m.n;
     let r = br.radius;
@@ -842,7 +846,12 @@ fn bond_part(
     parallel_bond::update(bf, br.kn, br.ks, r, &inc);
     br.normal = n;
     let bf = br.force;
-    if let Some(mode) = parallel_bond::failure(&bf, r, br.sigma_c, br.cohesion, br.tan_phi) {
+    let failed = if hold {
+        None
+    } else {
+        parallel_bond::failure(&bf, r, br.sigma_c, br.cohesion, br.tan_phi)
+    };
+    if let Some(mode) = failed {
         // The broken bond exerts nothing at the end of this step, so the kinetic
         // energy saw only the first half of its work this step (trapezoid with the
         // previous force): what it releases is its energy before the step less that

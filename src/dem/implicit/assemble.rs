@@ -10,6 +10,9 @@ use glam::{DMat3, DVec3};
 /// "No body": a ball end fixed in all six degrees of freedom, or a wall that does not move.
 pub(crate) const NONE: u32 = u32::MAX;
 
+/// Sliding contacts keep their sticking shear stiffness in the iteration matrix.
+pub(crate) const STICK_TANGENT: bool = false;
+
 /// A 6 × 6 block, row-major.
 pub(crate) type Block = [[f64; 6]; 6];
 
@@ -205,20 +208,6 @@ struct Element {
     d: DMat3,
 }
 
-/// The contact states the stiffness was assembled from: per ball-ball pair and per
-/// ball-wall pair, bit 0 active, bit 1 slipping, bit 2 bonded.
-pub(crate) fn contact_states(w: &World, out: &mut Vec<u8>) {
-    out.clear();
-    for k in 0..w.contacts.len() {
-        let r = &w.contacts.rec[k];
-        let bonded = r.bond != NO_BOND && w.bonds.rec[r.bond as usize].intact;
-        out.push(r.active as u8 | (r.slipping as u8) << 1 | (bonded as u8) << 2);
-    }
-    for r in &w.wall_contacts.rec {
-        out.push(r.active as u8 | (r.slipping as u8) << 1);
-    }
-}
-
 /// Visit every element of the current state (see [`super`], "Stiffness").
 fn elements(w: &World, dofs: &Dofs, mut visit: impl FnMut(Element)) {
     let b = &w.balls;
@@ -243,7 +232,7 @@ fn elements(w: &World, dofs: &Dofs, mut visit: impl FnMut(Element)) {
         let (mut kn, mut ks) = (0.0, 0.0);
         if r.active {
             kn += r.params.kn;
-            if !r.slipping {
+            if STICK_TANGENT || !r.slipping {
                 ks += r.params.ks;
             }
         }
@@ -278,7 +267,11 @@ fn elements(w: &World, dofs: &Dofs, mut visit: impl FnMut(Element)) {
         let (n, h) = wall.geometry(b.pos[i]);
         let overlap = b.radius[i] - h;
         let xc = b.pos[i] - n * (b.radius[i] - 0.5 * overlap);
-        let ks = if r.slipping { 0.0 } else { r.params.ks };
+        let ks = if r.slipping && !STICK_TANGENT {
+            0.0
+        } else {
+            r.params.ks
+        };
         let wb = dofs.wall_body[wi];
         let wall_end = (wb != NONE).then(|| End::wall(wb, wall.normal));
         visit(Element {

@@ -31,7 +31,9 @@
 //! removes its effect on the state, because the residual is always the force laws' own.
 //!
 //! # Iteration (modified Newton)
-//! 1. The residual `R` is the unbalanced generalised force of the current state: per
+//! 1. The residual `R` is the unbalanced generalised force of the current state (its
+//!    forces recomputed first, with no increment, so that a change made since the last
+//!    force step, such as a corrosion increment, is seen): per
 //!    body, the contact and bond forces and moments, weight and applied loads; per servo
 //!    wall, `F* − (compression of the balls on it)`.
 //! 2. `K Δq = R` is solved with faer's sparse Cholesky (AMD ordering; the symbolic
@@ -50,9 +52,12 @@
 //!    cycle whose velocities are `Δq` and whose step is 1: positions, clump poses and the
 //!    servo wall move, the neighbour lists are kept valid, and the contact and bond
 //!    forces are updated incrementally by the same code as every cycle
-//!    ([`World::cycle`]'s force step). So the state it converges to is an equilibrium of
-//!    the explicit solver's own laws, and a bond that the increment takes past its
-//!    strength breaks as it would in a cycle.
+//!    ([`World::cycle`]'s force step), except that no bond is tested for failure at an
+//!    iterate: an iterate is not a state the specimen passes through, and one that
+//!    overshoots would break a bond the static state does not load to its strength. So
+//!    the state it converges to is an equilibrium of the explicit solver's own laws;
+//!    its bonds are then tested by a force step without increment, and a bond that
+//!    fails there hands the state to the cycle (below).
 //! 4. Converged when the unbalanced-force ratios of [`crate::dem::equilibrium`] (average
 //!    and maximum), the moment ratio `Σ_b |M_b| / Σ_b A_b ℓ_b` (`ℓ_b` a ball's radius, a
 //!    clump's radius of gyration) and each servo wall's `|F* − F| / F*` are all at most
@@ -61,8 +66,9 @@
 //!    1e-15).
 //!
 //! # When it does not serve ([`Fallback`])
-//! The caller cycles explicitly instead (and counts why): a bond broke during the
-//! iteration (its dynamic redistribution is left to the explicit cycle, PFC's way); the
+//! The caller cycles explicitly instead (and counts why): a bond of the static state
+//! failed, or one failed in the corrosion step before (its dynamic redistribution is
+//! left to the explicit cycle, PFC's way); the
 //! contact states did not settle within the iteration cap; the factorisation failed or
 //! gave an increment above a tenth of the smallest ball radius (a mechanism: a rattler
 //! with a load, a free rotation); a degree of freedom has no stiffness but carries a
@@ -88,10 +94,14 @@ mod sparse;
 use crate::dem::world::World;
 use crate::dem::world::clump::{place_pebbles, rotation};
 use crate::error::Result;
-use assemble::{Blocks, BodyKind, Dofs, NONE, assemble, contact_states, residual};
+use assemble::{Blocks, BodyKind, Dofs, NONE, assemble, residual};
 use glam::DVec3;
 use serde::{Deserialize, Serialize};
 use sparse::Factor;
+
+/// The factor is renewed when an iteration reduces the largest ratio by less than this
+/// (module doc, step 2).
+const STALL: f64 = 0.5;
 
 /// The relative raise of the stiffness's diagonal (module doc, step 2).
 const SHIFT: f64 = 1e-9;
@@ -201,8 +211,6 @@ pub struct Workspace {
     r: Vec<f64>,
     dq: Vec<f64>,
     scale: Vec<(f64, f64)>,
-    states: Vec<u8>,
-    states_now: Vec<u8>,
 }
 
 impl World {
@@ -232,6 +240,10 @@ impl World {
             return out;
         }
         self.close_explicit_ledger();
+        // The forces of the current state: whatever changed it since the last force
+        // step (a corrosion increment scales the bonds' forces) reaches the balls here,
+        // as it would in the next cycle's force step.
+        self.forces(0.0);
         ws.dofs = Dofs::of(self);
         let cracks = self.cracks.len();
         let analyses0 = ws.factor.analyses;
@@ -241,6 +253,12 @@ impl World {
             residual(self, &ws.dofs, &mut ws.r, &mut ws.scale);
             out.ratios = self.implicit_ratios(ws);
             if out.ratios.iter().all(|&x| x <= set.tolerance) {
+                // The static state found: now its bonds are tested (a force step with
+                // no increment); one that fails hands over to the cycle.
+                self.forces(0.0);
+                if self.cracks.len() != cracks {
+                    out.fallback = Some(Fallback::Crack);
+                }
                 break;
             }
             if out.iterations >= set.max_iterations {
@@ -248,13 +266,11 @@ impl World {
                 break;
             }
             let worst = out.ratios.iter().copied().fold(0.0, f64::max);
-            contact_states(self, &mut ws.states_now);
-            if !fresh || ws.states_now != ws.states || worst > 0.25 * last {
+            if !fresh || worst > STALL * last {
                 if let Err(f) = self.refactor(ws) {
                     out.fallback = Some(f);
                     break;
                 }
-                std::mem::swap(&mut ws.states, &mut ws.states_now);
                 out.factorisations += 1;
                 fresh = true;
             }
@@ -265,12 +281,10 @@ impl World {
                 out.fallback = Some(Fallback::Singular);
                 break;
             }
+            self.hold_bonds = true;
             self.apply_increment(ws);
+            self.hold_bonds = false;
             out.iterations += 1;
-            if self.cracks.len() != cracks {
-                out.fallback = Some(Fallback::Crack);
-                break;
-            }
         }
         out.analyses = (ws.factor.analyses - analyses0) as u32;
         out

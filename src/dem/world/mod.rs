@@ -177,6 +177,10 @@ pub struct World {
     pub(crate) clump_loads: Vec<clump::ClumpLoad>,
     #[serde(skip)]
     pub(crate) implicit: crate::dem::implicit::Workspace,
+    /// While set, the force step tests no bond for failure (the implicit solve's
+    /// iterates, [`crate::dem::implicit`]); never set between calls.
+    #[serde(skip)]
+    pub(crate) hold_bonds: bool,
 }
 
 impl World {
@@ -208,6 +212,7 @@ impl World {
             bond_keys: Vec::new(),
             clump_loads: Vec::new(),
             implicit: Default::default(),
+            hold_bonds: false,
         }
     }
 
