@@ -37,7 +37,7 @@
 //! in [`crate::dem::equilibrium`]).
 
 use crate::dem::equilibrium::{Criterion, Equilibration, EquilibriumTest, Ratios};
-use crate::dem::implicit::{Fallback, ImplicitSettings};
+use crate::dem::implicit::{Fallback, ImplicitCounts, ImplicitSettings};
 use crate::dem::world::{Crack, World};
 use crate::error::{Error, Result};
 use crate::laws::parallel_bond::{self, FailureMode};
@@ -355,6 +355,9 @@ pub struct PscState {
     pub dem_start: u64,
     /// Every equilibrium reached so far: cycles and ratios.
     pub equilibria: Vec<(u64, Ratios)>,
+    /// The world's implicit-solve counts when this state was seen (restored on resume).
+    #[serde(default, skip_serializing_if = "ImplicitCounts::is_zero")]
+    pub implicit: ImplicitCounts,
 }
 
 /// [`run_psc_until`], optionally resumed, with the loop state shown to the observer.
@@ -381,6 +384,9 @@ pub fn run_psc_from(
     }
     let mut active = Vec::new();
     let mut skip_equilibrium = resume.is_some();
+    if let Some(r) = &resume {
+        world.implicit_counts = r.implicit;
+    }
     let mut s = resume.unwrap_or_else(|| PscState {
         steps: 0,
         dt_fis: 0.0,
@@ -388,6 +394,7 @@ pub fn run_psc_from(
         cracks_seen: world.cracks.len(),
         dem_start: world.step,
         equilibria: Vec::new(),
+        implicit: world.implicit_counts,
     });
     let test = settings.equilibrium_test();
     let outcome = |world: &World, end, s: &mut PscState| PscOutcome {
@@ -405,6 +412,7 @@ pub fn run_psc_from(
             if ok {
                 s.equilibria.push((eq.cycles, eq.ratios));
             }
+            s.implicit = world.implicit_counts;
             let stop = observer(world, ok, &s);
             if !ok {
                 return Ok(outcome(world, PscEnd::Failure, &mut s));

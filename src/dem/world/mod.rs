@@ -162,12 +162,10 @@ pub struct World {
     pub dt_prev: f64,
     /// Forces are consistent with the positions (set by [`World::prepare`]).
     pub initialized: bool,
-    /// What the implicit equilibrium has done so far ([`crate::dem::implicit`]); absent
-    /// from files (and from the physics fingerprint's hash) while it has done nothing.
-    #[serde(
-        default,
-        skip_serializing_if = "crate::dem::implicit::ImplicitCounts::is_zero"
-    )]
+    /// What the implicit equilibrium has done so far ([`crate::dem::implicit`]). Not
+    /// part of the world's files (a count, not state): the PSC loop keeps it in its
+    /// resumable state ([`crate::dem::corrosion::PscState::implicit`]).
+    #[serde(skip)]
     pub implicit_counts: crate::dem::implicit::ImplicitCounts,
     #[serde(skip)]
     pub(crate) spare: ContactList,
