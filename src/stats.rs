@@ -1,14 +1,18 @@
 //! General statistics, a low leaf (it imports only [`crate::rng`]): sample summaries
 //! with a 95 % t interval, Welch's t test of a difference of means, a one-sample t test,
-//! percentile bootstrap intervals with a fixed seed (the crate's own generator), and the
-//! least-squares line with its covariance. The studies ([`crate::study`]) and the PSC
+//! percentile bootstrap intervals with a fixed seed (the crate's own generator), the
+//! least-squares line with its covariance, the standard normal distribution, the runs
+//! a two-sided test needs for a given power (two means, one mean, two proportions, one
+//! proportion) and the equivalence test of a difference of means (TOST). The studies ([`crate::study`]) and the PSC
 //! calibration ([`crate::procedure::calibrate`]) use them.
 //!
 //! Student's t distribution is computed here from the regularised incomplete beta
 //! function (continued fraction, modified Lentz; `ln Γ` from `libm`):
 //! `P(T ≤ t) = 1 − ½ I_{ν/(ν+t²)}(ν/2, ½)` for `t ≥ 0`, and its quantile by bisection.
 //! The unit tests check it against closed forms (ν = 1, 2, 3) and the Welch degrees of
-//! freedom against a hand-computed example.
+//! freedom against a hand-computed example; the normal quantiles against printed
+//! tables, the sample sizes against their closed forms, hand computations and Cohen's
+//! table, the TOST against a hand computation at two degrees of freedom.
 
 use crate::rng::Rng;
 use serde::Serialize;
@@ -358,6 +362,217 @@ impl LineFit {
     }
 }
 
+/// `Φ(x)`, the standard normal distribution function, `½ erfc(−x/√2)` (`libm`).
+pub fn normal_cdf(x: f64) -> f64 {
+    0.5 * libm::erfc(-x / std::f64::consts::SQRT_2)
+}
+
+/// The `p` quantile of the standard normal (bisection on [`normal_cdf`] in the lower
+/// half, where `erfc` keeps its relative precision, to 1e-15; the upper half by
+/// symmetry). NaN outside (0, 1).
+pub fn normal_quantile(p: f64) -> f64 {
+    if !(p > 0.0 && p < 1.0) {
+        return f64::NAN;
+    }
+    if p > 0.5 {
+        return -normal_quantile(1.0 - p);
+    }
+    let (mut lo, mut hi) = (-40.0, 0.0);
+    for _ in 0..200 {
+        let mid = 0.5 * (lo + hi);
+        if normal_cdf(mid) < p {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+        if hi - lo <= 1e-15 {
+            break;
+        }
+    }
+    0.5 * (lo + hi)
+}
+
+/// Runs per group that a two-sided test at level `alpha` needs for power `power` at a
+/// given effect ([`n_two_means`], [`n_one_mean`]).
+#[derive(Clone, Copy, Debug, Serialize, PartialEq)]
+pub struct SampleSize {
+    /// The normal approximation, a real number: `(z_{1−α/2} + z_{power})² V / Δ²`
+    /// (infinite when Δ = 0, NaN when a variance is not finite).
+    pub normal: f64,
+    /// The same with the normal quantiles replaced by t quantiles at the degrees of
+    /// freedom of that size (Welch-Satterthwaite for two groups, n − 1 for one),
+    /// iterated to a fixed point and rounded up; at least 2. None when the normal size
+    /// is not finite. Within one run of the exact noncentral-t size at the tabulated
+    /// points (unit tests: Cohen's table).
+    pub t_corrected: Option<u64>,
+}
+
+/// `(z_{1−α/2} + z_{power})²`.
+fn z_factor(alpha: f64, power: f64) -> f64 {
+    (normal_quantile(1.0 - 0.5 * alpha) + normal_quantile(power)).powi(2)
+}
+
+/// The t-corrected size: iterate `n ← (t_{1−α/2, ν(n)} + t_{power, ν(n)})² V / Δ²` from
+/// the normal size `n0` (at least 2) to a fixed point, then round up.
+fn t_corrected(n0: f64, v_over_d2: f64, alpha: f64, power: f64, df: impl Fn(f64) -> f64) -> u64 {
+    let mut n = n0.max(2.0);
+    for _ in 0..500 {
+        let nu = df(n);
+        let next = (t_quantile(1.0 - 0.5 * alpha, nu) + t_quantile(power, nu)).powi(2) * v_over_d2;
+        let next = next.max(2.0);
+        let done = (next - n).abs() < 1e-9;
+        n = next;
+        if done {
+            break;
+        }
+    }
+    (libm::ceil(n - 1e-9) as u64).max(2)
+}
+
+fn sample_size(
+    normal: f64,
+    v_over_d2: f64,
+    alpha: f64,
+    power: f64,
+    df: impl Fn(f64) -> f64,
+) -> SampleSize {
+    SampleSize {
+        normal,
+        t_corrected: normal
+            .is_finite()
+            .then(|| t_corrected(normal, v_over_d2, alpha, power, df)),
+    }
+}
+
+/// Runs per group (equal groups) for a two-sided test of a difference of means `diff`
+/// between groups of variances `var_a`, `var_b` at level `alpha` with power `power`:
+/// the normal approximation to Welch's test, `n = (z_{1−α/2} + z_{power})² (σ_a² +
+/// σ_b²) / Δ²` (with equal variances `2 (z + z)² / d²`, d = Δ/σ), and its t correction.
+pub fn n_two_means(diff: f64, var_a: f64, var_b: f64, alpha: f64, power: f64) -> SampleSize {
+    let v = var_a + var_b;
+    let v_over_d2 = v / (diff * diff);
+    let normal = if !(v.is_finite() && diff.is_finite()) {
+        f64::NAN
+    } else if diff == 0.0 {
+        f64::INFINITY
+    } else {
+        z_factor(alpha, power) * v_over_d2
+    };
+    let df = |n: f64| v * v * (n - 1.0) / (var_a * var_a + var_b * var_b);
+    sample_size(normal, v_over_d2, alpha, power, df)
+}
+
+/// Runs for a two-sided one-sample test of a mean `diff` away from the null value, of
+/// variance `var`: `n = (z_{1−α/2} + z_{power})² σ² / Δ²`, and its t correction (ν = n − 1).
+pub fn n_one_mean(diff: f64, var: f64, alpha: f64, power: f64) -> SampleSize {
+    let v_over_d2 = var / (diff * diff);
+    let normal = if !(var.is_finite() && diff.is_finite()) {
+        f64::NAN
+    } else if diff == 0.0 {
+        f64::INFINITY
+    } else {
+        z_factor(alpha, power) * v_over_d2
+    };
+    sample_size(normal, v_over_d2, alpha, power, |n| n - 1.0)
+}
+
+/// Runs per group (equal groups) for the two-sided test of two proportions `p1`, `p2` at
+/// level `alpha` with power `power`, the standard formula without continuity correction:
+/// `n = [z_{1−α/2} √(2 p̄ q̄) + z_{power} √(p₁q₁ + p₂q₂)]² / (p₁ − p₂)²`, `p̄ = (p₁ + p₂)/2`,
+/// `q = 1 − p`. Infinite when `p1 = p2`; NaN outside [0, 1].
+pub fn n_two_proportions(p1: f64, p2: f64, alpha: f64, power: f64) -> f64 {
+    if !((0.0..=1.0).contains(&p1) && (0.0..=1.0).contains(&p2)) {
+        return f64::NAN;
+    }
+    if p1 == p2 {
+        return f64::INFINITY;
+    }
+    let pm = 0.5 * (p1 + p2);
+    let a = normal_quantile(1.0 - 0.5 * alpha) * (2.0 * pm * (1.0 - pm)).sqrt();
+    let b = normal_quantile(power) * (p1 * (1.0 - p1) + p2 * (1.0 - p2)).sqrt();
+    (a + b).powi(2) / (p1 - p2).powi(2)
+}
+
+/// Runs for the two-sided test of one proportion `p` against `p0` at level `alpha` with
+/// power `power` (normal approximation): `n = [z_{1−α/2} √(p₀q₀) + z_{power} √(p q)]² /
+/// (p − p₀)²`. Infinite when `p = p0`; NaN outside [0, 1] or for `p0` not in (0, 1).
+pub fn n_one_proportion(p: f64, p0: f64, alpha: f64, power: f64) -> f64 {
+    if !((0.0..=1.0).contains(&p) && p0 > 0.0 && p0 < 1.0) {
+        return f64::NAN;
+    }
+    if p == p0 {
+        return f64::INFINITY;
+    }
+    let a = normal_quantile(1.0 - 0.5 * alpha) * (p0 * (1.0 - p0)).sqrt();
+    let b = normal_quantile(power) * (p * (1.0 - p)).sqrt();
+    (a + b).powi(2) / (p - p0).powi(2)
+}
+
+/// An equivalence test of `mean(b) − mean(a)` by two one-sided tests (TOST, Welch's
+/// standard error and degrees of freedom) with margin δ: H₀ `Δ ≤ −δ` or `Δ ≥ δ` against
+/// `|Δ| < δ`.
+#[derive(Clone, Copy, Debug, Serialize, PartialEq)]
+pub struct Tost {
+    /// The observed difference `mean(b) − mean(a)`.
+    pub diff: f64,
+    /// Its standard error `√(s_a²/n_a + s_b²/n_b)`.
+    pub se: f64,
+    /// Welch-Satterthwaite degrees of freedom.
+    pub df: f64,
+    /// The margin δ.
+    pub margin: f64,
+    /// p of the lower test (H₀ `Δ ≤ −δ`): `1 − T((Δ + δ)/se)`.
+    pub p_lower: f64,
+    /// p of the upper test (H₀ `Δ ≥ δ`): `T((Δ − δ)/se)`.
+    pub p_upper: f64,
+    /// The TOST p-value, the larger of the two.
+    pub p: f64,
+    /// The level the test was read at.
+    pub alpha: f64,
+    /// `p < alpha`: no difference as large as δ.
+    pub equivalent: bool,
+    /// The smallest margin the test accepts at `alpha`: `|Δ| + t_{1−α, ν} se` (the
+    /// farther end of the 1 − 2α interval of Δ): "no difference larger than this".
+    pub bound: f64,
+}
+
+/// TOST from the two groups' summaries (sizes at least 2, not both variances zero,
+/// margin positive); none otherwise.
+pub fn tost_summary(a: &Sample, b: &Sample, margin: f64, alpha: f64) -> Option<Tost> {
+    let positive = |x: f64| x.is_finite() && x > 0.0;
+    if a.n < 2 || b.n < 2 || !positive(margin) || !(positive(alpha) && alpha < 0.5) {
+        return None;
+    }
+    let (na, nb) = (a.n as f64, b.n as f64);
+    let (va, vb) = (a.sd * a.sd / na, b.sd * b.sd / nb);
+    if !positive(va + vb) {
+        return None;
+    }
+    let se = (va + vb).sqrt();
+    let df = welch_df(va, na, vb, nb);
+    let diff = b.mean - a.mean;
+    let p_lower = 1.0 - t_cdf((diff + margin) / se, df);
+    let p_upper = t_cdf((diff - margin) / se, df);
+    let p = p_lower.max(p_upper);
+    Some(Tost {
+        diff,
+        se,
+        df,
+        margin,
+        p_lower,
+        p_upper,
+        p,
+        alpha,
+        equivalent: p < alpha,
+        bound: diff.abs() + t_quantile(1.0 - alpha, df) * se,
+    })
+}
+
+/// TOST of `mean(b) − mean(a)` over the finite values (as [`tost_summary`]).
+pub fn tost(a: &[f64], b: &[f64], margin: f64, alpha: f64) -> Option<Tost> {
+    tost_summary(&sample(a), &sample(b), margin, alpha)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -467,5 +682,123 @@ mod tests {
         let var_a = 0.35 * (0.25 + 2.25 / 5.0);
         assert!((f.covariance[0] - var_a).abs() < 1e-14);
         assert!((f.covariance[1] + 1.5 * 0.35 / 5.0).abs() < 1e-14);
+    }
+
+    #[test]
+    fn normal_quantiles_match_the_tables() {
+        // Printed tables (to 16 digits): z₀.₉₇₅, z₀.₈, z₀.₉₅, z₀.₉₉₅.
+        for (p, z) in [
+            (0.975, 1.959_963_984_540_054),
+            (0.8, 0.841_621_233_572_914_3),
+            (0.95, 1.644_853_626_951_472_2),
+            (0.995, 2.575_829_303_548_901),
+        ] {
+            assert!((normal_quantile(p) - z).abs() < 1e-12, "{p}");
+            assert!((normal_quantile(1.0 - p) + z).abs() < 1e-12, "{p}");
+            assert!((normal_cdf(z) - p).abs() < 1e-14, "{p}");
+        }
+        assert!(normal_quantile(0.5).abs() < 1e-15);
+        assert!(normal_quantile(0.0).is_nan() && normal_quantile(1.0).is_nan());
+    }
+
+    #[test]
+    fn two_means_sample_size_matches_the_closed_form_and_cohens_table() {
+        // Closed form at d = 1 (σ = 1 in both groups, Δ = 1): n = 2 (z₀.₉₇₅ + z₀.₈)² =
+        // 2 (1.959964 + 0.841621)² = 15.698.
+        let z = 1.959_963_984_540_054 + 0.841_621_233_572_914_3;
+        let s = n_two_means(1.0, 1.0, 1.0, 0.05, 0.8);
+        assert!((s.normal - 2.0 * z * z).abs() < 1e-10, "{}", s.normal);
+        assert!((s.normal - 15.698).abs() < 1e-3);
+        // Scale free: Δ = 3, σ = 3 is d = 1 again; unequal variances add.
+        let s3 = n_two_means(-3.0, 9.0, 9.0, 0.05, 0.8);
+        assert!((s3.normal - s.normal).abs() < 1e-10);
+        let u = n_two_means(2.0, 1.0, 3.0, 0.05, 0.8);
+        assert!((u.normal - z * z * 4.0 / 4.0).abs() < 1e-10);
+        // Cohen (1988), Table 2.4.1, two-tailed α = 0.05, power 0.80: n per group 17 at
+        // d = 1.0, 26 at d = 0.8, 64 at d = 0.5 (the exact noncentral-t sizes: power
+        // 0.807, 0.807, 0.801 there and 0.781, 0.791, 0.795 one run below); the
+        // t-corrected approximation gives the same integers.
+        for (d, n) in [(1.0, 17), (0.8, 26), (0.5, 64)] {
+            let s = n_two_means(d, 1.0, 1.0, 0.05, 0.8);
+            assert_eq!(s.t_corrected, Some(n), "d = {d}: {s:?}");
+        }
+        // No effect: no size suffices.
+        let z0 = n_two_means(0.0, 1.0, 1.0, 0.05, 0.8);
+        assert!(z0.normal.is_infinite() && z0.t_corrected.is_none());
+        assert!(n_two_means(1.0, f64::NAN, 1.0, 0.05, 0.8).normal.is_nan());
+    }
+
+    #[test]
+    fn one_mean_sample_size_matches_the_closed_form() {
+        // n = (z₀.₉₇₅ + z₀.₈)² σ²/Δ² = 7.849 at Δ = σ; t-corrected 10, the exact
+        // noncentral-t size at d = 1 (power 0.803 at n = 10, 0.748 at 9; by quadrature of
+        // the noncentral t, done by hand for this check).
+        let z = 1.959_963_984_540_054 + 0.841_621_233_572_914_3;
+        let s = n_one_mean(0.5, 0.25, 0.05, 0.8);
+        assert!((s.normal - z * z).abs() < 1e-10);
+        assert_eq!(s.t_corrected, Some(10));
+    }
+
+    #[test]
+    fn proportion_sample_sizes_match_hand_computations() {
+        // 0.6 against 0.4: p̄ = 0.5, √(2 p̄ q̄) = √0.5, √(p₁q₁ + p₂q₂) = √0.48;
+        // n = (1.959964 √0.5 + 0.841621 √0.48)² / 0.04 = (1.385904 + 0.583087)² / 0.04
+        // = 96.92 per group (97, the textbook uncorrected value).
+        let n = n_two_proportions(0.6, 0.4, 0.05, 0.8);
+        let h = (1.959_963_984_540_054 * 0.5f64.sqrt() + 0.841_621_233_572_914_3 * 0.48f64.sqrt())
+            .powi(2)
+            / 0.04;
+        assert!((n - h).abs() < 1e-10 && (n - 96.92).abs() < 5e-3, "{n}");
+        assert_eq!(n_two_proportions(0.4, 0.6, 0.05, 0.8), n);
+        // 1 against 0.6 (a group with no variance): (1.959964 √0.32 + 0.841621 √0.24)²
+        // / 0.16 = (1.108725 + 0.412309)² / 0.16 = 14.46.
+        let n = n_two_proportions(1.0, 0.6, 0.05, 0.8);
+        assert!((n - 14.46).abs() < 5e-3, "{n}");
+        assert!(n_two_proportions(0.3, 0.3, 0.05, 0.8).is_infinite());
+        assert!(n_two_proportions(1.2, 0.3, 0.05, 0.8).is_nan());
+        // One proportion 0.75 against 0.5: (1.959964 × 0.5 + 0.841621 √0.1875)² / 0.0625
+        // = (0.979982 + 0.364432)² / 0.0625 = 28.92.
+        let n = n_one_proportion(0.75, 0.5, 0.05, 0.8);
+        assert!((n - 28.92).abs() < 5e-3, "{n}");
+        assert!(n_one_proportion(0.5, 0.5, 0.05, 0.8).is_infinite());
+    }
+
+    #[test]
+    fn tost_on_a_hand_example() {
+        // a = {0, 2}, b = {1, 3}: Δ = 1, s² = 2 each, s²/n = 1 each, se = √2, df =
+        // 2² / (1 + 1) = 2, where T(t) = 1/2 + t / (2 √(2 + t²)). Margin 3:
+        // lower t = 4/√2 = 2√2, p = 1/2 − 2√2/(2 √10) = 1/2 − 1/√5 = 0.052786;
+        // upper t = −2/√2 = −√2, p = 1/2 − √2/4 = 0.146447; TOST p = 0.146447.
+        let t = tost(&[0.0, 2.0], &[1.0, 3.0], 3.0, 0.05).unwrap();
+        assert!((t.diff - 1.0).abs() < 1e-15 && (t.se - 2f64.sqrt()).abs() < 1e-15);
+        assert!((t.df - 2.0).abs() < 1e-12);
+        assert!(
+            (t.p_lower - (0.5 - 1.0 / 5f64.sqrt())).abs() < 1e-12,
+            "{t:?}"
+        );
+        assert!(
+            (t.p_upper - (0.5 - 2f64.sqrt() / 4.0)).abs() < 1e-12,
+            "{t:?}"
+        );
+        assert_eq!(t.p, t.p_upper);
+        assert!(!t.equivalent);
+        // The bound: |Δ| + t₀.₉₅,₂ se, t₀.₉₅,₂ = (2p − 1)/√(2p(1 − p)) = 0.9/√0.095:
+        // 1 + √2 × 2.919986 = 5.129483. At that margin the TOST p is α exactly; above it
+        // the two groups are equivalent.
+        let q = 0.9 / 0.095f64.sqrt();
+        assert!(
+            (t.bound - (1.0 + 2f64.sqrt() * q)).abs() < 1e-9,
+            "{}",
+            t.bound
+        );
+        let at = tost(&[0.0, 2.0], &[1.0, 3.0], t.bound, 0.05).unwrap();
+        assert!((at.p - 0.05).abs() < 1e-9, "{}", at.p);
+        assert!(
+            tost(&[0.0, 2.0], &[1.0, 3.0], t.bound * 1.01, 0.05)
+                .unwrap()
+                .equivalent
+        );
+        assert!(tost(&[0.0, 2.0], &[1.0, 3.0], 0.0, 0.05).is_none());
+        assert!(tost(&[0.0], &[1.0, 3.0], 1.0, 0.05).is_none());
     }
 }
