@@ -9,6 +9,9 @@
 //!   the scenario hash is the same);
 //! * `jobs.tsv`: one line per case, `index<TAB>case<TAB>scenario<TAB>out<TAB>hash`
 //!   (paths relative to `DIR`), index 0 to N − 1;
+//! * `logs/`: the tasks' Slurm logs (`#SBATCH --output=logs/%A_%a.log`), created by the
+//!   plan (Slurm opens the output file before the script runs, so the folder must exist
+//!   at submission);
 //! * `slurm.sh`: `sbatch --array=0-(N-1) slurm.sh` (from `DIR`); task k runs line k + 1
 //!   of the job list and writes the case's `done.json`; a task whose case is done exits
 //!   at once, so resubmitting resumes. `BACKFILL_CREEP` names the binary (default
@@ -21,6 +24,10 @@
 use super::spec::Study;
 use crate::error::{Error, Result};
 use std::path::Path;
+
+/// The folder of the tasks' Slurm logs (`#SBATCH --output`), relative to the plan; the
+/// plan creates it.
+pub const LOG_DIR: &str = "logs";
 
 /// Write the plan of `study` into `out`; returns the number of cases.
 pub fn plan(study: &Study, out: &Path) -> Result<usize> {
@@ -43,6 +50,10 @@ pub fn plan(study: &Study, out: &Path) -> Result<usize> {
     }
     let p = out.join("jobs.tsv");
     std::fs::write(&p, jobs).map_err(|e| Error::io(&p, e))?;
+    // Slurm opens a task's --output file before the script runs, so the script's own
+    // `mkdir -p logs` comes too late: the folder must exist when the array is submitted.
+    let logs = out.join(LOG_DIR);
+    std::fs::create_dir_all(&logs).map_err(|e| Error::io(&logs, e))?;
     let n = cases.len();
     let script = format!(
         r#"#!/bin/bash
@@ -56,10 +67,10 @@ pub fn plan(study: &Study, out: &Path) -> Result<usize> {
 #SBATCH --job-name=backfill-study
 #SBATCH --array=0-{last}
 #SBATCH --cpus-per-task=1
-#SBATCH --output=logs/%A_%a.log
+#SBATCH --output={LOG_DIR}/%A_%a.log
 set -euo pipefail
 cd "${{SLURM_SUBMIT_DIR:-$(dirname "$0")}}"
-mkdir -p logs
+mkdir -p {LOG_DIR}
 BIN="${{BACKFILL_CREEP:-backfill-creep}}"
 line=$(awk -F '\t' -v k="$SLURM_ARRAY_TASK_ID" '$1 == k' jobs.tsv)
 [ -n "$line" ] || {{ echo "no job $SLURM_ARRAY_TASK_ID in jobs.tsv" >&2; exit 1; }}
