@@ -62,7 +62,7 @@ enum Command {
     /// A reproduction study: a matrix of creep cases (type x joint angle x seed x stress
     /// fraction x resolution) run in parallel across cases, resumable; writes
     /// DIR/cases/<case>/, study.csv and study.json. Also `study plan`, `study collect`,
-    /// `study report`.
+    /// `study power`, `study report`.
     #[command(args_conflicts_with_subcommands = true)]
     Study {
         /// Study TOML (see examples/study_*.toml).
@@ -335,6 +335,14 @@ enum StudyCommand {
     /// Aggregate the finished cases of DIR into study.csv and study.json.
     Collect {
         /// Study folder (written by `study` or `study plan`).
+        dir: PathBuf,
+    },
+    /// Print the runs per type F1-F3 need for 80 % power at the effects the study in
+    /// DIR observed (its study.toml and study.csv; nothing is rewritten), and the
+    /// equivalence bounds of the measures not resolved: the report's section "Power and
+    /// equivalence", in markdown, on stdout.
+    Power {
+        /// Study folder (or a committed record such as validation/study-paper).
         dir: PathBuf,
     },
     /// Write REPRODUCTION.md with its figures (in reproduction-figures/ beside it).
@@ -868,6 +876,10 @@ fn cmd_study(
                 },
                 dir.display()
             );
+            Ok(())
+        }
+        Some(StudyCommand::Power { dir }) => {
+            print!("{}", study::power::section_of_folder(&dir)?);
             Ok(())
         }
         Some(StudyCommand::Report { dir, report }) => {

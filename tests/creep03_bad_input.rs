@@ -516,6 +516,12 @@ fn the_study_description_passes() {
     "findings.bootstrap_resamples",
     "accepted: 100 to 10000000"
 )]
+#[case::equivalence_margin(
+    "bootstrap_resamples = 1000",
+    "bootstrap_resamples = 1000\nequivalence_margin = 0.0",
+    "findings.equivalence_margin",
+    "0 is out of range; accepted: (0, 10]"
+)]
 #[case::override_typo(
     "creep = { damping = 0.7 }",
     "creep = { dampin = 0.7 }",

@@ -15,7 +15,9 @@
 //!   statistic or a verdict rule fails here until the record is regenerated with
 //!   `study collect`); a negative control moves one cell by 1e-12 of itself and must
 //!   change them;
-//! * REPRODUCTION.md carries those verdicts and every case's hash.
+//! * REPRODUCTION.md carries those verdicts and every case's hash, and (the paper
+//!   study) the section "Power and equivalence" that `study power` prints from the
+//!   record (issue 29, point 1).
 //!
 //! It is a consistency check of a record, not an oracle of truth: the report is what the
 //! model gives. The numbers VALIDATION.md quotes from the study are recorded here
@@ -218,6 +220,45 @@ fn the_committed_study_is_the_shipped_preset_and_its_findings_recompute() {
             rec(&format!("{id}_c{k}_i"), *a as f64);
             rec(&format!("{id}_c{k}_ii"), *b as f64);
         }
+    }
+
+    // The power table and the equivalence bounds (issue 29, point 1), as `study power`
+    // prints them from the record: REPRODUCTION.md carries that section verbatim.
+    let settings = &study::load_folder(&root().join("validation/study-paper"))
+        .unwrap()
+        .spec
+        .findings;
+    let section = study::power::section_md(&found, settings, Path::new("validation/study-paper"));
+    let md = std::fs::read_to_string(root().join("REPRODUCTION.md")).unwrap();
+    assert!(
+        md.contains(&section),
+        "REPRODUCTION.md lacks the power section as `backfill-creep study power \
+         validation/study-paper` prints it:\n{section}"
+    );
+    let mut k_of: std::collections::BTreeMap<String, usize> = Default::default();
+    for r in study::power::power_table(&found) {
+        let id = format!("{}.{}", r.reading, r.finding.to_lowercase());
+        let k = k_of.entry(id.clone()).or_default();
+        rec(&format!("power.{id}_r{k}_n_normal"), r.n_normal);
+        rec(
+            &format!("power.{id}_r{k}_n"),
+            r.n_runs.map_or(f64::NAN, |n| n as f64),
+        );
+        rec(&format!("power.{id}_r{k}_d"), r.d);
+        *k += 1;
+    }
+    let mut k_of: std::collections::BTreeMap<String, usize> = Default::default();
+    for e in study::power::equivalence_table(&found, settings) {
+        let id = format!("{}.{}", e.reading, e.finding.to_lowercase());
+        let k = k_of.entry(id.clone()).or_default();
+        rec(&format!("equivalence.{id}_e{k}_margin"), e.tost.margin);
+        rec(&format!("equivalence.{id}_e{k}_p"), e.tost.p);
+        rec(&format!("equivalence.{id}_e{k}_bound"), e.tost.bound);
+        rec(
+            &format!("equivalence.{id}_e{k}_bound_over_i"),
+            e.tost.bound / e.type_i_mean.abs(),
+        );
+        *k += 1;
     }
 }
 

@@ -217,6 +217,11 @@ fn count(rows: &[&CaseRow], ty: &str, p: impl Fn(&CaseRow) -> bool) -> usize {
         .count()
 }
 
+/// F2's null of `|axial| / lateral` (the claim: below it).
+pub const F2_LATERAL_NULL: f64 = 1.0;
+/// F2's null of `|axial| / (ε_a H)` (the claim: below it).
+pub const F2_SHORTENING_NULL: f64 = 0.5;
+
 /// The common point "onset".
 const ONSET: &str = "onset of instability (last equilibrium before failure)";
 /// The common point "end".
@@ -324,7 +329,7 @@ fn f2_axial_small(g: &Group) -> Finding {
             ONSET,
             "ratio",
             |r| r.axial_over_lateral_onset,
-            1.0,
+            F2_LATERAL_NULL,
             false,
             s,
         ),
@@ -334,7 +339,7 @@ fn f2_axial_small(g: &Group) -> Finding {
             ONSET,
             "ratio",
             |r| r.axial_over_shortening_onset,
-            0.5,
+            F2_SHORTENING_NULL,
             false,
             s,
         ),

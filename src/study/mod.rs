@@ -10,6 +10,8 @@
 //!   read the same files);
 //! * the statistics (t distribution, Welch's t, bootstrap) are the crate's [`crate::stats`];
 //! * [`findings`]: F1-F5 at stated common points;
+//! * [`power`]: the runs per type F1-F3 need for 80 % power at the observed effects,
+//!   and equivalence bounds (TOST) of the measures not resolved (`study power DIR`);
 //! * [`report`]: REPRODUCTION.md and its figures (`study report DIR`).
 //!
 //! Folder of a study: `study.toml` + `base_scenario.toml` (the study, resolved),
@@ -18,6 +20,7 @@
 
 pub mod findings;
 pub mod plan;
+pub mod power;
 pub mod report;
 pub mod run;
 pub mod spec;

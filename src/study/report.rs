@@ -1,5 +1,6 @@
 //! `backfill-creep study report DIR [--report PATH]`: REPRODUCTION.md (default
-//! `DIR/REPRODUCTION.md`) with the verdicts, the tables of every finding, the cases with
+//! `DIR/REPRODUCTION.md`) with the verdicts, the tables of every finding, the power
+//! table and equivalence bounds of [`super::power`], the cases with
 //! their scenario hashes and the crate version, and figures in a folder of their own
 //! beside it (`reproduction-figures/`):
 //!
@@ -591,6 +592,11 @@ pub fn write_report(
     head_md(j, dir, &mut md);
     verdicts_md(j, first, &mut md);
     static_fatigue_md(&sf, &mut md);
+    md.push_str(&super::power::section_md(
+        &j.findings,
+        &study.spec.findings,
+        dir,
+    ));
     cases_md(&j.rows, &mut md);
     std::fs::write(&report, md).map_err(|e| Error::io(&report, e))?;
     Ok(report)

@@ -20,6 +20,7 @@
 //! alpha = 0.05                        # significance level of every verdict
 //! bootstrap_resamples = 10000
 //! bootstrap_seed = 1
+//! equivalence_margin = 0.5            # TOST margin, a fraction of the Type-I mean
 //! ```
 //!
 //! A case is one creep run: type × joint angle × seed × stress fraction × resolution.
@@ -126,6 +127,9 @@ pub struct FindingSettings {
     pub bootstrap_resamples: u64,
     /// Seed of the bootstrap.
     pub bootstrap_seed: u64,
+    /// Margin of the equivalence test of a between-type measure that is not resolved,
+    /// as a fraction of the Type-I mean, in (0, 10] ([`super::power`]).
+    pub equivalence_margin: f64,
 }
 
 impl Default for FindingSettings {
@@ -134,6 +138,7 @@ impl Default for FindingSettings {
             alpha: 0.05,
             bootstrap_resamples: 10_000,
             bootstrap_seed: 1,
+            equivalence_margin: 0.5,
         }
     }
 }
@@ -329,7 +334,7 @@ impl StudySpec {
     /// and resolutions (1 to 3); 1 to [`MAX_ITEMS`] seeds, distinct; each joint angle in
     /// `[0, 90]` degrees; each stress fraction in `(0, 1)`; at most [`MAX_CASES`] cases;
     /// the name of letters, digits, `_`, `-`, `.` (1 to 100); the findings' level in
-    /// `(0, 0.5)` and resamples 100 to 10⁷.
+    /// `(0, 0.5)`, resamples 100 to 10⁷ and the equivalence margin in `(0, 10]`.
     pub fn check(&self, v: &Validator) -> Result<()> {
         if self.version != 1 {
             return Err(v.error(
@@ -389,6 +394,11 @@ impl StudySpec {
             self.findings.bootstrap_resamples,
             100,
             10_000_000,
+        )?;
+        vf.real(
+            "equivalence_margin",
+            self.findings.equivalence_margin,
+            Range::open_closed(0.0, 10.0),
         )?;
         Ok(())
     }
