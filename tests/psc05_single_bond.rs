@@ -276,6 +276,12 @@ fn implicit_equilibrium_time_to_failure_matches_quadrature() {
             w.implicit_counts
         );
         assert!(against.abs() < 1e-4, "{against} from the explicit loop");
+        let tag = (level * 10.0) as u32;
+        measured::record(&format!("psc05_single_bond.implicit_err_{tag}"), err);
+        measured::record(
+            &format!("psc05_single_bond.implicit_vs_explicit_{tag}"),
+            against,
+        );
         assert_eq!(out.end, PscEnd::Failure);
         assert!(err.abs() < 5e-3, "error {err} at P/Pc = {level}");
         assert!(w.implicit_counts.converged > 0);
