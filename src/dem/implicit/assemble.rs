@@ -10,9 +10,6 @@ use glam::{DMat3, DVec3};
 /// "No body": a ball end fixed in all six degrees of freedom, or a wall that does not move.
 pub(crate) const NONE: u32 = u32::MAX;
 
-/// Sliding contacts keep their sticking shear stiffness in the iteration matrix.
-pub(crate) const STICK_TANGENT: bool = false;
-
 /// A 6 × 6 block, row-major.
 pub(crate) type Block = [[f64; 6]; 6];
 
@@ -201,6 +198,19 @@ fn split(n: DVec3, kn: f64, ks: f64) -> DMat3 {
     nn * (kn - ks) + DMat3::IDENTITY * ks
 }
 
+/// The shear tangent of a sliding contact: `k_s` across the slip direction `t` (the
+/// shear force's) in the contact plane, nothing along it, `k_s (I − n nᵀ − t tᵀ)`.
+fn slide_tangent(n: DVec3, fs: DVec3, ks: f64) -> DMat3 {
+    let f = fs - n * fs.dot(n);
+    let len = f.length();
+    if len == 0.0 {
+        return DMat3::ZERO;
+    }
+    let t = f / len;
+    let outer = |a: DVec3| DMat3::from_cols(a * a.x, a * a.y, a * a.z);
+    (DMat3::IDENTITY - outer(n) - outer(t)) * ks
+}
+
 /// One ball-ball or ball-wall element of the stiffness, with its ends.
 struct Element {
     ends: [Option<End>; 2],
@@ -230,9 +240,12 @@ fn elements(w: &World, dofs: &Dofs, mut visit: impl FnMut(Element)) {
         let overlap = b.radius[i] + b.radius[j] - dist;
         let xc = b.pos[i] + n * (b.radius[i] - 0.5 * overlap);
         let (mut kn, mut ks) = (0.0, 0.0);
+        let mut sliding = DMat3::ZERO;
         if r.active {
             kn += r.params.kn;
-            if STICK_TANGENT || !r.slipping {
+            if r.slipping {
+                sliding = slide_tangent(n, r.fs, r.params.ks);
+            } else {
                 ks += r.params.ks;
             }
         }
@@ -253,7 +266,7 @@ fn elements(w: &World, dofs: &Dofs, mut visit: impl FnMut(Element)) {
         }
         visit(Element {
             ends,
-            c: split(n, kn, ks),
+            c: split(n, kn, ks) + sliding,
             d: rot,
         });
     }
@@ -267,16 +280,16 @@ fn elements(w: &World, dofs: &Dofs, mut visit: impl FnMut(Element)) {
         let (n, h) = wall.geometry(b.pos[i]);
         let overlap = b.radius[i] - h;
         let xc = b.pos[i] - n * (b.radius[i] - 0.5 * overlap);
-        let ks = if r.slipping && !STICK_TANGENT {
-            0.0
+        let (ks, sliding) = if r.slipping {
+            (0.0, slide_tangent(n, r.fs, r.params.ks))
         } else {
-            r.params.ks
+            (r.params.ks, DMat3::ZERO)
         };
         let wb = dofs.wall_body[wi];
         let wall_end = (wb != NONE).then(|| End::wall(wb, wall.normal));
         visit(Element {
             ends: [end(i, xc, 1.0), wall_end],
-            c: split(n, r.params.kn, ks),
+            c: split(n, r.params.kn, ks) + sliding,
             d: DMat3::ZERO,
         });
     }

@@ -18,10 +18,14 @@
 //! ```text
 //! C = k_n n nᵀ + k_s (I − n nᵀ),
 //! k_n = k_n,lin [active] + k̄_n Ā [bonded],   k_s = k_s,lin [active, sticking] + k̄_s Ā [bonded]
+//! (+ k_s,lin (I − n nᵀ − t tᵀ) for a sliding contact)
 //! ```
 //!
-//! (linear contact `[crate::laws::linear]`: a sliding contact keeps its normal stiffness
-//! and its friction force enters through the residual; an open one carries nothing;
+//! (linear contact [`crate::laws::linear`]: a sliding contact keeps its normal stiffness
+//! and, in the contact plane, its shear stiffness across the slip direction `t` only,
+//! `k_s (I − n nᵀ − t tᵀ)` (the tangent of Coulomb sliding at the cone, where the force's
+//! size is held at `μ F_n` and only its direction turns); its friction force enters
+//! through the residual; an open contact carries nothing;
 //! parallel bond [`crate::laws::parallel_bond`] at its current radius R̄). The bond's
 //! moment on B changes by `ΔM = −D (θ_B − θ_A)` with `D = k̄_s J̄ n nᵀ + k̄_n Ī (I − n nᵀ)`
 //! (twist and bending). With `δ = G q` the element stiffness is `Gᵀ C G` plus the `D`
@@ -45,9 +49,15 @@
 //!    load and far above the increment bound below when it does; every other mode
 //!    converges at the rate 1e-9 per iteration. A degree of freedom with no stiffness
 //!    at all (a ball's spin about the line of its only contacts) is pinned when it carries
-//!    no load. The factor is
-//!    refreshed when a contact changed state (opened, closed, started or stopped
-//!    slipping) or the residual fell by less than a factor 4 in an iteration.
+//!    no load. The factor is made at the first iteration and renewed only when an
+//!    iteration reduces the largest ratio by less than a factor 2 (sliding contacts
+//!    that stick again, or sticking ones that start to slide, change the tangent from
+//!    iterate to iterate; refreshing at every such change cost a factorisation per
+//!    iteration). Two alternatives were measured and rejected on a test specimen's first
+//!    400 corrosion steps: keeping a sliding contact's full shear stiffness (2.5 times
+//!    the iterations, half the solves unsettled) and giving it none (a third of the
+//!    solves singular: with no shear stiffness a ball sliding at two contacts is a
+//!    mechanism).
 //! 3. The increment is applied *through the force laws*, as one step of the explicit
 //!    cycle whose velocities are `Δq` and whose step is 1: positions, clump poses and the
 //!    servo wall move, the neighbour lists are kept valid, and the contact and bond

@@ -1,0 +1,94 @@
+//! Probe: the PSC loop on a loaded specimen, explicit against implicit, step by step.
+//! `cargo run --profile test --example implicit_probe -- SPECIMEN.json [STEPS]`
+//! (env TOL: the implicit tolerance; MODE: explicit, implicit or both).
+use backfill_creep::dem::corrosion::{Equilibrium, PscSettings, StepControl, run_psc_from};
+use backfill_creep::dem::equilibrium::{Criterion, EquilibriumTest};
+use backfill_creep::dem::implicit::ImplicitSettings;
+use backfill_creep::dem::world::servo::Servo;
+use backfill_creep::specimen::genesis::{self, TOP};
+use glam::DVec3;
+
+fn main() {
+    let path = std::env::args().nth(1).expect("specimen.json");
+    let steps: u64 = std::env::args()
+        .nth(2)
+        .map(|s| s.parse().unwrap())
+        .unwrap_or(300);
+    let mode = std::env::var("MODE").unwrap_or_else(|_| "both".into());
+    let s = genesis::load(std::path::Path::new(&path)).unwrap();
+    let mut w = s.world.clone();
+    w.settings.damping = 0.7;
+    for wall in &mut w.walls {
+        wall.velocity = DVec3::ZERO;
+    }
+    let area = std::f64::consts::PI * s.spec.radius_m.powi(2);
+    w.servos.clear();
+    w.servos.push(Servo::new(TOP as u32, 5.257e6 * area, 0.05));
+    w.prepare().unwrap();
+    let t = EquilibriumTest {
+        criterion: Criterion::Average,
+        average_limit: 1e-4,
+        maximum_limit: 1e-2,
+        min_steps: 10,
+        interval: 50,
+        max_steps: 400_000,
+        settle_after_crack: 0,
+    };
+    assert!(w.equilibrate_by(&t).unwrap().reached);
+    let base = PscSettings {
+        ratio_limit: 1e-4,
+        max_ratio_limit: 1e-2,
+        min_eq_steps: 139,
+        check_interval: 50,
+        max_eq_steps: 20000,
+        control: StepControl::PscFis {
+            divisor: 4,
+            growth: 2.0,
+        },
+        max_psc_steps: steps,
+        density_scaling: true,
+        ..PscSettings::default()
+    };
+    let mut imp = base.clone();
+    imp.min_eq_steps = 10;
+    imp.settle_after_crack = 139;
+    let tol: f64 = std::env::var("TOL")
+        .ok()
+        .map(|s| s.parse().unwrap())
+        .unwrap_or(1e-9);
+    imp.equilibrium = Equilibrium::Implicit(ImplicitSettings {
+        tolerance: tol,
+        ..ImplicitSettings::default()
+    });
+    for (name, set) in [("explicit", base), ("implicit", imp)] {
+        if mode != "both" && mode != name {
+            continue;
+        }
+        let mut x = w.clone();
+        let t0 = std::time::Instant::now();
+        let mut last = 0usize;
+        let out = run_psc_from(&mut x, &set, None, |w, _, st| {
+            if w.cracks.len() != last {
+                last = w.cracks.len();
+                println!(
+                    "{name} step {} psc {:.4e} cracks {}",
+                    st.steps,
+                    w.psc_time,
+                    w.cracks.len()
+                );
+            }
+            false
+        })
+        .unwrap();
+        println!("{name}: {:.2} s", t0.elapsed().as_secs_f64());
+        println!(
+            "{name}: {:?} psc {:.4e} steps {} dem {} cracks {} {:?}",
+            out.end,
+            out.psc_time,
+            out.corrosion_steps,
+            out.dem_steps,
+            x.cracks.len(),
+            x.implicit_counts
+        );
+    }
+}
