@@ -8,46 +8,7 @@
 mod measured;
 use backfill_creep::io::input::scenario;
 
-const TEXT: &str = r#"
-version = 1
-[solver]
-steps = 20000
-damping = 0.7
-[[materials]]
-name = "m"
-density_kg_m3 = 2500.0
-friction = 0.5
-stiffness = { convention = "direct", kn_n_m = 2.0e6, ks_n_m = 1.0e6 }
-[[balls]]
-id = 1
-material = "m"
-position_m = [0.0, 0.0, 0.005]
-radius_m = 0.005
-[[balls]]
-id = 2
-material = "m"
-position_m = [0.0, 0.0, 0.0151]
-radius_m = 0.005
-[[balls]]
-id = 3
-material = "m"
-position_m = [0.0, 0.0, 0.0252]
-radius_m = 0.005
-[[walls]]
-id = 1
-material = "m"
-point_m = [0.0, 0.0, 0.0]
-normal = [0.0, 0.0, 1.0]
-[[walls]]
-id = 2
-material = "m"
-point_m = [0.0, 0.0, 0.031]
-normal = [0.0, 0.0, -1.0]
-[[servos]]
-wall = 2
-target_force_n = 50.0
-velocity_limit_m_s = 0.05
-"#;
+const TEXT: &str = include_str!("../examples/servo_column.toml");
 
 #[test]
 fn servo_wall_holds_the_target_force() {

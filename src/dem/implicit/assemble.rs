@@ -4,6 +4,7 @@
 use crate::dem::contacts::NO_BOND;
 use crate::dem::world::World;
 use crate::dem::world::ball::NO_BODY;
+use crate::dem::world::clump::ClumpLoad;
 use crate::laws::parallel_bond;
 use glam::{DMat3, DVec3};
 
@@ -312,9 +313,10 @@ pub(crate) fn assemble(w: &World, dofs: &Dofs, blocks: &mut Blocks) {
     blocks.keys.dedup();
     blocks.vals.clear();
     blocks.vals.resize(blocks.keys.len(), [[0.0; 6]; 6]);
-    elements(w, dofs, |e| {
-        let ends: Vec<End> = e.ends.iter().flatten().copied().collect();
-        blocks.add(&ends, &e.c, &e.d);
+    elements(w, dofs, |e| match e.ends {
+        [Some(a), Some(b)] => blocks.add(&[a, b], &e.c, &e.d),
+        [Some(a), None] | [None, Some(a)] => blocks.add(&[a], &e.c, &e.d),
+        [None, None] => {}
     });
 }
 
@@ -323,7 +325,13 @@ pub(crate) fn assemble(w: &World, dofs: &Dofs, blocks: &mut Blocks) {
 /// servo wall's target force less the balls' compression on it. Pinned entries are 0.
 /// Also returns, per body, the applied-force scale `A_b` of the ratios and a lever
 /// `ℓ_b` for moments (a ball's radius; a clump's radius of gyration `sqrt(tr I/m)`).
-pub(crate) fn residual(w: &World, dofs: &Dofs, r: &mut Vec<f64>, scale: &mut Vec<(f64, f64)>) {
+pub(crate) fn residual(
+    w: &World,
+    dofs: &Dofs,
+    r: &mut Vec<f64>,
+    scale: &mut Vec<(f64, f64)>,
+    loads: &mut Vec<ClumpLoad>,
+) {
     let b = &w.balls;
     let g = w.settings.gravity;
     r.clear();
@@ -331,9 +339,9 @@ pub(crate) fn residual(w: &World, dofs: &Dofs, r: &mut Vec<f64>, scale: &mut Vec
     scale.clear();
     scale.resize(dofs.bodies(), (0.0, 0.0));
     let mut cursor = 0usize;
-    let mut loads = Vec::new();
+    loads.clear();
     if !w.clumps.is_empty() {
-        w.gather_clump_loads(w.time, &mut loads);
+        w.gather_clump_loads(w.time, loads);
     }
     for (body, kind) in dofs.kind.iter().enumerate() {
         let (f, m, a, lever) = match *kind {

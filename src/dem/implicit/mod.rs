@@ -221,6 +221,12 @@ pub struct Workspace {
     r: Vec<f64>,
     dq: Vec<f64>,
     scale: Vec<(f64, f64)>,
+    /// Degrees of freedom pinned in the last factorisation.
+    pinned: Vec<u8>,
+    /// Clump loads of the last residual.
+    clump_loads: Vec<crate::dem::world::clump::ClumpLoad>,
+    /// Servo walls moved by the last increment: wall, its force before, its step.
+    moved: Vec<(u32, DVec3, DVec3)>,
 }
 
 impl World {
@@ -260,7 +266,13 @@ impl World {
         let mut fresh = false;
         let mut last = f64::INFINITY;
         loop {
-            residual(self, &ws.dofs, &mut ws.r, &mut ws.scale);
+            residual(
+                self,
+                &ws.dofs,
+                &mut ws.r,
+                &mut ws.scale,
+                &mut ws.clump_loads,
+            );
             out.ratios = self.implicit_ratios(ws);
             if out.ratios.iter().all(|&x| x <= set.tolerance) {
                 // The static state found: now its bonds are tested (a force step with
@@ -359,7 +371,8 @@ impl World {
     fn refactor(&self, ws: &mut Workspace) -> std::result::Result<(), Fallback> {
         assemble(self, &ws.dofs, &mut ws.blocks);
         let mut pin_value = 0.0f64;
-        let mut pinned = ws.dofs.pinned.clone();
+        ws.pinned.clone_from(&ws.dofs.pinned);
+        let pinned = &mut ws.pinned;
         for (k, &(col, row)) in ws.blocks.keys.iter().enumerate() {
             if col != row {
                 continue;
@@ -385,7 +398,7 @@ impl World {
             return Err(Fallback::NotCovered);
         }
         ws.factor
-            .factor(&ws.blocks, &pinned, pin_value, SHIFT)
+            .factor(&ws.blocks, &ws.pinned, pin_value, SHIFT)
             .map_err(|_| Fallback::Singular)
     }
 
@@ -447,10 +460,11 @@ impl World {
     }
 
     /// Apply the increment `ws.dq` through the force laws (module doc, step 3).
-    fn apply_increment(&mut self, ws: &Workspace) {
+    fn apply_increment(&mut self, ws: &mut Workspace) {
         let mut load_work = 0.0;
         let mut cursor = 0usize;
-        let mut wall_before = Vec::with_capacity(self.servos.len());
+        let mut wall_before = std::mem::take(&mut ws.moved);
+        wall_before.clear();
         if !self.loads.is_empty() && !self.clumps.is_empty() {
             load_work += self.pebble_load_work(ws);
         }
@@ -497,10 +511,11 @@ impl World {
         }
         self.forces(1.0);
         let mut wall_work = 0.0;
-        for (wi, f0, step) in wall_before {
+        for &(wi, f0, step) in &wall_before {
             let f1 = self.walls[wi as usize].force;
             wall_work += -0.5 * (f0 + f1).dot(step);
         }
+        ws.moved = wall_before;
         self.ledger.work_walls += wall_work;
         self.ledger.work_loads += load_work;
         self.stop_bodies();
