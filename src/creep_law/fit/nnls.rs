@@ -71,6 +71,13 @@ pub(super) fn nnls4(
 
 /// Gaussian elimination with partial pivoting on an `m x (m+1)` augmented system; `None` if
 /// (numerically) singular.
+///
+/// Hand-written, not faer's `partial_piv_lu` (issue 27 point 5): the two agree to
+/// round-off (the KKT property test below passes with either), but the last bits of the
+/// start move the fitted parameters' last bits, and the physics fingerprint hashes a
+/// creep-law fit, so the swap restales every stored record that quotes a fit (the
+/// shipped studies, hours of runs) for no change of any printed number. It is to be made
+/// with the next regeneration of those records (the exact-equilibria default, issue 28).
 fn solve_small(a: &mut [[f64; 5]; 4], m: usize) -> Option<[f64; 4]> {
     let scale = (0..m).map(|i| a[i][i].abs()).fold(0.0, f64::max);
     for c in 0..m {
@@ -95,4 +102,49 @@ fn solve_small(a: &mut [[f64; 5]; 4], m: usize) -> Option<[f64; 4]> {
         x[r] = s / a[r][r];
     }
     Some(x)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::nnls4;
+    use proptest::prelude::*;
+
+    proptest! {
+        /// Oracle: the Karush-Kuhn-Tucker conditions of non-negative least squares, which
+        /// the active-set search does not use. With the gradient `∇ = G c − b`: `∇_j = 0`
+        /// where `c_j > 0`, `∇_j ≥ 0` where `c_j = 0`; and the returned χ² is the residual
+        /// `|y − Σ c_j col_j|²` computed directly. Tolerance 1e-9 of the problem's scale
+        /// (`|b|`, `|y|²`): sums of 12 products and a 4 × 4 solve lose a few 1e-16.
+        #[test]
+        fn nnls4_meets_the_kkt_conditions(
+            cols in proptest::collection::vec(-1.0f64..1.0, 48),
+            y in proptest::collection::vec(-1.0f64..1.0, 12),
+        ) {
+            let col = |j: usize, i: usize| cols[12 * j + i];
+            let mut g = [[0.0; 4]; 4];
+            let mut b = [0.0; 4];
+            for j in 0..4 {
+                for l in 0..4 {
+                    g[j][l] = (0..12).map(|i| col(j, i) * col(l, i)).sum();
+                }
+                b[j] = (0..12).map(|i| col(j, i) * y[i]).sum();
+            }
+            let yy: f64 = y.iter().map(|v| v * v).sum();
+            let (chi2, c) = nnls4(&g, &b, yy, &[None; 4]).expect("a solution");
+            let bscale = b.iter().map(|v| v.abs()).fold(1e-300, f64::max);
+            for j in 0..4 {
+                prop_assert!(c[j] >= 0.0);
+                let grad: f64 = (0..4).map(|l| g[j][l] * c[l]).sum::<f64>() - b[j];
+                if c[j] > 0.0 {
+                    prop_assert!(grad.abs() <= 1e-9 * bscale, "∇{j} = {grad:e} at c = {c:?}");
+                } else {
+                    prop_assert!(grad >= -1e-9 * bscale, "∇{j} = {grad:e} at c = {c:?}");
+                }
+            }
+            let direct: f64 = (0..12)
+                .map(|i| (y[i] - (0..4).map(|j| c[j] * col(j, i)).sum::<f64>()).powi(2))
+                .sum();
+            prop_assert!((chi2 - direct).abs() <= 1e-9 * yy.max(1e-300), "{chi2} vs {direct}");
+        }
+    }
 }
