@@ -50,14 +50,18 @@
 //!    converges at the rate 1e-9 per iteration. A degree of freedom with no stiffness
 //!    at all (a ball's spin about the line of its only contacts) is pinned when it carries
 //!    no load. The factor is made at the first iteration and renewed only when an
-//!    iteration reduces the largest ratio by less than a factor 2 (sliding contacts
-//!    that stick again, or sticking ones that start to slide, change the tangent from
+//!    iteration reduces the largest ratio by less than 10 % (sliding contacts that
+//!    stick again, or sticking ones that start to slide, change the tangent from
 //!    iterate to iterate; refreshing at every such change cost a factorisation per
-//!    iteration). Two alternatives were measured and rejected on a test specimen's first
-//!    400 corrosion steps: keeping a sliding contact's full shear stiffness (2.5 times
-//!    the iterations, half the solves unsettled) and giving it none (a third of the
-//!    solves singular: with no shear stiffness a ball sliding at two contacts is a
-//!    mechanism).
+//!    iteration), or when an increment from an older factor is too large (below; the
+//!    solve is then repeated with a fresh one). A factorisation costs about ten
+//!    iterations, so slow but steady iterations are kept: on a test specimen's first 400
+//!    corrosion steps (`examples/implicit_probe`) renewing at less than a halving took 15
+//!    iterations and 8.9 factorisations per solve, at less than 10 % 33 and 3.1, in two
+//!    thirds of the time. Two alternatives were measured and rejected on the same steps:
+//!    keeping a sliding contact's full shear stiffness (2.5 times the iterations, half
+//!    the solves unsettled) and giving it none (a third of the solves singular: with no
+//!    shear stiffness a ball sliding at two contacts is a mechanism).
 //! 3. The increment is applied *through the force laws*, as one step of the explicit
 //!    cycle whose velocities are `Δq` and whose step is 1: positions, clump poses and the
 //!    servo wall move, the neighbour lists are kept valid, and the contact and bond
@@ -111,7 +115,7 @@ use sparse::Factor;
 
 /// The factor is renewed when an iteration reduces the largest ratio by less than this
 /// (module doc, step 2).
-const STALL: f64 = 0.5;
+const STALL: f64 = 0.9;
 
 /// The relative raise of the stiffness's diagonal (module doc, step 2).
 const SHIFT: f64 = 1e-9;
@@ -130,7 +134,7 @@ impl Default for ImplicitSettings {
     fn default() -> Self {
         ImplicitSettings {
             tolerance: 1e-9,
-            max_iterations: 40,
+            max_iterations: 100,
         }
     }
 }
@@ -288,7 +292,8 @@ impl World {
                 break;
             }
             let worst = out.ratios.iter().copied().fold(0.0, f64::max);
-            if !fresh || worst > STALL * last {
+            let renew = !fresh || worst > STALL * last;
+            if renew {
                 if let Err(f) = self.refactor(ws) {
                     out.fallback = Some(f);
                     break;
@@ -299,6 +304,17 @@ impl World {
             last = worst;
             ws.dq.clone_from(&ws.r);
             ws.factor.solve(&mut ws.dq);
+            if !self.increment_is_small(ws) && !renew {
+                // An older factor: renew it and solve again before calling the state
+                // singular.
+                if let Err(f) = self.refactor(ws) {
+                    out.fallback = Some(f);
+                    break;
+                }
+                out.factorisations += 1;
+                ws.dq.clone_from(&ws.r);
+                ws.factor.solve(&mut ws.dq);
+            }
             if !self.increment_is_small(ws) {
                 out.fallback = Some(Fallback::Singular);
                 break;
