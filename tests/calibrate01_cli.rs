@@ -6,9 +6,12 @@
 //!   calibration.json are recomputed here from trials.csv by the textbook least-squares
 //!   formulas (the oracle: the same numbers by an independent computation, to 1e-9
 //!   relative, round-off of ~15 sums); the figure parses and draws the fit; the
-//!   calibrated β₂ reproduces the target by the fitted line.
+//!   calibrated β₂ reproduces the target by the fitted line. The trials run the faster
+//!   equilibrium option (`eq_wave_floor = "after_crack"`, criterion "both", given by
+//!   `--scenario`): what is checked is the command's arithmetic and files, not the
+//!   equilibrium setting, and the option is a third of the default's cycles.
 //!
-//! Cost: one test-resolution genesis and UCS, three creep runs on two threads (~1-2 min).
+//! Cost: one test-resolution genesis and UCS, three creep runs on two threads (~1 min).
 
 mod measured;
 
@@ -78,6 +81,22 @@ fn read(path: &Path) -> String {
 #[test]
 fn small_calibration_fits_its_trials() {
     let out = out_dir("small");
+    std::fs::create_dir_all(&out).unwrap();
+    let scenario = out.join("fast.toml");
+    // The shipped default scenario with the faster equilibrium option.
+    let base = read(&Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/creep_default.toml"));
+    let fast = base
+        .replacen(
+            "eq_wave_floor = \"every\"",
+            "eq_wave_floor = \"after_crack\"",
+            1,
+        )
+        .replacen("criterion = \"average\"", "criterion = \"both\"", 1);
+    assert!(
+        base.contains("eq_wave_floor = \"every\"") && base.contains("criterion = \"average\""),
+        "examples/creep_default.toml no longer has the two settings"
+    );
+    std::fs::write(&scenario, fast).unwrap();
     let o = bin()
         .args([
             "calibrate-psc",
@@ -96,8 +115,10 @@ fn small_calibration_fits_its_trials() {
             "--no-verify",
             "--jobs",
             "2",
-            "--out",
         ])
+        .arg("--scenario")
+        .arg(&scenario)
+        .arg("--out")
         .arg(&out)
         .output()
         .unwrap();

@@ -16,13 +16,15 @@
 //!   bins of the creep curve (rates computed here from the history), the mean rate of
 //!   the first and of the last fifth both exceed twice the slowest bin, which is neither
 //!   the first nor the last bin;
-//! * a higher creep stress gives a shorter time to failure (0.75, 0.8, 0.85 of the UCS);
 //! * bad input gives errors that name the field;
 //! * a run stopped twice with a checkpoint and resumed each time ends bit for bit as
 //!   the run that was not stopped (rows, cracks, snapshots index and summary; only
 //!   wall times differ), and a checkpoint of another scenario, or of another build
 //!   unless accepted, is not resumed; a graded run stopped once in each stage and
 //!   resumed ends as the graded run not stopped.
+//!
+//! The single-seed records of the load ramp halved and of the stress order (0.75, 0.8,
+//! 0.85 of the UCS) are `tests/creep06_single_seed_records.rs` (`#[ignore]`d, stored).
 
 mod measured;
 
@@ -276,57 +278,6 @@ fn creep_curve_decelerates_steadies_and_accelerates() {
 }
 
 /// A value of the committed record of heavy `#[ignore]`d runs (`validation/ignored.json`).
-fn ignored_value(key: &str) -> f64 {
-    let p = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("validation/ignored.json");
-    let j: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&p).unwrap()).unwrap();
-    j[key]
-        .as_f64()
-        .unwrap_or_else(|| panic!("{} lacks {key}: rerun creep04_convergence", p.display()))
-}
-
-/// A regression record, not an oracle: C14's representative row (the load ramp halved,
-/// 0.1 → 0.05 /s) run on one specimen, the Type-I seed-1 one, against the default run.
-/// A single seed cannot show that the ramp leaves the seed mean of ln t_f unchanged:
-/// that oracle is the C14 convergence ensemble (`tests/creep04_convergence.rs`, paired
-/// runs over three seeds, `#[ignore]`d for its cost; its measured values are in
-/// `validation/ignored.json`). This test records Δ ln t_f of the one seed for
-/// VALIDATION.md and keeps a sanity bound on it: the 0.1 tolerance of C14 plus three
-/// standard deviations of the per-seed paired change the ensemble measured for this row
-/// (an order of 25 % in t_f), which only a gross change of the creep path would exceed.
-#[test]
-fn halved_load_ramp_single_seed_record() {
-    let (s, u) = prepared(SpecimenType::I);
-    let mut sc = scenario(SpecimenType::I, 0.8);
-    sc.creep.post_failure_strain = 0.0;
-    sc.creep.load_strain_rate_per_s *= 0.5;
-    let slow = CreepJob::new(&sc, "ramp_half", &out_dir("ramp_half"))
-        .on(s.clone(), u.clone())
-        .run()
-        .unwrap();
-    let def = run_i();
-    let d = slow.summary.failure_time_s.expect("failed").ln()
-        - def.summary.failure_time_s.expect("failed").ln();
-    let sd = ignored_value("creep04.I.ramp_half.ln_failure_time.paired_sd");
-    eprintln!(
-        "ramp halved: Δ ln t_f = {d:+.4} (bound 0.1 + 3 × {sd:.4}); bonds broken in loading \
-         {} (default {})",
-        slow.summary.bonds_broken_in_loading, def.summary.bonds_broken_in_loading
-    );
-    measured::record("creep01_runs.ramp_half_dln_tf", d);
-    measured::record(
-        "creep01_runs.ramp_half_bonds_broken_in_loading",
-        slow.summary.bonds_broken_in_loading as f64,
-    );
-    measured::record(
-        "creep01_runs.default_bonds_broken_in_loading",
-        def.summary.bonds_broken_in_loading as f64,
-    );
-    assert!(
-        d.abs() <= 0.1 + 3.0 * sd,
-        "Δ ln t_f {d} beyond 0.1 + 3 × {sd}"
-    );
-}
-
 /// The `after_crack` floor, checked from a run's own records: every creep equilibrium
 /// (a history row) comes at least `min_cycles` after the one before, and one that
 /// follows a new crack comes at least the settle time (a wave crossing) after the
@@ -377,6 +328,31 @@ fn creep_cycles(r: &CreepRun) -> u64 {
     c.next_back().map_or(0, |h| h.step - first)
 }
 
+/// The creep01 scenario with the faster equilibrium option (`eq_wave_floor =
+/// "after_crack"`, criterion "both") and no post-failure stage.
+fn fast_scenario() -> CreepScenario {
+    let mut sc = scenario(SpecimenType::I, 0.8);
+    sc.creep.post_failure_strain = 0.0;
+    sc.creep.eq_wave_floor = WaveFloor::AfterCrack;
+    sc.creep.psc.criterion = backfill_creep::dem::equilibrium::Criterion::Both;
+    sc
+}
+
+/// The Type-I run of [`fast_scenario`] (shared).
+fn run_fast() -> &'static CreepRun {
+    static R: OnceLock<CreepRun> = OnceLock::new();
+    R.get_or_init(|| run_type_i(&fast_scenario(), "after_crack"))
+}
+
+/// A run of `sc` on the shared Type-I specimen, into `out_dir(name)`.
+fn run_type_i(sc: &CreepScenario, name: &str) -> CreepRun {
+    let (s, u) = prepared(SpecimenType::I);
+    CreepJob::new(sc, name, &out_dir(name))
+        .on(s.clone(), u.clone())
+        .run()
+        .unwrap()
+}
+
 /// The faster equilibrium option (`creep.eq_wave_floor = "after_crack"` with
 /// `psc.criterion = "both"`) on the Type-I seed-1 specimen: the floor rule holds on
 /// the run's own records (see [`check_after_crack_floor`]), the creep phase takes fewer
@@ -385,21 +361,13 @@ fn creep_cycles(r: &CreepRun) -> u64 {
 /// two floors (`validation/ignored.json`).
 #[test]
 fn after_crack_floor_waits_a_crossing_after_every_break() {
-    let (s, u) = prepared(SpecimenType::I);
-    let mut sc = scenario(SpecimenType::I, 0.8);
-    sc.creep.post_failure_strain = 0.0;
-    sc.creep.eq_wave_floor = WaveFloor::AfterCrack;
-    sc.creep.psc.criterion = backfill_creep::dem::equilibrium::Criterion::Both;
-    let fast = CreepJob::new(&sc, "after_crack", &out_dir("after_crack"))
-        .on(s.clone(), u.clone())
-        .run()
-        .unwrap();
-    let n = check_after_crack_floor(&fast);
+    let fast = run_fast();
+    let n = check_after_crack_floor(fast);
     let def = run_i();
     let d = fast.summary.failure_time_s.expect("failed").ln()
         - def.summary.failure_time_s.expect("failed").ln();
-    let sd = ignored_value("creep04_after_crack.I.eq_wave_every.ln_failure_time.paired_sd");
-    let (cf, cd) = (creep_cycles(&fast), creep_cycles(def));
+    let sd = measured::stored("creep04_after_crack.I.eq_wave_every.ln_failure_time.paired_sd");
+    let (cf, cd) = (creep_cycles(fast), creep_cycles(def));
     eprintln!(
         "after_crack: Δ ln t_f = {d:+.4} (bound 0.1 + 3 × {sd:.4}); creep cycles {cf} \
          against {cd}; {n} of {} equilibria followed a crack",
@@ -424,36 +392,17 @@ fn after_crack_floor_waits_a_crossing_after_every_break() {
     );
 }
 
-/// A regression record, not an oracle: the times to failure of one specimen (Type-I,
-/// seed 1) at 0.75, 0.8 and 0.85 of the UCS, recorded for VALIDATION.md. Their strict
-/// order is kept as a sanity bound only: the three differ by about four decades, so the
-/// order says nothing about the slope of ln t_f against the stress, and one seed says
-/// nothing about the seed scatter. The ensemble oracle for the effect of a change on
-/// ln t_f is the C14 convergence ensemble (`tests/creep04_convergence.rs`, `#[ignore]`d).
-#[test]
-fn creep_stress_order_single_seed_record() {
-    let lo = run(SpecimenType::I, 0.75, "type_i_0.75", false);
-    let mid = run_i();
-    let hi = run(SpecimenType::I, 0.85, "type_i_0.85", false);
-    let t = |r: &CreepRun| r.summary.failure_time_s.expect("failed");
-    eprintln!(
-        "time to failure: {:.4e} s at 0.75 UCS, {:.4e} s at 0.8, {:.4e} s at 0.85",
-        t(&lo),
-        t(mid),
-        t(&hi)
-    );
-    measured::record("creep01_runs.tf_0_75", t(&lo));
-    measured::record("creep01_runs.tf_0_8", t(mid));
-    measured::record("creep01_runs.tf_0_85", t(&hi));
-    assert!(t(&hi) < t(mid) && t(mid) < t(&lo));
-}
-
 /// The graded scenario: 0.6 of the UCS for a tenth of the constant-load failure time,
-/// then 0.85 until failure (no post-failure stage).
+/// then 0.85 until failure (no post-failure stage). It runs the faster equilibrium
+/// option (`after_crack`, criterion "both"): what its tests check is the stages'
+/// sequence, servo targets, joint fit and resumption, not the equilibrium setting, and
+/// the option takes a third of the default's cycles.
 fn graded_scenario() -> CreepScenario {
     let d = 0.1 * run_i().summary.failure_time_s.unwrap();
     let mut sc = scenario(SpecimenType::I, 0.8);
     sc.creep.post_failure_strain = 0.0;
+    sc.creep.eq_wave_floor = WaveFloor::AfterCrack;
+    sc.creep.psc.criterion = backfill_creep::dem::equilibrium::Criterion::Both;
     sc.creep.stages = vec![
         StageSpec {
             stress_pa: None,
@@ -472,13 +421,7 @@ fn graded_scenario() -> CreepScenario {
 /// The graded run (shared by the tests that use it).
 fn graded_run() -> &'static CreepRun {
     static R: OnceLock<CreepRun> = OnceLock::new();
-    R.get_or_init(|| {
-        let (s, u) = prepared(SpecimenType::I);
-        CreepJob::new(&graded_scenario(), "graded", &out_dir("graded"))
-            .on(s.clone(), u.clone())
-            .run()
-            .unwrap()
-    })
+    R.get_or_init(|| run_type_i(&graded_scenario(), "graded"))
 }
 
 #[test]
@@ -590,13 +533,16 @@ fn summary_but_wall_times(r: &CreepRun) -> serde_json::Value {
 
 #[test]
 fn a_run_stopped_and_resumed_twice_ends_as_the_run_not_stopped() {
-    // Oracle: the uninterrupted run (run_i). Bitwise continuity is the claim: the world
-    // is written exactly (dem07's checkpoint oracle) and so must be every loop state.
-    let whole = run_i();
+    // Oracle: the uninterrupted run. Bitwise continuity is the claim: the world is
+    // written exactly (dem07's checkpoint oracle) and so must be every loop state. The
+    // run is the faster equilibrium option's (a third of the default's cycles), whose
+    // loop state is the default's plus the settle-after-crack count, so it covers the
+    // default's too.
+    let whole = run_fast();
     let n = whole.summary.corrosion_steps;
     assert!(n >= 30, "a run long enough to stop twice: {n} steps");
     let (s, u) = prepared(SpecimenType::I);
-    let sc = scenario(SpecimenType::I, 0.8);
+    let sc = fast_scenario();
     let dir = out_dir("type_i_0.8_resumed");
     let ckpt = dir.join("checkpoint.json");
     let stop_at = |k: u64| RunControl {
@@ -692,7 +638,7 @@ fn a_run_stopped_and_resumed_twice_ends_as_the_run_not_stopped() {
     assert_eq!(r.crack_classes, whole.crack_classes, "crack classes");
     assert_eq!(summary_but_wall_times(&r), summary_but_wall_times(whole));
     let file = |d: &std::path::Path, f: &str| std::fs::read_to_string(d.join(f)).unwrap();
-    let whole_dir = out_dir_path("type_i_0.8");
+    let whole_dir = out_dir_path("after_crack");
     for f in [
         "history.csv",
         "rocks.csv",

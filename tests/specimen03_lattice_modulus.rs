@@ -215,6 +215,14 @@ fn slope(points: &[(f64, f64)]) -> f64 {
 /// 0.1/s) to an axial strain of 1e-4 (no bond breaks), least-squares slopes of stress
 /// and lateral strain over 3e-5 to 1e-4 (the same window as L7).
 fn initial_moduli(s: &backfill_creep::specimen::genesis::Specimen) -> (f64, f64) {
+    initial_moduli_at(
+        s,
+        backfill_creep::results::ucs::UcsSettings::default().strain_rate_per_s,
+    )
+}
+
+/// [`initial_moduli`] at the platens' strain rate `rate`, 1/s.
+fn initial_moduli_at(s: &backfill_creep::specimen::genesis::Specimen, rate: f64) -> (f64, f64) {
     use backfill_creep::procedure::ucs::run_ucs;
     use backfill_creep::results::ucs::UcsSettings;
     let e0 = s.axial_strain();
@@ -223,6 +231,7 @@ fn initial_moduli(s: &backfill_creep::specimen::genesis::Specimen) -> (f64, f64)
         &UcsSettings {
             max_strain: e0 + 1e-4,
             record_every: 20,
+            strain_rate_per_s: rate,
             ..UcsSettings::default()
         },
     )
@@ -238,6 +247,33 @@ fn initial_moduli(s: &backfill_creep::specimen::genesis::Specimen) -> (f64, f64)
     let e = slope(&sel(&|p| p.axial_stress_pa));
     let nu = slope(&sel(&|p| p.lateral_strain));
     (e, nu)
+}
+
+/// The test-resolution cement-only and Type-I specimens with their UCS-procedure moduli
+/// at the default rate (built once, shared by the tests below).
+fn specimens() -> &'static [(backfill_creep::specimen::genesis::Specimen, (f64, f64)); 2] {
+    use backfill_creep::specimen::genesis::build;
+    use backfill_creep::specimen::spec::{
+        HomogeneousMaterial, Resolution, SpecimenSpec, SpecimenType,
+    };
+    static S: std::sync::OnceLock<[(backfill_creep::specimen::genesis::Specimen, (f64, f64)); 2]> =
+        std::sync::OnceLock::new();
+    S.get_or_init(|| {
+        // Two independent specimens, one thread each.
+        let one = |spec: SpecimenSpec| {
+            let s = build(&spec).unwrap();
+            let m = initial_moduli(&s);
+            (s, m)
+        };
+        std::thread::scope(|t| {
+            let typ1 = t.spawn(|| one(SpecimenSpec::preset(SpecimenType::I, Resolution::Test)));
+            let cem = one(SpecimenSpec::homogeneous(
+                HomogeneousMaterial::Cement,
+                Resolution::Test,
+            ));
+            [cem, typ1.join().unwrap()]
+        })
+    })
 }
 
 /// Hashin-Shtrikman lower bound for rigid spherical inclusions at volume fraction c in
@@ -264,18 +300,8 @@ fn hs_lower_rigid(e_m: f64, nu_m: f64, c: f64) -> f64 {
 /// pass marks.
 #[test]
 fn specimen_moduli_over_particle_modulus() {
-    use backfill_creep::specimen::genesis::build;
-    use backfill_creep::specimen::spec::{
-        HomogeneousMaterial, Resolution, SpecimenSpec, SpecimenType,
-    };
-    let cem = build(&SpecimenSpec::homogeneous(
-        HomogeneousMaterial::Cement,
-        Resolution::Test,
-    ))
-    .unwrap();
-    let typ1 = build(&SpecimenSpec::preset(SpecimenType::I, Resolution::Test)).unwrap();
-    let (e_c, nu_c) = initial_moduli(&cem);
-    let (e_1, nu_1) = initial_moduli(&typ1);
+    let [(_, (e_c, nu_c)), (typ1, (e_1, nu_1))] = specimens();
+    let (e_c, nu_c, e_1, nu_1) = (*e_c, *nu_c, *e_1, *nu_1);
     let b = &typ1.world.balls;
     let vol = |i: usize| b.radius[i].powi(3);
     let c = (0..b.len())
@@ -305,4 +331,228 @@ fn specimen_moduli_over_particle_modulus() {
     measured::record("specimen03_lattice_modulus.hs_ratio", hs);
     measured::record("specimen03_lattice_modulus.rock_fraction", c);
     assert!(e_1 > e_c, "rocks must stiffen the specimen");
+}
+
+/// The rock-cement interface of [`static_modulus`].
+#[derive(Clone, Copy, PartialEq)]
+enum Interface {
+    /// As genesis built it (Table 1).
+    AsBuilt,
+    /// As a perfectly bonded rigid inclusion would have it: the interface bond's
+    /// compliance only over the cement ball's half (`k̄ = Ē/R_cement` for Ē/(R_A+R_B)),
+    /// and the contact's the cement ball's half-spring alone (the rock's half rigid).
+    RigidRock,
+    /// Both interface bond stiffnesses times this.
+    Scaled(f64),
+}
+
+/// Static modulus of a specimen's network by the implicit solve (issue 27 point 4,
+/// issue 28): the top platen servo-held at `σ_lo` and then at `σ_hi` (the bottom platen
+/// fixed, damping irrelevant: no cycling), each state solved exactly (ratios 1e-9), and
+/// `E = (σ_hi − σ_lo)/(ε_hi − ε_lo)` with the UCS procedure's own stress (mean platen
+/// force over πR²) and strain (platen separation over the reference height).
+/// `mode` sets the stiffness of the rock-cement interface (bonds and contacts between a
+/// rock pebble and a cement ball) before the first solve.
+fn static_modulus(
+    s: &backfill_creep::specimen::genesis::Specimen,
+    sigma_lo: f64,
+    sigma_hi: f64,
+    mode: Interface,
+) -> f64 {
+    use backfill_creep::dem::equilibrium::{Criterion, EquilibriumTest};
+    use backfill_creep::dem::implicit::ImplicitSettings;
+    use backfill_creep::dem::world::ball::NO_ROCK;
+    use backfill_creep::dem::world::servo::Servo;
+    use backfill_creep::specimen::genesis::TOP;
+    let mut s = s.clone();
+    let area = PI * s.spec.radius_m.powi(2);
+    {
+        let w = &mut s.world;
+        for wall in &mut w.walls {
+            wall.velocity = DVec3::ZERO;
+        }
+        w.servos.clear();
+        w.servos.push(Servo::new(TOP as u32, sigma_lo * area, 0.05));
+        let rock = &w.balls.rock;
+        let interface = |a: usize, b: usize| (rock[a] == NO_ROCK) != (rock[b] == NO_ROCK);
+        // The cement ball of an interface pair.
+        let cement = |a: usize, b: usize| if rock[a] == NO_ROCK { a } else { b };
+        for k in 0..w.bonds.rec.len() {
+            let (a, b) = (w.bonds.a[k] as usize, w.bonds.b[k] as usize);
+            if !interface(a, b) {
+                continue;
+            }
+            let f = match mode {
+                Interface::AsBuilt => 1.0,
+                // k̄ = Ē/(R_A + R_B) counts the rock pebble's half as cement.
+                Interface::RigidRock => {
+                    (w.balls.radius[a] + w.balls.radius[b]) / w.balls.radius[cement(a, b)]
+                }
+                Interface::Scaled(f) => f,
+            };
+            w.bonds.rec[k].kn *= f;
+            w.bonds.rec[k].ks *= f;
+        }
+        if mode == Interface::RigidRock {
+            for k in 0..w.contacts.len() {
+                let (a, b) = (w.contacts.a[k] as usize, w.contacts.b[k] as usize);
+                if interface(a, b) {
+                    let c = cement(a, b);
+                    let m = &w.materials[w.balls.material[c] as usize];
+                    let r = w.balls.radius[a].min(w.balls.radius[b]);
+                    let (kn, ks) = m.ball_half_spring(w.balls.radius[c], r);
+                    w.contacts.rec[k].params.kn = kn;
+                    w.contacts.rec[k].params.ks = ks;
+                }
+            }
+        }
+        if mode != Interface::AsBuilt {
+            // Stiffer bonds draw more load: strengths out of reach, so that the
+            // measurement is of the stiffness alone.
+            for r in &mut w.bonds.rec {
+                r.sigma_c = 1e30;
+                r.cohesion = 1e30;
+            }
+        }
+        w.settings.damping = 0.7;
+        w.prepare().unwrap();
+    }
+    let state = |s: &mut backfill_creep::specimen::genesis::Specimen, target: f64| {
+        s.world.servos[0].target_force = target * area;
+        let cracks = s.world.cracks.len();
+        // The explicit default's equilibrium first (a step of the load moves many
+        // contacts between states at once, and the solve's contact-state iteration is
+        // built for the small changes between corrosion steps), then the exact one.
+        let near = s
+            .world
+            .equilibrate_by(&EquilibriumTest {
+                criterion: Criterion::Both,
+                average_limit: 1e-4,
+                maximum_limit: 1e-2,
+                min_steps: 10,
+                interval: 50,
+                max_steps: 400_000,
+                settle_after_crack: 0,
+            })
+            .unwrap();
+        assert!(near.reached, "{near:?}");
+        let r = s.world.solve_static(&ImplicitSettings::default()).unwrap();
+        assert_eq!(r.fallback, None, "{r:?}");
+        assert_eq!(s.world.cracks.len(), cracks, "a bond broke");
+        (s.axial_stress(), s.axial_strain())
+    };
+    let (a, ea) = state(&mut s, sigma_lo);
+    let (b, eb) = state(&mut s, sigma_hi);
+    (b - a) / (eb - ea)
+}
+
+/// The Type-I and cement-only moduli of the UCS procedure (an explicit, damped test at a
+/// platen strain rate) against the static modulus of the same network over the same
+/// stress window, found by the implicit solve: a method that shares the force laws but
+/// not the dynamics (no mass, damping, time step or loading rate).
+///
+/// The two differ by the loading rate's effect: the platens' force lags the specimen's
+/// static response by the inertia and damping of the balls, which vanish with the rate.
+/// So the UCS test is also run at half the rate. Tolerances:
+/// * the UCS modulus at the default rate (0.1/s) within 1.5 % of the static one: the
+///   rate effect measured by halving the rate is below 1 % on both specimens (VALIDATION
+///   M3), and the least-squares slope over a 20-step record adds a scatter of a few 1e-3
+///   (the two rates' moduli differ by up to 0.5 % with no common sign);
+/// * the zero-rate extrapolation `2E(0.05) − E(0.1)` (first order in the rate) within
+///   1 %: the rate effect removed, what is left is that scatter.
+///
+/// A loading too fast for the specimen (a planted default of 1/s instead of 0.1/s) or a
+/// dynamic artefact in the force a platen reports fails the first; a convention error
+/// (the ball-modulus rule, a bond stiffness factor) moves both methods alike and is M1's.
+///
+/// It also measures how much of the gap to the rigid-inclusion bound (M2) the
+/// rock-cement interface accounts for: the Type-I static modulus with the interface
+/// bonds' stiffness × 100 (a nearly rigid bond, as the continuum bound assumes; every
+/// bond's strength out of reach, as stiffer bonds draw more load) over the cement-only
+/// static modulus. Reported, not asserted.
+#[test]
+fn specimen_modulus_matches_static_modulus_of_the_network() {
+    let [(cem, (e_cem, _)), (typ1, (e_typ1, _))] = specimens();
+    let mut statics = Vec::new();
+    // The slow UCS and the static modulus of each specimen (independent runs, one
+    // thread each).
+    let measure = |s: &'static backfill_creep::specimen::genesis::Specimen, e_fast: f64| {
+        let (e_slow, _) = initial_moduli_at(s, 0.05);
+        // The UCS window (strain 3e-5 to 1e-4 above the seated state) in stress.
+        let s0 = s.axial_stress();
+        let (lo, hi) = (s0 + 3e-5 * e_fast, s0 + 1e-4 * e_fast);
+        (
+            e_slow,
+            lo,
+            hi,
+            static_modulus(s, lo, hi, Interface::AsBuilt),
+        )
+    };
+    let results = std::thread::scope(|t| {
+        let i = t.spawn(|| measure(typ1, *e_typ1));
+        [measure(cem, *e_cem), i.join().unwrap()]
+    });
+    for ((name, s, e_fast), (e_slow, lo, hi, e_static)) in
+        [("cement", cem, *e_cem), ("type_i", typ1, *e_typ1)]
+            .into_iter()
+            .zip(results)
+    {
+        let rate_effect = 2.0 * (e_fast - e_slow);
+        let extrapolated = 2.0 * e_slow - e_fast;
+        eprintln!(
+            "{name}: UCS modulus {:.4} GPa at 0.1/s, {:.4} GPa at 0.05/s; static {:.4} GPa; \
+             rate effect at 0.1/s {:+.2e}, UCS − static {:+.2e}, zero-rate extrapolation − \
+             static {:+.2e} (relative)",
+            e_fast / 1e9,
+            e_slow / 1e9,
+            e_static / 1e9,
+            rate_effect / e_static,
+            (e_fast - e_static) / e_static,
+            (extrapolated - e_static) / e_static
+        );
+        measured::record(
+            &format!("specimen03_lattice_modulus.{name}_static_e_gpa"),
+            e_static / 1e9,
+        );
+        measured::record(
+            &format!("specimen03_lattice_modulus.{name}_ucs_minus_static"),
+            (e_fast - e_static) / e_static,
+        );
+        measured::record(
+            &format!("specimen03_lattice_modulus.{name}_rate_effect"),
+            rate_effect / e_static,
+        );
+        measured::record(
+            &format!("specimen03_lattice_modulus.{name}_extrapolated_minus_static"),
+            (extrapolated - e_static) / e_static,
+        );
+        approx::assert_relative_eq!(e_fast, e_static, max_relative = 0.015);
+        approx::assert_relative_eq!(extrapolated, e_static, max_relative = 0.01);
+        statics.push((s, lo, hi, e_static));
+    }
+    let (s, lo, hi, e_i) = statics[1];
+    let e_c = statics[0].3;
+    let (e_rigid, e_stiff) = std::thread::scope(|t| {
+        let stiff = t.spawn(|| static_modulus(s, lo, hi, Interface::Scaled(100.0)));
+        (
+            static_modulus(s, lo, hi, Interface::RigidRock),
+            stiff.join().unwrap(),
+        )
+    });
+    eprintln!(
+        "Type-I / cement static: {:.3}; with the interface of a perfectly bonded rigid \
+         rock {:.3}; with the interface bonds 100 times stiffer {:.3}",
+        e_i / e_c,
+        e_rigid / e_c,
+        e_stiff / e_c
+    );
+    measured::record("specimen03_lattice_modulus.static_ratio", e_i / e_c);
+    measured::record(
+        "specimen03_lattice_modulus.rigid_interface_ratio",
+        e_rigid / e_c,
+    );
+    measured::record(
+        "specimen03_lattice_modulus.stiff_interface_ratio",
+        e_stiff / e_c,
+    );
 }

@@ -30,8 +30,11 @@ fn halving_the_platen_velocity_changes_the_peak_by_less_than_2_percent() {
         strain_rate_per_s: 0.5 * base.strain_rate_per_s,
         ..base.clone()
     };
-    let a = run_ucs(&s, &base).unwrap();
-    let b = run_ucs(&s, &slow).unwrap();
+    // Two independent runs, one thread each (each run is single-threaded).
+    let (a, b) = std::thread::scope(|t| {
+        let slow_run = t.spawn(|| run_ucs(&s, &slow).unwrap());
+        (run_ucs(&s, &base).unwrap(), slow_run.join().unwrap())
+    });
     let change = (a.peak_stress_pa - b.peak_stress_pa).abs() / b.peak_stress_pa;
     measured::record("ucs01_rate.change_percent", 100.0 * change);
     measured::record("ucs01_rate.peak_mpa", a.peak_stress_pa / 1e6);

@@ -51,3 +51,16 @@ fn write(key: &str, value: f64, ignored: bool) {
     std::fs::write(d.join(format!("{key}.json")), text).expect("write measured value");
     println!("measured {key} = {value:e}");
 }
+
+/// A value stored by an ignored heavy run in `validation/ignored.json` (a test's bound
+/// taken from an ensemble); panics naming the key when it is missing.
+pub fn stored(key: &str) -> f64 {
+    let p = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("validation/ignored.json");
+    let j: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&p).unwrap()).unwrap();
+    j[key].as_f64().unwrap_or_else(|| {
+        panic!(
+            "{} lacks {key}: rerun the ignored run that stores it (validation/records.json)",
+            p.display()
+        )
+    })
+}
