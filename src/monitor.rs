@@ -330,3 +330,84 @@ mod tests {
         assert_eq!(CrackPlace::of(false, false, false), CrackPlace::Matrix);
     }
 }
+
+/// The forces that cross the joint plane, from the contacts and bonds whose two balls lie
+/// on opposite sides of it (issue 29, point 5: the normal stress on the joint, the
+/// mechanism the paper names for its two instability types).
+///
+/// Each ball is given to one side once, in the specimen's reference state (`side[i]` =
+/// +1 above the plane, −1 below, 0 for a ball left out), so the two sides are two fixed
+/// free bodies: by Newton's third law the sum over the crossing pairs of the force that
+/// side −1 exerts on side +1 is, in equilibrium, minus the sum of every other force on
+/// side +1 (the platens'), whatever the heterogeneity inside. A pair's force on its ball
+/// B is `f_n n + f_s` for the linear contact (Itasca 2008, the linear model; `n` from A
+/// to B, compression positive) and the same for an intact parallel bond (Potyondy &
+/// Cundall 2004, eq. 1-3), so a bonded pair contributes both.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct JointCrossing {
+    /// Total force exerted by side −1 on side +1, N.
+    pub force: DVec3,
+    /// Pairs with a force across the plane (active contacts and intact bonds).
+    pub pairs: usize,
+    /// Active contacts between balls of two rocks on opposite sides.
+    pub rock_contacts: usize,
+}
+
+/// [`JointCrossing`] of world `w` with the side of every ball (`side`, one per ball).
+pub fn joint_crossing(w: &World, side: &[i8]) -> JointCrossing {
+    let mut out = JointCrossing::default();
+    let rock = &w.balls.rock;
+    // Force on the +1 ball of a crossing pair (A, B), from the force `f` on B.
+    let mut add = |a: usize, b: usize, f: DVec3| -> bool {
+        match (side[a], side[b]) {
+            (-1, 1) => out.force += f,
+            (1, -1) => out.force -= f,
+            _ => return false,
+        }
+        out.pairs += 1;
+        true
+    };
+    let c = &w.contacts;
+    for k in 0..c.len() {
+        let r = &c.rec[k];
+        if !r.active {
+            continue;
+        }
+        let (a, b) = (c.a[k] as usize, c.b[k] as usize);
+        if add(a, b, r.normal * r.fn_ + r.fs) && rock[a] != NO_ROCK && rock[b] != NO_ROCK {
+            out.rock_contacts += 1;
+        }
+    }
+    let bl = &w.bonds;
+    for k in 0..bl.len() {
+        let r = &bl.rec[k];
+        if r.intact {
+            add(
+                bl.a[k] as usize,
+                bl.b[k] as usize,
+                r.normal * r.force.fn_ + r.force.fs,
+            );
+        }
+    }
+    out
+}
+
+/// Area of a plane through the centre of a cylinder of `radius` and `height`, at
+/// `angle_from_axis` θ (rad) from its axis, m²: the plane's trace on the horizontal
+/// section is cut by the end faces at `|u| ≤ c = (H/2) tan θ` (u along the dip's
+/// azimuth), so its projection is the disc between two chords,
+/// `A_h = 2 (c √(R² − c²) + R² asin(c/R))` (`π R²` when `c ≥ R`), and the plane's area
+/// is `A_h / sin θ`; `2 R H` for a plane along the axis (θ = 0, the limit).
+pub fn plane_area_in_cylinder(radius: f64, height: f64, angle_from_axis: f64) -> f64 {
+    let (s, co) = (libm::sin(angle_from_axis), libm::cos(angle_from_axis));
+    if s <= 0.0 {
+        return 2.0 * radius * height;
+    }
+    let c = 0.5 * height * s / co.max(0.0);
+    let ah = if c >= radius || c.is_nan() {
+        std::f64::consts::PI * radius * radius
+    } else {
+        2.0 * (c * libm::sqrt(radius * radius - c * c) + radius * radius * libm::asin(c / radius))
+    };
+    ah / s
+}

@@ -45,6 +45,8 @@ pub struct HistoryRow {
     pub cracks_rock: usize,
     /// Cracks in cement-cement bonds inside the joint band (not in `cracks_matrix`).
     pub cracks_joint_band: usize,
+    /// Of `cracks_joint_band`, those that broke in tension (the rest broke in shear).
+    pub cracks_joint_band_tension: usize,
     /// Slip of the rocks above the joint relative to those below, down the dip, m
     /// ([`crate::monitor::joint_kinematics`]).
     pub joint_slip_m: f64,
@@ -54,6 +56,17 @@ pub struct HistoryRow {
     pub lower_rocks_radial_m: f64,
     /// Mean outward radial displacement of the lateral surface (gauge balls), m.
     pub surface_radial_m: f64,
+    /// Normal stress on the joint plane, Pa, compression positive: the normal part of
+    /// the force the balls below the plane exert on those above through the contacts
+    /// and bonds that cross it, over the plane's area in the specimen
+    /// ([`crate::monitor::joint_crossing`], [`crate::monitor::plane_area_in_cylinder`]);
+    /// `σ sin²θ` for a uniaxial stress σ at θ from the axis.
+    pub joint_normal_stress_pa: f64,
+    /// Shear stress on the joint plane along its up-dip direction, Pa (the resistance to
+    /// the upper side's slip down the dip; `σ sin θ cos θ` under a uniaxial σ).
+    pub joint_shear_stress_pa: f64,
+    /// Active contacts between balls of rocks on opposite sides of the joint.
+    pub rock_contacts_across_joint: usize,
     /// The energy ledger.
     pub energy: EnergyReport,
 }
@@ -146,6 +159,10 @@ pub struct CreepSummary {
     pub load_strain_rate_per_s: f64,
     /// Bonds broken during the load stage.
     pub bonds_broken_in_loading: usize,
+    /// Failure-mode kinematics at the end of the instantaneous load (its last row);
+    /// absent from the summaries of builds before it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub kinematics_after_load: Option<Kinematics>,
     /// Failure-mode kinematics at the last equilibrium before failure.
     pub kinematics_at_last_equilibrium: Kinematics,
     /// Failure-mode kinematics at the end of the run (after the post-failure stage).
@@ -282,6 +299,23 @@ pub struct Kinematics {
     pub lower_rocks_radial_m: f64,
     /// Mean outward radial displacement of the lateral surface, m.
     pub surface_radial_m: f64,
+    /// Normal stress on the joint plane, Pa ([`HistoryRow::joint_normal_stress_pa`]).
+    /// This and the next four are absent from the summaries of builds before them
+    /// (issue 29, point 5), so that those still read typed.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub joint_normal_stress_pa: Option<f64>,
+    /// Up-dip shear stress on the joint plane, Pa.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub joint_shear_stress_pa: Option<f64>,
+    /// Active rock-rock contacts across the joint.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rock_contacts_across_joint: Option<usize>,
+    /// Joint-band cracks so far that broke in tension.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub joint_band_cracks_tension: Option<usize>,
+    /// Joint-band cracks so far that broke in shear.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub joint_band_cracks_shear: Option<usize>,
 }
 
 impl Kinematics {
@@ -307,6 +341,11 @@ impl Kinematics {
             rule: Self::RULE.into(),
             lower_rocks_radial_m: r.lower_rocks_radial_m,
             surface_radial_m: r.surface_radial_m,
+            joint_normal_stress_pa: Some(r.joint_normal_stress_pa),
+            joint_shear_stress_pa: Some(r.joint_shear_stress_pa),
+            rock_contacts_across_joint: Some(r.rock_contacts_across_joint),
+            joint_band_cracks_tension: Some(r.cracks_joint_band_tension),
+            joint_band_cracks_shear: Some(r.cracks_joint_band - r.cracks_joint_band_tension),
         }
     }
 }

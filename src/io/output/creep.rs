@@ -48,10 +48,14 @@ fn write_history(run: &CreepRun, out: &Path) -> Result<()> {
         "cracks_interface",
         "cracks_rock",
         "cracks_joint_band",
+        "cracks_joint_band_tension",
         "joint_slip_m",
         "joint_opening_m",
         "lower_rocks_radial_m",
         "surface_radial_m",
+        "joint_normal_stress_Pa",
+        "joint_shear_stress_Pa",
+        "rock_contacts_across_joint",
     ];
     head.extend_from_slice(&EnergyReport::COLUMNS);
     w.write_record(&head).map_err(|e| csv_err(&p, e))?;
@@ -71,10 +75,14 @@ fn write_history(run: &CreepRun, out: &Path) -> Result<()> {
             r.cracks_interface.to_string(),
             r.cracks_rock.to_string(),
             r.cracks_joint_band.to_string(),
+            r.cracks_joint_band_tension.to_string(),
             num(r.joint_slip_m),
             num(r.joint_opening_m),
             num(r.lower_rocks_radial_m),
             num(r.surface_radial_m),
+            num(r.joint_normal_stress_pa),
+            num(r.joint_shear_stress_pa),
+            r.rock_contacts_across_joint.to_string(),
         ];
         rec.extend(r.energy.values().iter().map(|&x| num(x)));
         w.write_record(&rec).map_err(|e| csv_err(&p, e))?;

@@ -418,6 +418,11 @@ impl<'j> Job<'j> {
                 / specimen.height_ref_m,
             bonds_broken_in_loading: loaded.bonds_broken,
             post_failure: post,
+            kinematics_after_load: mon
+                .history
+                .iter()
+                .rfind(|r| r.phase == Phase::Load)
+                .map(|r| Kinematics::of(r, "end of loading")),
             kinematics_at_last_equilibrium: Kinematics::of(
                 &mon.history[last_eq],
                 "last equilibrium",

@@ -7,7 +7,8 @@ use crate::dem::world::ball::NO_ROCK;
 use crate::io::input::creep_scenario::CreepScenario;
 use crate::laws::parallel_bond::FailureMode;
 use crate::monitor::{
-    CrackPlace, RockDisplacement, crack_angle_to_joint_deg, joint_kinematics, rock_displacements,
+    CrackPlace, RockDisplacement, crack_angle_to_joint_deg, joint_crossing, joint_kinematics,
+    plane_area_in_cylinder, rock_displacements,
 };
 use crate::results::creep::{CrackClass, HistoryRow, Phase};
 use crate::specimen::genesis::Specimen;
@@ -37,6 +38,7 @@ pub(super) struct MonitorState {
     crack_classes: Vec<CrackClass>,
     cracks_seen: usize,
     crack_pairs: (usize, usize, usize, usize),
+    joint_band_tension: usize,
 }
 
 pub(super) struct Monitor<'a> {
@@ -50,6 +52,13 @@ pub(super) struct Monitor<'a> {
     /// Cracks classified so far, and their counts (matrix, interface, rock, joint band).
     cracks_seen: usize,
     crack_pairs: (usize, usize, usize, usize),
+    /// Joint-band cracks that broke in tension.
+    joint_band_tension: usize,
+    /// Each ball's side of the joint plane in the specimen's reference state (+1 above,
+    /// −1 below): a rock's balls take the rock's side, a cement ball that of its centre.
+    side_of_ball: Vec<i8>,
+    /// The joint plane's area in the specimen, m².
+    joint_area_m2: f64,
     /// The joint, its up-dip direction, and each rock's side (+1 above, −1 below).
     joint: JointGeometry,
     e_u: DVec3,
@@ -80,6 +89,24 @@ impl<'a> Monitor<'a> {
         for r in &specimen.layout.rocks {
             side_of_rock[r.id as usize] = r.side;
         }
+        let reference = if specimen.world.balls.len() == w.balls.len() {
+            &specimen.world
+        } else {
+            w
+        };
+        let side_of_ball = (0..w.balls.len())
+            .map(|i| {
+                let r = w.balls.rock[i];
+                match side_of_rock.get(r as usize) {
+                    Some(&s) if r != NO_ROCK && s != 0 => s,
+                    _ if joint.signed_distance(reference.balls.pos[i]) >= 0.0 => 1,
+                    _ => -1,
+                }
+            })
+            .collect();
+        let sp = &specimen.spec;
+        let joint_area_m2 =
+            plane_area_in_cylinder(sp.radius_m, sp.height_m, joint.measured_angle_from_axis());
         let lower_half = rock_displacements(w, DVec3::ZERO, DVec3::Z)
             .iter()
             .map(|r| reference_centroid_z(specimen, r.rock) < 0.5 * specimen.height_ref_m)
@@ -92,6 +119,9 @@ impl<'a> Monitor<'a> {
             index_of_id,
             cracks_seen: 0,
             crack_pairs: (0, 0, 0, 0),
+            joint_band_tension: 0,
+            side_of_ball,
+            joint_area_m2,
             e_u: joint.dip_direction(),
             joint,
             side_of_rock,
@@ -107,6 +137,7 @@ impl<'a> Monitor<'a> {
             crack_classes: self.crack_classes.clone(),
             cracks_seen: self.cracks_seen,
             crack_pairs: self.crack_pairs,
+            joint_band_tension: self.joint_band_tension,
         }
     }
 
@@ -118,6 +149,7 @@ impl<'a> Monitor<'a> {
         self.crack_classes = s.crack_classes;
         self.cracks_seen = s.cracks_seen;
         self.crack_pairs = s.crack_pairs;
+        self.joint_band_tension = s.joint_band_tension;
     }
 
     /// Classify the cracks since the last call by place (the rock membership of their
@@ -130,6 +162,7 @@ impl<'a> Monitor<'a> {
         };
         let sp = &self.specimen.spec;
         let (mut m, mut i, mut r, mut j) = self.crack_pairs;
+        let mut jt = self.joint_band_tension;
         for c in &w.cracks[self.cracks_seen..] {
             let place = CrackPlace::of(
                 rock(c.id_a),
@@ -140,7 +173,12 @@ impl<'a> Monitor<'a> {
                 CrackPlace::Matrix => m += 1,
                 CrackPlace::Interface => i += 1,
                 CrackPlace::Rock => r += 1,
-                CrackPlace::JointBand => j += 1,
+                CrackPlace::JointBand => {
+                    j += 1;
+                    if c.mode == FailureMode::Tension {
+                        jt += 1;
+                    }
+                }
             }
             self.crack_classes.push(CrackClass {
                 step: c.step,
@@ -152,6 +190,7 @@ impl<'a> Monitor<'a> {
             });
         }
         self.crack_pairs = (m, i, r, j);
+        self.joint_band_tension = jt;
         self.cracks_seen = w.cracks.len();
     }
 
@@ -171,6 +210,7 @@ impl<'a> Monitor<'a> {
             self.joint.normal,
             self.e_u,
         );
+        let across = joint_crossing(w, &self.side_of_ball);
         let (mut lo, mut n_lo) = (0.0, 0usize);
         for (d, &low) in rocks.iter().zip(&self.lower_half) {
             if low {
@@ -193,10 +233,14 @@ impl<'a> Monitor<'a> {
             cracks_interface: i,
             cracks_rock: r,
             cracks_joint_band: j,
+            cracks_joint_band_tension: self.joint_band_tension,
             joint_slip_m: k.slip,
             joint_opening_m: k.opening,
             lower_rocks_radial_m: if n_lo > 0 { lo / n_lo as f64 } else { 0.0 },
             surface_radial_m: s.lateral.mean_radial_displacement(w),
+            joint_normal_stress_pa: across.force.dot(self.joint.normal) / self.joint_area_m2,
+            joint_shear_stress_pa: across.force.dot(self.e_u) / self.joint_area_m2,
+            rock_contacts_across_joint: across.rock_contacts,
             energy: w.energy(),
         });
         self.rocks.push(rocks);
