@@ -3,8 +3,10 @@
 //! percentile bootstrap intervals with a fixed seed (the crate's own generator), the
 //! least-squares line with its covariance, the standard normal distribution, the runs
 //! a two-sided test needs for a given power (two means, one mean, two proportions, one
-//! proportion) and the equivalence test of a difference of means (TOST). The studies ([`crate::study`]) and the PSC
-//! calibration ([`crate::procedure::calibrate`]) use them.
+//! proportion), the equivalence test of a difference of means (TOST), and
+//! ([`logistic`]) Firth's logistic regression on one covariate with the profile interval
+//! of its 50 % point. The studies ([`crate::study`]) and the PSC calibration
+//! ([`crate::procedure::calibrate`]) use them.
 //!
 //! Student's t distribution is computed here from the regularised incomplete beta
 //! function (continued fraction, modified Lentz; `ln Γ` from `libm`):
@@ -13,6 +15,8 @@
 //! freedom against a hand-computed example; the normal quantiles against printed
 //! tables, the sample sizes against their closed forms, hand computations and Cohen's
 //! table, the TOST against a hand computation at two degrees of freedom.
+
+pub mod logistic;
 
 use crate::rng::Rng;
 use serde::Serialize;
