@@ -10,20 +10,26 @@
 //!   read the same files);
 //! * the statistics (t distribution, Welch's t, bootstrap) are the crate's [`crate::stats`];
 //! * [`findings`]: F1-F5 at stated common points;
+//! * [`mechanism`]: the joint's normal stress, joint-band cracks by mode and rock
+//!   contacts across the joint per case (`mechanism.csv`);
+//! * [`sweep`]: a joint-angle sweep's transition angle (Firth logistic), trends against
+//!   the angle and figures;
 //! * [`power`]: the runs per type F1-F3 need for 80 % power at the observed effects,
 //!   and equivalence bounds (TOST) of the measures not resolved (`study power DIR`);
 //! * [`report`]: REPRODUCTION.md and its figures (`study report DIR`).
 //!
 //! Folder of a study: `study.toml` + `base_scenario.toml` (the study, resolved),
 //! `cases/<case>/` (the creep outputs, `scenario.toml`, `done.json`), `specimens/<key>/`
-//! (shared genesis and UCS of a local study), `study.csv`, `study.json`.
+//! (shared genesis and UCS of a local study), `study.csv`, `mechanism.csv`, `study.json`.
 
 pub mod findings;
+pub mod mechanism;
 pub mod plan;
 pub mod power;
 pub mod report;
 pub mod run;
 pub mod spec;
+pub mod sweep;
 pub mod table;
 
 use crate::error::{Error, Result};
@@ -62,6 +68,10 @@ pub fn aggregate(study: &Study, dir: &Path) -> Result<StudyJson> {
     let (rows, missing) = table::collect_rows(dir, &cases)?;
     let p = dir.join("study.csv");
     table::write_csv(&p, &rows)?;
+    let mech = mechanism::collect(dir, &cases, |c| {
+        table::is_done(&dir.join("cases").join(&c.name), &c.scenario_hash)
+    })?;
+    mechanism::write_csv(&dir.join("mechanism.csv"), &mech)?;
     let mut found = Vec::new();
     for r in &study.spec.angle_from {
         found.extend(findings::evaluate(

@@ -597,6 +597,17 @@ pub fn write_report(
         &study.spec.findings,
         dir,
     ));
+    let mut angles: Vec<f64> = j.rows.iter().map(|r| r.joint_angle_axis_deg).collect();
+    angles.sort_by(f64::total_cmp);
+    angles.dedup();
+    if angles.len() >= 3 {
+        let cases = study.cases()?;
+        let mech =
+            super::mechanism::collect(dir, &cases, |c| j.rows.iter().any(|r| r.case == c.name))?;
+        let a = super::sweep::analyse(&j.rows, &mech);
+        super::sweep::figures(&a, &j.rows, &mech, &figs)?;
+        md.push_str(&super::sweep::section_md(&a));
+    }
     cases_md(&j.rows, &mut md);
     std::fs::write(&report, md).map_err(|e| Error::io(&report, e))?;
     Ok(report)
