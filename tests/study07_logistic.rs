@@ -146,25 +146,29 @@ fn coverage(slope: f64, seed: u64) -> (f64, usize) {
     (covered as f64 / n as f64, n)
 }
 
+/// Gentle transitions (10-90 % over ±22° and ±11°): the likelihood is regular and the
+/// coverage is nominal within 3 binomial standard errors.
 #[test]
 fn profile_interval_covers_the_truth_at_the_nominal_rate() {
-    // Gentle transitions (10-90 % over ±22° and ±11°): the likelihood is regular and the
-    // coverage is nominal within 3 binomial standard errors. Sharp ones (±5.5° and
-    // ±2.2°, narrower than the 10° spacing): most sweeps are (nearly) separated and the
-    // interval spans the gap between two tested angles, which holds the truth, so the
-    // coverage may only exceed the nominal rate (measured 0.985 and 1).
-    for (k, slope) in [-0.1, -0.2, -0.4, -1.0].into_iter().enumerate() {
+    for (k, slope) in [-0.1, -0.2].into_iter().enumerate() {
         let (rate, n) = coverage(slope, 20261222 + k as u64);
         eprintln!("slope {slope}/deg: coverage {rate} over {n} sweeps");
         measured::record(&format!("study07.coverage_slope_{}", -slope), rate);
         assert!(n >= 390, "{n} fits");
-        if k < 2 {
-            assert!(
-                (rate - 0.95).abs() <= 0.033,
-                "slope {slope}: coverage {rate}"
-            );
-        } else {
-            assert!(rate >= 0.95 - 0.033, "slope {slope}: coverage {rate}");
-        }
+        assert!((rate - 0.95).abs() <= 0.033, "slope {slope}: coverage {rate}");
+    }
+}
+
+/// Sharp transitions (±5.5° and ±2.2°, narrower than the 10° spacing): most sweeps are
+/// (nearly) separated and the interval spans the gap between two tested angles, which
+/// holds the truth, so the coverage may only exceed the nominal rate.
+#[test]
+fn profile_interval_is_conservative_at_sharp_transitions() {
+    for (k, slope) in [-0.4, -1.0].into_iter().enumerate() {
+        let (rate, n) = coverage(slope, 20261224 + k as u64);
+        eprintln!("slope {slope}/deg: coverage {rate} over {n} sweeps");
+        measured::record(&format!("study07.coverage_slope_{}", -slope), rate);
+        assert!(n >= 390, "{n} fits");
+        assert!(rate >= 0.95 - 0.033, "slope {slope}: coverage {rate}");
     }
 }
