@@ -17,6 +17,8 @@
 //!
 //! A consistency check of a record, not an oracle of truth.
 
+mod measured;
+
 use backfill_creep::study;
 use std::path::Path;
 
@@ -59,6 +61,7 @@ fn the_committed_sweep_cases_recompute() {
     let (rows, missing) = study::table::collect_rows(&rec, &cases).unwrap();
     assert_eq!(rows.len(), committed);
     assert_eq!(rows.len() + missing.len(), 80);
+    measured::record("study09_angle_sweep_record.cases", rows.len() as f64);
     let stored = study::table::read_csv(&rec.join("study.csv")).unwrap();
     let text = |r: &[study::table::CaseRow]| serde_json::to_string(r).unwrap();
     assert_eq!(
