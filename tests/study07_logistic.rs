@@ -155,7 +155,10 @@ fn profile_interval_covers_the_truth_at_the_nominal_rate() {
         eprintln!("slope {slope}/deg: coverage {rate} over {n} sweeps");
         measured::record(&format!("study07.coverage_slope_{}", -slope), rate);
         assert!(n >= 390, "{n} fits");
-        assert!((rate - 0.95).abs() <= 0.033, "slope {slope}: coverage {rate}");
+        assert!(
+            (rate - 0.95).abs() <= 0.033,
+            "slope {slope}: coverage {rate}"
+        );
     }
 }
 
