@@ -25,15 +25,7 @@ fn main() {
     w.servos.clear();
     w.servos.push(Servo::new(TOP as u32, 5.257e6 * area, 0.05));
     w.prepare().unwrap();
-    let t = EquilibriumTest {
-        criterion: Criterion::Average,
-        average_limit: 1e-4,
-        maximum_limit: 1e-2,
-        min_steps: 10,
-        interval: 50,
-        max_steps: 400_000,
-        settle_after_crack: 0,
-    };
+    let t = EquilibriumTest::cycled(Criterion::Average, 1e-4, 1e-2, 400_000);
     assert!(w.equilibrate_by(&t).unwrap().reached);
     let base = PscSettings {
         ratio_limit: 1e-4,

@@ -27,15 +27,7 @@ use backfill_creep::specimen::spec::{Resolution, SpecimenSpec, SpecimenType};
 use glam::DVec3;
 
 fn test(avg: f64, max: f64, cap: u64) -> EquilibriumTest {
-    EquilibriumTest {
-        criterion: Criterion::Both,
-        average_limit: avg,
-        maximum_limit: max,
-        min_steps: 10,
-        interval: 50,
-        max_steps: cap,
-        settle_after_crack: 0,
-    }
+    EquilibriumTest::cycled(Criterion::Both, avg, max, cap)
 }
 
 fn stresses(w: &World) -> Vec<f64> {

@@ -70,15 +70,7 @@ fn plane_area_matches_quadrature_at_every_angle() {
 }
 
 fn test(avg: f64, max: f64, cap: u64) -> EquilibriumTest {
-    EquilibriumTest {
-        criterion: Criterion::Both,
-        average_limit: avg,
-        maximum_limit: max,
-        min_steps: 10,
-        interval: 50,
-        max_steps: cap,
-        settle_after_crack: 0,
-    }
+    EquilibriumTest::cycled(Criterion::Both, avg, max, cap)
 }
 
 #[test]

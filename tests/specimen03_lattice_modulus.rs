@@ -425,15 +425,12 @@ fn static_modulus(
         // built for the small changes between corrosion steps), then the exact one.
         let near = s
             .world
-            .equilibrate_by(&EquilibriumTest {
-                criterion: Criterion::Both,
-                average_limit: 1e-4,
-                maximum_limit: 1e-2,
-                min_steps: 10,
-                interval: 50,
-                max_steps: 400_000,
-                settle_after_crack: 0,
-            })
+            .equilibrate_by(&EquilibriumTest::cycled(
+                Criterion::Both,
+                1e-4,
+                1e-2,
+                400_000,
+            ))
             .unwrap();
         assert!(near.reached, "{near:?}");
         let r = s.world.solve_static(&ImplicitSettings::default()).unwrap();

@@ -25,7 +25,7 @@ entry = {
     "id": "angle-sweep",
     "files": files,
     "command": "reproduction/angle-sweep/run.sh DIR [JOBS] (seed blocks of 8 cases, "
-    "~2 h each on one core; over sittings: the record's cases are copied into DIR and "
+    "2-4 h each on one core; over sittings: the record's cases are copied into DIR and "
     "skipped), then `study report validation/angle-sweep --report "
     "reproduction/angle-sweep/REPRODUCTION.md`",
     "fingerprint": fp,

@@ -70,6 +70,25 @@ pub struct EquilibriumTest {
 }
 
 impl EquilibriumTest {
+    /// A plain test of a static state (no wave-crossing settle): `criterion` with its two
+    /// limits, checked every 50 cycles after the first 10, given up after `max_steps`.
+    pub fn cycled(
+        criterion: Criterion,
+        average_limit: f64,
+        maximum_limit: f64,
+        max_steps: u64,
+    ) -> Self {
+        EquilibriumTest {
+            criterion,
+            average_limit,
+            maximum_limit,
+            min_steps: 10,
+            interval: 50,
+            max_steps,
+            settle_after_crack: 0,
+        }
+    }
+
     /// Whether `r` passes the criterion.
     pub fn passes(&self, r: &Ratios) -> bool {
         match self.criterion {

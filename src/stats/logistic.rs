@@ -70,19 +70,7 @@ struct Eval {
 }
 
 fn eval(z: &[f64], y: &[bool], b: [f64; 2]) -> Eval {
-    let mut ll = 0.0;
-    let mut info = [[0.0; 2]; 2];
-    for (&zi, &yi) in z.iter().zip(y) {
-        let t = b[0] + b[1] * zi;
-        // ln p = −ln(1 + e^−t), ln(1 − p) = −ln(1 + e^t).
-        ll -= if yi { log1pexp(-t) } else { log1pexp(t) };
-        let p = sigmoid(t);
-        let w = p * (1.0 - p);
-        info[0][0] += w;
-        info[0][1] += w * zi;
-        info[1][1] += w * zi * zi;
-    }
-    info[1][0] = info[0][1];
+    let (ll, info) = loglik_and_information(z, y, b);
     let det = info[0][0] * info[1][1] - info[0][1] * info[0][1];
     let mut score = [0.0; 2];
     if det > 0.0 {
@@ -106,19 +94,28 @@ fn eval(z: &[f64], y: &[bool], b: [f64; 2]) -> Eval {
     }
 }
 
-/// `l*(β)` alone (the profile's many evaluations need no score).
-fn pen_only(z: &[f64], y: &[bool], b: [f64; 2]) -> f64 {
-    let (mut ll, mut i00, mut i01, mut i11) = (0.0, 0.0, 0.0, 0.0);
+/// The binomial log-likelihood `l(β)` and the information `XᵀWX`, in one pass.
+fn loglik_and_information(z: &[f64], y: &[bool], b: [f64; 2]) -> (f64, [[f64; 2]; 2]) {
+    let mut ll = 0.0;
+    let mut info = [[0.0; 2]; 2];
     for (&zi, &yi) in z.iter().zip(y) {
         let t = b[0] + b[1] * zi;
+        // ln p = −ln(1 + e^−t), ln(1 − p) = −ln(1 + e^t).
         ll -= if yi { log1pexp(-t) } else { log1pexp(t) };
         let p = sigmoid(t);
         let w = p * (1.0 - p);
-        i00 += w;
-        i01 += w * zi;
-        i11 += w * zi * zi;
+        info[0][0] += w;
+        info[0][1] += w * zi;
+        info[1][1] += w * zi * zi;
     }
-    ll + 0.5 * libm::log((i00 * i11 - i01 * i01).max(f64::MIN_POSITIVE))
+    info[1][0] = info[0][1];
+    (ll, info)
+}
+
+/// `l*(β)` alone (the profile's many evaluations need no score).
+fn pen_only(z: &[f64], y: &[bool], b: [f64; 2]) -> f64 {
+    let (ll, i) = loglik_and_information(z, y, b);
+    ll + 0.5 * libm::log((i[0][0] * i[1][1] - i[0][1] * i[0][1]).max(f64::MIN_POSITIVE))
 }
 
 /// The penalised log-likelihood `l*` at `(b0, b1)` in x (for checks).
