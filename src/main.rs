@@ -9,6 +9,7 @@ use backfill_creep::procedure::simulate::simulate;
 use backfill_creep::procedure::specimen;
 use backfill_creep::procedure::ucs::run_ucs;
 use backfill_creep::results::ucs::UcsSettings;
+use backfill_creep::specimen::material_file;
 use backfill_creep::specimen::spec::{
     HomogeneousMaterial, Resolution, RockModel, SpecimenSpec, SpecimenType, Spellings,
 };
@@ -53,6 +54,12 @@ enum Command {
     /// target PSC time (pilot pair, a 5-value grid x seeds, a fit of ln t_f on β₂, and a
     /// verification at the found β₂). Writes trials.csv, calibration.json, calibration.svg.
     CalibratePsc(CalibratePscArgs),
+    /// Static calibration: the micro-parameters of one material (cement-tailings matrix
+    /// or rock) that give a target UCS and Young's modulus (and optionally Poisson's
+    /// ratio) in UCS tests of homogeneous specimens, by Broyden iterations on scale
+    /// factors over the base material. Writes material.toml, calibration.json,
+    /// trials.csv, calibration.svg.
+    CalibrateStatic(CalibrateStaticArgs),
     /// Creep laws: evaluate and fit Nishihara eq (2) and the non-stationary eq (7).
     #[command(subcommand)]
     CreepLaw(creep_law::cli::CreepLawCommand),
@@ -121,6 +128,10 @@ struct SpecimenArgs {
     /// Rock model.
     #[arg(long, value_parser = spelled::<RockModel>())]
     rock_model: Option<RockModel>,
+    /// Material files (written by calibrate-static), comma separated: each fills its
+    /// slot (cement or phyllite) of the preset.
+    #[arg(long, value_delimiter = ',')]
+    materials: Vec<PathBuf>,
     /// Output folder.
     #[arg(long)]
     out: PathBuf,
@@ -144,6 +155,10 @@ struct UcsArgs {
     /// Seed of genesis (with --type or --material).
     #[arg(long, default_value_t = 1)]
     seed: u64,
+    /// Material files (written by calibrate-static), comma separated, with --type or
+    /// --material: each fills its slot (cement or phyllite) of the preset.
+    #[arg(long, value_delimiter = ',', conflicts_with = "specimen")]
+    materials: Vec<PathBuf>,
     /// Axial strain rate, 1/s.
     #[arg(long)]
     strain_rate: Option<f64>,
@@ -216,6 +231,52 @@ struct CalibratePscArgs {
     #[arg(long)]
     other_type: bool,
     /// Output folder (default: out/calibrate-psc-type-<T>-<resolution>).
+    #[arg(long)]
+    out: Option<PathBuf>,
+}
+
+// `calibrate-static`: micro-parameters of one material from lab UCS and modulus.
+#[derive(clap::Args)]
+struct CalibrateStaticArgs {
+    /// The material calibrated (its slot: the cement-tailings matrix or the rock).
+    #[arg(long, value_parser = spelled::<HomogeneousMaterial>())]
+    material: HomogeneousMaterial,
+    /// Target unconfined compressive strength: Pa, or with a unit (kPa, MPa, GPa).
+    #[arg(long, value_parser = backfill_creep::procedure::calibrate_static::parse_pressure)]
+    ucs: f64,
+    /// Target Young's modulus: Pa, or with a unit (kPa, MPa, GPa).
+    #[arg(long, value_parser = backfill_creep::procedure::calibrate_static::parse_pressure)]
+    modulus: f64,
+    /// Target Poisson's ratio (default: kn/ks stays the base material's).
+    #[arg(long)]
+    poisson: Option<f64>,
+    /// Base scenario TOML: its [specimen] gives the resolution, the base materials
+    /// (material files, overrides) and the geometry; its [ucs] the test (default: the
+    /// built-in one).
+    #[arg(long)]
+    scenario: Option<PathBuf>,
+    /// Resolution preset (overrides the scenario's).
+    #[arg(long, value_parser = spelled::<Resolution>())]
+    resolution: Option<Resolution>,
+    /// Number of seeds (1..N) of the iteration.
+    #[arg(long, default_value_t = 3)]
+    seeds: u64,
+    /// The held-out seed (default N + 1; 0: none).
+    #[arg(long)]
+    held_out_seed: Option<u64>,
+    /// Relative tolerance on the UCS and E.
+    #[arg(long, default_value_t = 0.02)]
+    tolerance: f64,
+    /// Absolute tolerance on Poisson's ratio.
+    #[arg(long, default_value_t = 0.01)]
+    poisson_tolerance: f64,
+    /// Iterations (evaluations over the seeds) at most.
+    #[arg(long, default_value_t = 8)]
+    max_iterations: u32,
+    /// Trials run in parallel (default: the number of cores).
+    #[arg(long)]
+    jobs: Option<usize>,
+    /// Output folder (default: out/calibrate-static-<material>-<resolution>).
     #[arg(long)]
     out: Option<PathBuf>,
 }
@@ -454,6 +515,7 @@ fn run(cli: Cli) -> Result<()> {
         Command::Specimen(args) => cmd_specimen(args),
         Command::Ucs(args) => cmd_ucs(args),
         Command::CalibratePsc(args) => cmd_calibrate_psc(args),
+        Command::CalibrateStatic(args) => cmd_calibrate_static(args),
         Command::Creep(args) => cmd_creep(args),
         Command::CreepLaw(cmd) => creep_law::cli::run(cmd),
         Command::Study {
@@ -518,10 +580,12 @@ fn cmd_specimen(args: SpecimenArgs) -> Result<()> {
         resolution,
         seed,
         rock_model,
+        materials,
         out,
     } = args;
     let mut spec = SpecimenSpec::preset(specimen_type, resolution);
     spec.seed = seed;
+    material_file::apply_files(&mut spec, &materials)?;
     if let Some(m) = rock_model {
         spec.rock_model = m;
     }
@@ -545,6 +609,7 @@ fn cmd_ucs(args: UcsArgs) -> Result<()> {
         material,
         resolution,
         seed,
+        materials,
         strain_rate,
         out,
     } = args;
@@ -554,10 +619,13 @@ fn cmd_ucs(args: UcsArgs) -> Result<()> {
         (None, Some(t), _) => {
             let mut spec = SpecimenSpec::preset(t, resolution);
             spec.seed = seed;
+            material_file::apply_files(&mut spec, &materials)?;
             specimen::make_specimen(&spec, &out)?
         }
         (None, None, Some(m)) => {
-            let mut spec = SpecimenSpec::homogeneous(m, resolution);
+            let mut spec = SpecimenSpec::preset(SpecimenType::I, resolution);
+            material_file::apply_files(&mut spec, &materials)?;
+            let mut spec = spec.into_homogeneous(m);
             spec.seed = seed;
             specimen::make_specimen(&spec, &out)?
         }
@@ -650,6 +718,102 @@ fn cmd_calibrate_psc(args: CalibratePscArgs) -> Result<()> {
             cal.note.as_deref().unwrap_or("see calibration.json"),
             out.display()
         ),
+    }
+    Ok(())
+}
+
+/// `calibrate-static`: the base description, the checked settings, the calibration, its
+/// files, and the line that reports the material found (an error naming the target when
+/// it is out of reach).
+fn cmd_calibrate_static(args: CalibrateStaticArgs) -> Result<()> {
+    use backfill_creep::procedure::calibrate_static::{
+        StaticCalibrationSettings, calibrate_static,
+    };
+    use backfill_creep::results::static_calibration::StaticTargets;
+    let a = args;
+    let (sc, origin) = base_scenario(a.scenario.as_deref(), false, None, a.resolution, None)?;
+    let Some(base) = sc.specimen_spec(&origin)? else {
+        return Err(backfill_creep::Error::argument(
+            "--scenario",
+            "its [specimen] names a specimen file; accepted: a preset (with materials or \
+             overrides), whose material is scaled",
+        ));
+    };
+    if a.seeds == 0 || a.seeds > 1000 {
+        return Err(backfill_creep::Error::argument(
+            "--seeds",
+            format!("{} is out of range; accepted: 1 to 1000", a.seeds),
+        ));
+    }
+    let jobs = a
+        .jobs
+        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+    let out = a.out.unwrap_or_else(|| {
+        PathBuf::from(format!(
+            "out/calibrate-static-{}-{}",
+            a.material,
+            format!("{:?}", base.resolution).to_lowercase()
+        ))
+    });
+    let set = StaticCalibrationSettings {
+        role: a.material,
+        base,
+        ucs: sc.ucs.clone(),
+        targets: StaticTargets {
+            ucs_pa: a.ucs,
+            youngs_modulus_pa: a.modulus,
+            poisson_ratio: a.poisson,
+        },
+        seeds: (1..=a.seeds).collect(),
+        held_out_seed: match a.held_out_seed {
+            Some(0) => None,
+            Some(s) => Some(s),
+            None => Some(a.seeds + 1),
+        },
+        tolerance: a.tolerance,
+        poisson_tolerance: a.poisson_tolerance,
+        max_iterations: a.max_iterations,
+        jobs,
+    };
+    let cal = calibrate_static(&set, &origin)?;
+    backfill_creep::io::output::static_calibration::write_outputs(&cal, &out)?;
+    let last = cal.iterates.last().expect("an iterate");
+    eprintln!(
+        "calibrate-static: {} after {} iterations: UCS {:.3} MPa ({:+.2} %), E {:.3} GPa \
+         ({:+.2} %), Poisson {:.3} (seed sd {:.3}); held-out seed UCS {} E {}; {:.0} s; \
+         material file {}",
+        if cal.converged {
+            "converged"
+        } else {
+            "NOT converged"
+        },
+        cal.iterates.len(),
+        last.ucs_mean_pa / 1e6,
+        100.0 * last.ucs_error,
+        last.youngs_modulus_mean_pa / 1e9,
+        100.0 * last.modulus_error,
+        last.poisson_mean,
+        last.poisson_sd,
+        cal.held_out_ucs_error
+            .map_or("-".into(), |e| format!("{:+.2} %", 100.0 * e)),
+        cal.held_out_modulus_error
+            .map_or("-".into(), |e| format!("{:+.2} %", 100.0 * e)),
+        cal.wall_time_s,
+        out.join("material.toml").display()
+    );
+    if !cal.converged {
+        let note = cal.note.clone().unwrap_or_default();
+        let field = if note.contains("--poisson") {
+            "--poisson"
+        } else if note.contains("out of reach") {
+            "--ucs"
+        } else {
+            "--max-iterations"
+        };
+        return Err(backfill_creep::Error::argument(
+            field,
+            format!("{note}; outputs in {}", out.display()),
+        ));
     }
     Ok(())
 }

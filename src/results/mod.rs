@@ -5,7 +5,9 @@
 //! * [`creep`]: a creep run (history rows, phases, stages, summary.json).
 //! * [`ucs`]: a UCS test's curve and its peak, modulus and Poisson's ratio.
 //! * [`calibration`]: a `calibrate-psc` run (trials, the ln t_f line, the β₂ found).
+//! * [`static_calibration`]: a `calibrate-static` run (UCS trials, iterates, the material).
 
 pub mod calibration;
 pub mod creep;
+pub mod static_calibration;
 pub mod ucs;

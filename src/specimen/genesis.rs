@@ -206,17 +206,52 @@ impl Sizes {
 
 /// Build the specimen `spec` describes: the steps of the module doc, in order.
 pub fn build(spec: &SpecimenSpec) -> Result<Specimen> {
+    build_on_packing_of(spec, spec)
+}
+
+/// [`build`] with the packing (steps 1-5: the cloud, radius expansion, the isotropic
+/// stress, the rocks carved, floaters) made as `packing` describes, and the bonding and
+/// release (steps 6-7) as `spec` does; the particle materials are switched to `spec`'s
+/// between (contacts take their parameters afresh at the bonding). The two may differ
+/// in their particles' stiffness and their bond materials only.
+///
+/// For calibrating micro-parameters ([`crate::procedure::calibrate_static`]): the
+/// packing's dynamics depend on the particle stiffness (its overlaps at the isotropic
+/// stress), and a packing run is chaotic, so a changed modulus would give another
+/// packing, and a trial's change of E or UCS would be a change of specimen as much as of
+/// the parameter. On one packing the trials of a seed see the same geometry.
+///
+/// Errors: `packing` differs from `spec` elsewhere ([`Error::Argument`]).
+pub fn build_on_packing_of(spec: &SpecimenSpec, packing: &SpecimenSpec) -> Result<Specimen> {
     spec.validate("specimen")?;
+    if !std::ptr::eq(spec, packing) {
+        packing.validate("packing")?;
+        let mut same = packing.clone();
+        same.cement.stiffness = spec.cement.stiffness.clone();
+        same.phyllite.stiffness = spec.phyllite.stiffness.clone();
+        same.cement_bond = spec.cement_bond.clone();
+        same.phyllite_bond = spec.phyllite_bond.clone();
+        if same != *spec {
+            return Err(Error::argument(
+                "packing",
+                "differs from the specimen beyond the particle stiffnesses and the bond \
+                 materials; accepted: a description that differs only there",
+            ));
+        }
+    }
     let sz = Sizes::of(spec);
     let mut rng = Rng::new(spec.seed);
-    let radii = draw_radii(spec, &sz, &mut rng);
-    let mut w = vessel(spec, &sz);
-    place_cloud(&mut w, spec, &sz, &radii, &mut rng);
-    expand_radii(&mut w, spec, &radii)?;
+    let radii = draw_radii(packing, &sz, &mut rng);
+    let mut w = vessel(packing, &sz);
+    place_cloud(&mut w, packing, &sz, &radii, &mut rng);
+    expand_radii(&mut w, packing, &radii)?;
     let mut stats = GenesisStats::default();
-    pack_to_stress(&mut w, spec, &sz, &mut stats)?;
-    let layout = carve_rocks(&mut w, spec, &sz, &mut stats);
-    delete_floaters(&mut w, spec, &sz, &mut stats);
+    pack_to_stress(&mut w, packing, &sz, &mut stats)?;
+    let layout = carve_rocks(&mut w, packing, &sz, &mut stats);
+    delete_floaters(&mut w, packing, &sz, &mut stats);
+    w.materials[CEMENT as usize] = spec.cement.clone();
+    w.materials[PHYLLITE as usize] = spec.phyllite.clone();
+    w.materials[PLATEN as usize] = platen_material(spec);
     prepare_bonding(&mut w, spec, &sz, &layout);
     install_bonds(&mut w, spec, &sz);
     release(&mut w, spec, &mut stats)?;
@@ -264,19 +299,7 @@ fn vessel(spec: &SpecimenSpec, sz: &Sizes) -> World {
     cement.friction = 0.0;
     w.materials.push(cement);
     w.materials.push(spec.phyllite.clone());
-    // Vessel and platens: ball-facet stiffness π R E* with E* = (4/π) E_c of the
-    // stiffer particle, i.e. the PFC4 ball spring 4 R E_c; no shear stiffness unless
-    // the platens have friction.
-    let e_wall = 4.0 / PI * stiffest_modulus(&spec.phyllite, &spec.cement);
-    w.materials.push(Material {
-        name: "platen".into(),
-        density: 0.0,
-        friction: spec.platen_friction,
-        stiffness: Stiffness::EffectiveModulus {
-            emod_pa: e_wall,
-            kratio: if spec.platen_friction > 0.0 { 1.0 } else { 0.0 },
-        },
-    });
+    w.materials.push(platen_material(spec));
     w.walls
         .push(Wall::new(1, DVec3::ZERO, DVec3::Z, DVec3::ZERO, PLATEN));
     w.walls.push(Wall::new(
@@ -289,6 +312,22 @@ fn vessel(spec: &SpecimenSpec, sz: &Sizes) -> World {
     w.walls
         .push(Wall::cylinder(3, DVec3::ZERO, DVec3::Z, rc, PLATEN));
     w
+}
+
+/// Vessel and platens: ball-facet stiffness π R E* with E* = (4/π) E_c of the stiffer
+/// particle, i.e. the PFC4 ball spring 4 R E_c; no shear stiffness unless the platens
+/// have friction.
+fn platen_material(spec: &SpecimenSpec) -> Material {
+    let e_wall = 4.0 / PI * stiffest_modulus(&spec.phyllite, &spec.cement);
+    Material {
+        name: "platen".into(),
+        density: 0.0,
+        friction: spec.platen_friction,
+        stiffness: Stiffness::EffectiveModulus {
+            emod_pa: e_wall,
+            kratio: if spec.platen_friction > 0.0 { 1.0 } else { 0.0 },
+        },
+    }
 }
 
 /// Step 2, the cloud: centres uniform in the vessel (each final sphere inside it), radii

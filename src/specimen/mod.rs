@@ -5,9 +5,11 @@
 //! * [`polyhedron`], [`rocks`]: pure geometry of the rocks and the joint;
 //!   [`rocks::assign`] carves rocks out of a packed assembly;
 //! * [`genesis`]: vessel, radius expansion, floaters, rocks, bonds, release;
+//! * [`material_file`]: one material as a versioned TOML file (issue 31);
 //! * [`report`]: what a built specimen is, measured from its particles.
 
 pub mod genesis;
+pub mod material_file;
 pub mod polyhedron;
 pub mod report;
 pub mod rocks;

@@ -478,13 +478,18 @@ impl SpecimenSpec {
     /// A homogeneous specimen of one Table 1 material (no rocks, no joint band): all
     /// balls and bonds are `material`'s. For calibrating each material alone.
     pub fn homogeneous(material: HomogeneousMaterial, resolution: Resolution) -> Self {
-        let mut s = SpecimenSpec::preset(SpecimenType::I, resolution);
-        s.rock_volume_fraction = 0.0;
+        SpecimenSpec::preset(SpecimenType::I, resolution).into_homogeneous(material)
+    }
+
+    /// This description made homogeneous in one of its materials (its own, which may
+    /// come from a material file): no rocks, and every ball and bond `material`'s.
+    pub fn into_homogeneous(mut self, material: HomogeneousMaterial) -> Self {
+        self.rock_volume_fraction = 0.0;
         if material == HomogeneousMaterial::Phyllite {
-            s.cement = s.phyllite.clone();
-            s.cement_bond = s.phyllite_bond.clone();
+            self.cement = self.phyllite.clone();
+            self.cement_bond = self.phyllite_bond.clone();
         }
-        s
+        self
     }
 
     /// The joint angle from the specimen axis, radians.

@@ -12,6 +12,7 @@ use crate::dem::corrosion::PscSettings;
 use crate::error::{Error, Result};
 pub use crate::results::creep::WaveFloor;
 use crate::results::ucs::UcsSettings;
+use crate::specimen::material_file::MaterialFile;
 use crate::specimen::spec::{Resolution, RockModel, SpecimenSpec, SpecimenType};
 use crate::validate::{self, MAX_ITEMS, MAX_STEPS, Range, Validator, deserialize_toml};
 use serde::{Deserialize, Serialize};
@@ -66,6 +67,16 @@ pub struct SpecimenSource {
     /// are taken from it).
     #[serde(default)]
     pub file: Option<PathBuf>,
+    /// Material files ([`crate::specimen::material_file`]), each filling its slot of
+    /// the preset (paths relative to the scenario file). They are read when the
+    /// scenario is parsed and their content moved to `inline_materials`, so this list
+    /// is empty in a parsed scenario.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub materials: Vec<PathBuf>,
+    /// Materials given in the scenario itself (`[[specimen.inline_materials]]`, each a
+    /// material file's content), applied in order to the preset before `overrides`.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub inline_materials: Vec<MaterialFile>,
     /// Any field of the specimen description, overriding the preset.
     #[serde(default)]
     pub overrides: Option<toml::Table>,
@@ -306,6 +317,13 @@ impl CreepScenario {
         let s = &self.specimen;
         let v = Validator::new(origin).at("specimen");
         if s.file.is_some() {
+            if !s.inline_materials.is_empty() || !s.materials.is_empty() {
+                return Err(v.error(
+                    "materials",
+                    "not allowed with specimen.file (a specimen file is used as built); \
+                     accepted: materials for a preset only",
+                ));
+            }
             if s.overrides.is_some() {
                 return Err(v.error(
                     "overrides",
@@ -319,6 +337,10 @@ impl CreepScenario {
         spec.seed = s.seed;
         if let Some(m) = s.rock_model {
             spec.rock_model = m;
+        }
+        for (k, m) in s.inline_materials.iter().enumerate() {
+            m.validate(&format!("{origin}: specimen.inline_materials[{k}]"))?;
+            m.apply(&mut spec);
         }
         match &s.overrides {
             Some(over) => {
@@ -511,8 +533,38 @@ fn merge(base: &mut toml::Table, over: &toml::Table) {
 pub fn parse(text: &str, file: &str) -> Result<CreepScenario> {
     let mut sc: CreepScenario = deserialize_toml(text, file, "")?;
     psc_defaults_from_creep(&mut sc, text, file)?;
+    take_in_materials(&mut sc, file)?;
     sc.validate(file)?;
     Ok(sc)
+}
+
+/// The scenario's material files read (relative to the directory of `file`) and
+/// appended to its inline materials.
+fn take_in_materials(sc: &mut CreepScenario, file: &str) -> Result<()> {
+    if sc.specimen.materials.is_empty() {
+        return Ok(());
+    }
+    let v = Validator::new(file).at("specimen").at("materials");
+    let dir = Path::new(file).parent().unwrap_or(Path::new(""));
+    for (k, p) in std::mem::take(&mut sc.specimen.materials)
+        .iter()
+        .enumerate()
+    {
+        let path = dir.join(p);
+        if !path.is_file() {
+            return Err(v.item(k).error(
+                "",
+                format!(
+                    "{} is not a readable file; accepted: a material file (TOML)",
+                    path.display()
+                ),
+            ));
+        }
+        sc.specimen
+            .inline_materials
+            .push(crate::specimen::material_file::load(&path)?);
+    }
+    Ok(())
 }
 
 /// A `[creep.psc]` table that names only some fields: the others take the creep

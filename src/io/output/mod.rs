@@ -9,6 +9,8 @@
 //!   summary.json;
 //! * [`calibration`]: the `calibrate-psc` job's trials.csv, calibration.json and
 //!   calibration.svg;
+//! * [`static_calibration`]: the `calibrate-static` job's trials.csv,
+//!   calibration.json, calibration.svg and material.toml;
 //! * [`vtu`]: ParaView `.vtu` ball snapshots and the `.pvd` time index;
 //! * [`plot`]: SVG figures (stacked panels, stage markers, engineering ticks);
 //! * [`figures`]: the creep job's figures from plain series.
@@ -24,6 +26,7 @@ pub mod figures;
 pub mod plot;
 pub mod simulate;
 pub mod specimen;
+pub mod static_calibration;
 pub mod ucs;
 pub mod vtu;
 
