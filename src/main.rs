@@ -203,12 +203,20 @@ struct CalibratePscArgs {
     /// Specimen type (overrides the scenario's).
     #[arg(long = "type", value_parser = spelled::<SpecimenType>())]
     specimen_type: Option<SpecimenType>,
-    /// Creep stress as a fraction of each specimen's UCS, in (0, 1).
-    #[arg(long, default_value_t = 0.8)]
-    stress_fraction: f64,
-    /// Target time to failure in PSC time: seconds, or with a unit (s, min, h, d, yr).
-    #[arg(long, default_value = "1d", value_parser = backfill_creep::procedure::calibrate::parse_duration)]
-    target_time: f64,
+    /// Creep stress as a fraction of each specimen's UCS, in (0, 1) [default: 0.8].
+    #[arg(long, conflicts_with = "lab")]
+    stress_fraction: Option<f64>,
+    /// Target time to failure in PSC time: seconds, or with a unit (s, min, h, d, yr)
+    /// [default: 1d].
+    #[arg(long, value_parser = backfill_creep::procedure::calibrate::parse_duration, conflicts_with = "lab")]
+    target_time: Option<f64>,
+    /// A laboratory creep record (CSV: time_to_failure_s with stress_fraction, or with
+    /// stress_pa and ucs_pa; one row per test). The grid runs at its middle stress
+    /// fraction and the lab line's time there; with two fractions or more β₁ is fitted
+    /// besides β₂ (from the slopes of ln t_f against the stress) and every lab
+    /// fraction is verified.
+    #[arg(long)]
+    lab: Option<PathBuf>,
     /// Base scenario TOML (default: the built-in one); its stages are replaced.
     #[arg(long)]
     scenario: Option<PathBuf>,
@@ -676,9 +684,18 @@ fn cmd_calibrate_psc(args: CalibratePscArgs) -> Result<()> {
         jobs,
         no_verify,
         other_type,
+        lab,
         out,
     } = args;
     let (sc, origin) = base_scenario(file.as_deref(), false, specimen_type, resolution, None)?;
+    let lab = lab.map(|p| calibrate::lab::load(&p)).transpose()?;
+    let (stress_fraction, target_time) = match &lab {
+        Some(tests) => calibrate::lab::reference(tests),
+        None => (
+            stress_fraction.unwrap_or(0.8),
+            target_time.unwrap_or(86_400.0),
+        ),
+    };
     if seeds == 0 || seeds > 1000 {
         return Err(backfill_creep::Error::argument(
             "--seeds",
@@ -702,8 +719,25 @@ fn cmd_calibrate_psc(args: CalibratePscArgs) -> Result<()> {
         jobs,
         verify: !no_verify,
         other_type,
+        lab,
     };
     let cal = calibrate::calibrate(&set, &origin, &out)?;
+    if let Some(l) = &cal.lab {
+        match (&l.fitted, l.beta1_scale_verified) {
+            (Some(f), Some(s)) => eprintln!(
+                "calibrate-psc --lab: beta2 = {:.2} +- {:.2} and beta1 x {s:.4} (all \
+                 materials) put the model's static-fatigue line on the lab's; verified at \
+                 beta2 {}: see calibration.json `lab`",
+                f.beta2,
+                f.beta2_se,
+                l.beta2_verified.unwrap_or(f64::NAN)
+            ),
+            _ => eprintln!(
+                "calibrate-psc --lab: {}",
+                l.note.as_deref().unwrap_or("see calibration.json `lab`")
+            ),
+        }
+    }
     match (cal.beta2_at_target, cal.beta2_se) {
         (Some(b), Some(se)) => eprintln!(
             "calibrate-psc: beta2 = {b:.2} +- {se:.2} gives t_f = {:.4e} s at {} of the \

@@ -2,11 +2,14 @@
 //!
 //! * **Bad input** is refused before any genesis, naming the argument and the range.
 //! * **A small calibration** (test resolution, seed 1, the β₂ grid 50, 55, 60 given, no
-//!   verification): every trial is in trials.csv; the line and the β₂ at the target in
-//!   calibration.json are recomputed here from trials.csv by the textbook least-squares
-//!   formulas (the oracle: the same numbers by an independent computation, to 1e-9
-//!   relative, round-off of ~15 sums); the figure parses and draws the fit; the
-//!   calibrated β₂ reproduces the target by the fitted line. The trials run the faster
+//!   verification), its target given as a lab creep record (`--lab`, issue 31: two
+//!   tests whose line passes 1 d at 0.8 of the UCS): every trial is in trials.csv; the
+//!   line and the β₂ at the target in calibration.json are recomputed here from
+//!   trials.csv by the textbook least-squares formulas (the oracle: the same numbers by
+//!   an independent computation, to 1e-9 relative, round-off of ~15 sums), and so are
+//!   the lab step's β₂ and β₁ factor from the slopes (`procedure::calibrate::lab`'s
+//!   formulas, to 1e-8); the figure parses and draws the fit; the calibrated β₂
+//!   reproduces the target by the fitted line. The trials run the faster
 //!   equilibrium option (`eq_wave_floor = "after_crack"`, criterion "both", given by
 //!   `--scenario`): what is checked is the command's arithmetic and files, not the
 //!   equilibrium setting, and the option is a third of the default's cycles.
@@ -37,6 +40,8 @@ fn out_dir(name: &str) -> PathBuf {
 #[case(&["--seeds", "0"], "--seeds", "accepted: 1 to 1000")]
 #[case(&["--beta2=30,-2,40"], "--beta2 (value 2)", "accepted: 0 to 500")]
 #[case(&["--jobs", "0"], "--jobs", "accepted: 1 to 256")]
+#[case(&["--lab", "x.csv", "--stress-fraction", "0.7"], "--stress-fraction", "cannot be used with")]
+#[case(&["--lab", "/nonexistent/lab.csv"], "lab.csv", "")]
 fn bad_input_is_refused_naming_the_argument(
     #[case] args: &[&str],
     #[case] field: &str,
@@ -97,6 +102,19 @@ fn small_calibration_fits_its_trials() {
         "examples/creep_default.toml no longer has the two settings"
     );
     std::fs::write(&scenario, fast).unwrap();
+    // The target as a lab record (issue 31): two tests, at 0.8 of the UCS in 1 d (the
+    // reference: the lower middle fraction, where the line passes 1 d) and at 0.9 in
+    // e⁻³ d, so the lab line's slope is −30 per unit fraction. No verification: the
+    // lab step adds no run, only β₂ and β₁ from the slopes, checked below.
+    let lab_file = out.join("lab.csv");
+    std::fs::write(
+        &lab_file,
+        format!(
+            "stress_fraction,time_to_failure_s\n0.8,86400\n0.9,{:e}\n",
+            86_400f64 * (-3f64).exp()
+        ),
+    )
+    .unwrap();
     let o = bin()
         .args([
             "calibrate-psc",
@@ -104,10 +122,6 @@ fn small_calibration_fits_its_trials() {
             "I",
             "--resolution",
             "test",
-            "--stress-fraction",
-            "0.8",
-            "--target-time",
-            "1d",
             "--seeds",
             "1",
             "--beta2",
@@ -118,6 +132,8 @@ fn small_calibration_fits_its_trials() {
         ])
         .arg("--scenario")
         .arg(&scenario)
+        .arg("--lab")
+        .arg(&lab_file)
         .arg("--out")
         .arg(&out)
         .output()
@@ -159,6 +175,33 @@ fn small_calibration_fits_its_trials() {
     let got = j["beta2_at_target"].as_f64().unwrap();
     assert!(rel(got, beta_star) < 1e-9, "{got} vs {beta_star}");
     assert!(b < 0.0, "t_f must fall as beta2 rises: slope {b}");
+    // The lab step: β₂ = B ρ_r / b with B = −30, ρ_r = 0.8; ln(β₁/β₁⁰) = B ρ_r − b β₂*;
+    // at the β₂ rounded to 0.1, the factor exp(b (β₂ᵥ − β₂*)).
+    let l = &j["lab"];
+    assert_eq!(l["reference_fraction"].as_f64().unwrap(), 0.8);
+    assert!(rel(l["reference_time_s"].as_f64().unwrap(), 86_400.0) < 1e-12);
+    let slope_lab = l["line"]["fit"]["slope"].as_f64().unwrap();
+    assert!(rel(slope_lab, -30.0) < 1e-9, "{slope_lab}");
+    let beta2_lab = -30.0 * 0.8 / b;
+    let f = &l["fitted"];
+    assert!(rel(f["beta2"].as_f64().unwrap(), beta2_lab) < 1e-8, "{f}");
+    let ln_s = -30.0 * 0.8 - b * beta_star;
+    assert!(
+        (f["ln_beta1_scale"].as_f64().unwrap() - ln_s).abs() < 1e-8,
+        "{f}"
+    );
+    let bv = (beta2_lab * 10.0).round() / 10.0;
+    assert_eq!(l["beta2_verified"].as_f64().unwrap(), bv);
+    let sv = (b * (bv - beta_star)).exp();
+    assert!(rel(l["beta1_scale_verified"].as_f64().unwrap(), sv) < 1e-8);
+    assert!(
+        l["verification"].as_array().unwrap().is_empty(),
+        "--no-verify"
+    );
+    measured::record(
+        "calibrate01.lab_beta2_test_seed1",
+        f["beta2"].as_f64().unwrap(),
+    );
     measured::record("calibrate01.slope_test_seed1", b);
     measured::record("calibrate01.beta2_test_seed1", got);
     measured::record("calibrate01.residual_sd_test_seed1", sd);

@@ -287,3 +287,54 @@ fn implicit_equilibrium_time_to_failure_matches_quadrature() {
         assert!(w.implicit_counts.converged > 0);
     }
 }
+
+/// β₁ is a pure time scale (issue 31: `calibrate-psc --lab` fits it as a shift of
+/// `ln t_f`): the rate law's right side is proportional to β₁, and both step controls
+/// choose their PSC steps in proportion to the current time scale, so the same
+/// corrosion increments are taken in times `∝ 1/β₁`, and `t_f(k β₁) = t_f(β₁)/k`. Oracle:
+/// that identity, to 1e-9 relative (the increments are equal to round-off, ~1e-16
+/// relative each, over a few thousand steps), for both controls.
+#[test]
+fn time_to_failure_scales_as_one_over_beta1() {
+    let p = p_of(0.6);
+    for control in [
+        StepControl::Accuracy { bound: 1e-2 },
+        StepControl::PscFis {
+            divisor: 4,
+            growth: 2.0,
+        },
+    ] {
+        let run = |k: f64| {
+            let mut w = pair(p);
+            if let Some(ps) = w.bond_materials[0].psc.as_mut() {
+                ps.beta1_m_s *= k;
+            }
+            let settings = PscSettings {
+                control,
+                ..PscSettings::default()
+            };
+            let out = run_psc(&mut w, &settings, |_| {}).unwrap();
+            assert_eq!(out.end, PscEnd::Failure);
+            (w.psc_time, out.corrosion_steps)
+        };
+        let (t1, n1) = run(1.0);
+        let (t3, n3) = run(3.0);
+        assert_eq!(n1, n3, "the same corrosion steps");
+        let err = t3 * 3.0 / t1 - 1.0;
+        measured::record(
+            &format!(
+                "psc05_single_bond.beta1_scaling_{}",
+                if matches!(control, StepControl::Accuracy { .. }) {
+                    "accuracy"
+                } else {
+                    "fis"
+                }
+            ),
+            err,
+        );
+        assert!(
+            err.abs() < 1e-9,
+            "{control:?}: t_f(3 β₁) · 3 / t_f(β₁) − 1 = {err:e}"
+        );
+    }
+}

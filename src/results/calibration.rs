@@ -6,6 +6,76 @@
 use crate::stats::LineFit;
 use serde::Serialize;
 
+/// One laboratory creep test.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct LabTest {
+    /// Stress over the lab UCS.
+    pub stress_fraction: f64,
+    /// Time to failure, s.
+    pub time_to_failure_s: f64,
+}
+
+/// The lab's static-fatigue line: `ln t_f = A + B ρ` and the 95 % interval of B.
+#[derive(Clone, Debug, Serialize)]
+pub struct LabLine {
+    /// The least-squares fit of `ln t_f` on ρ.
+    pub fit: LineFit,
+    /// The 95 % interval of the slope B (t distribution, n − 2 degrees of freedom; none
+    /// with two points).
+    pub slope_interval: Option<(f64, f64)>,
+}
+
+/// The PSC parameters that put the model's line on the lab's (module doc).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct PscFromLab {
+    /// β₂ from the slopes, `B ρ_r / b`.
+    pub beta2: f64,
+    /// Its standard error.
+    pub beta2_se: f64,
+    /// `ln(β₁/β₁⁰) = b (β₂ − β₂*)`: the factor on every material's β₁ is its exp.
+    pub ln_beta1_scale: f64,
+    /// Its standard error.
+    pub ln_beta1_scale_se: f64,
+}
+
+/// The model against the lab at one lab fraction (the verification at the fitted pair).
+#[derive(Clone, Debug, Serialize)]
+pub struct LabVerification {
+    /// Stress over the UCS.
+    pub stress_fraction: f64,
+    /// Geometric mean of the lab times at this fraction, s.
+    pub lab_geometric_mean_s: f64,
+    /// The simulated seeds' times.
+    pub simulated: SeedMeans,
+}
+
+/// What `calibrate-psc --lab` adds to calibration.json.
+#[derive(Clone, Debug, Serialize)]
+pub struct LabCalibration {
+    /// The lab tests.
+    pub tests: Vec<LabTest>,
+    /// The lab's line (two distinct fractions or more).
+    pub line: Option<LabLine>,
+    /// The reference fraction of the β₂ grid, and the lab time there, s.
+    pub reference_fraction: f64,
+    /// The lab time at the reference fraction, s.
+    pub reference_time_s: f64,
+    /// β₂ and the β₁ factor from the slopes (two fractions or more, and a grid line).
+    pub fitted: Option<PscFromLab>,
+    /// β₂ run in the verification (rounded to 0.1).
+    pub beta2_verified: Option<f64>,
+    /// The factor on β₁ run in the verification.
+    pub beta1_scale_verified: Option<f64>,
+    /// The calibrated β₁ of the cement-tailings and the phyllite bonds, m/s.
+    pub beta1_m_s: Option<[f64; 2]>,
+    /// The verification, per lab fraction.
+    pub verification: Vec<LabVerification>,
+    /// The line through the verification's failed trials, `ln t_f` on ρ.
+    pub simulated_line: Option<LineFit>,
+    /// What could not be done, if anything.
+    pub note: Option<String>,
+}
+
 /// One trial: a creep run of one seed at one β₂.
 #[derive(Clone, Debug, Serialize)]
 pub struct Trial {
@@ -21,6 +91,10 @@ pub struct Trial {
     pub failure_time_s: Option<f64>,
     /// The run's status.
     pub status: String,
+    /// Creep stress over the specimen's UCS.
+    pub stress_fraction: f64,
+    /// Factor on every material's β₁ (1: the scenario's).
+    pub beta1_scale: f64,
     /// Creep stress, Pa.
     pub stress_pa: f64,
     /// The specimen's UCS, Pa.
@@ -88,6 +162,8 @@ pub struct Calibration {
     pub means: Vec<SeedMeans>,
     /// Why no β₂ could be given, if so.
     pub note: Option<String>,
+    /// The laboratory creep record's fit and verification (`--lab`).
+    pub lab: Option<LabCalibration>,
     /// Every trial.
     pub trials: Vec<Trial>,
     /// Wall time, s.

@@ -6,7 +6,7 @@
 use crate::error::{Error, Result};
 use crate::io::output::csv_err;
 use crate::io::output::plot::{Figure, Panel, Series, XAxis, YScale, draw};
-use crate::results::calibration::Calibration;
+use crate::results::calibration::{Calibration, LabCalibration};
 use std::path::{Path, PathBuf};
 
 /// trials.csv, calibration.json and calibration.svg.
@@ -18,7 +18,99 @@ pub fn write_outputs(cal: &Calibration, out: &Path) -> Result<()> {
         serde_json::to_string_pretty(cal).expect("a calibration serialises"),
     )
     .map_err(|e| Error::io(&j, e))?;
-    write_figure(cal, out)
+    write_figure(cal, out)?;
+    if let Some(l) = &cal.lab {
+        write_lab_figure(l, out)?;
+    }
+    Ok(())
+}
+
+/// lab.svg: ln t_f against the stress fraction: the lab tests and their line, the
+/// verification's runs at the fitted pair and their line.
+fn write_lab_figure(l: &LabCalibration, out: &Path) -> Result<()> {
+    let fr: Vec<f64> = l.tests.iter().map(|t| t.stress_fraction).collect();
+    let (lo, hi) = (
+        fr.iter().copied().fold(f64::INFINITY, f64::min) - 0.02,
+        fr.iter().copied().fold(f64::NEG_INFINITY, f64::max) + 0.02,
+    );
+    let tick = |pts: Vec<(f64, f64)>| {
+        let mut v = Vec::new();
+        for (x, y) in pts {
+            v.extend([(x - 0.004, y), (x + 0.004, y), (f64::NAN, f64::NAN)]);
+        }
+        v
+    };
+    let mut series = vec![Series::new(
+        "lab tests",
+        tick(
+            l.tests
+                .iter()
+                .map(|t| (t.stress_fraction, t.time_to_failure_s.ln()))
+                .collect(),
+        ),
+    )];
+    if let Some(line) = &l.line {
+        let f = &line.fit;
+        series.push(Series::new(
+            format!("lab line ln t_f = {:.2} {:+.2} ρ", f.intercept, f.slope),
+            vec![
+                (lo, f.intercept + f.slope * lo),
+                (hi, f.intercept + f.slope * hi),
+            ],
+        ));
+    }
+    let sim: Vec<(f64, f64)> = l
+        .verification
+        .iter()
+        .flat_map(|v| {
+            v.simulated
+                .range_s
+                .map(|(a, b)| vec![(v.stress_fraction, a.ln()), (v.stress_fraction, b.ln())])
+                .unwrap_or_default()
+        })
+        .collect();
+    if !sim.is_empty() {
+        let mut bars = Vec::new();
+        for c in sim.chunks(2) {
+            bars.extend([c[0], c[1], (f64::NAN, f64::NAN)]);
+        }
+        series.push(Series::new("model: seed range at the fitted pair", bars));
+    }
+    if let Some(f) = &l.simulated_line {
+        series.push(Series::new(
+            format!("model line ln t_f = {:.2} {:+.2} ρ", f.intercept, f.slope),
+            vec![
+                (lo, f.intercept + f.slope * lo),
+                (hi, f.intercept + f.slope * hi),
+            ],
+        ));
+    }
+    let mut notes = Vec::new();
+    if let (Some(f), Some(s)) = (&l.fitted, l.beta1_scale_verified) {
+        notes.push(format!(
+            "β₂ = {:.2} ± {:.2}, β₁ × {s:.4} (verified at β₂ {})",
+            f.beta2,
+            f.beta2_se,
+            l.beta2_verified.unwrap_or(f64::NAN)
+        ));
+    }
+    if let Some(n) = &l.note {
+        notes.push(n.clone());
+    }
+    draw(
+        &out.join("lab.svg"),
+        &Figure {
+            title: "Static fatigue: the lab record and the calibrated model".into(),
+            x: XAxis::Plain("stress / UCS".into()),
+            panels: vec![Panel {
+                y_label: "ln(t_f / s)".into(),
+                y_scale: YScale::Plain,
+                series,
+                notes,
+            }],
+            markers: Vec::new(),
+        },
+    )
 }
 
 /// trials.csv: one row per trial.
@@ -34,6 +126,8 @@ fn write_trials(cal: &Calibration, out: &Path) -> Result<()> {
         "failure_time_s",
         "ln_failure_time",
         "status",
+        "stress_fraction",
+        "beta1_scale",
         "stress_pa",
         "ucs_pa",
         "corrosion_steps",
@@ -52,6 +146,8 @@ fn write_trials(cal: &Calibration, out: &Path) -> Result<()> {
             t.failure_time_s
                 .map_or(String::new(), |x| format!("{}", x.ln())),
             t.status.clone(),
+            format!("{}", t.stress_fraction),
+            format!("{:e}", t.beta1_scale),
             format!("{:e}", t.stress_pa),
             format!("{:e}", t.ucs_pa),
             t.corrosion_steps.to_string(),

@@ -41,7 +41,7 @@ use crate::io::input::creep_scenario::{CreepScenario, Progress, StageSpec};
 use crate::io::output::calibration::write_outputs;
 use crate::procedure::creep::{CreepJob, obtain_specimen, obtain_ucs};
 use crate::procedure::parallel::map;
-use crate::results::calibration::{Calibration, SeedMeans, Trial};
+use crate::results::calibration::{Calibration, LabCalibration, LabVerification, SeedMeans, Trial};
 use crate::results::ucs::UcsResult;
 use crate::specimen::genesis::Specimen;
 use crate::specimen::spec::SpecimenType;
@@ -49,6 +49,8 @@ use crate::stats::{LineFit, fit_line};
 use crate::validate::{MAX_ITEMS, Range};
 use std::path::Path;
 use std::sync::atomic::{AtomicUsize, Ordering};
+
+pub mod lab;
 use std::time::Instant;
 
 /// Step of the pilot pair and the default grid width in β₂ when the pilot gives no
@@ -77,6 +79,10 @@ pub struct CalibrationSettings {
     pub verify: bool,
     /// Also run the other specimen type at the calibrated β₂.
     pub other_type: bool,
+    /// A laboratory creep record ([`lab`]): with tests at two or more fractions, β₁ is
+    /// fitted besides β₂, and the verification runs every lab fraction. The caller sets
+    /// `stress_fraction` and `target_time_s` to [`lab::reference`]'s.
+    pub lab: Option<Vec<lab::LabTest>>,
 }
 
 impl CalibrationSettings {
@@ -187,6 +193,7 @@ fn trial_scenario(
     seed: u64,
     fraction: f64,
     beta2: Option<f64>,
+    beta1: Option<[f64; 2]>,
 ) -> CreepScenario {
     let mut sc = base.clone();
     sc.specimen.specimen_type = t;
@@ -210,9 +217,15 @@ fn trial_scenario(
                 Some(toml::Value::Table(t)) => t.clone(),
                 _ => toml::Table::new(),
             };
+            if let Some(b1) = beta1 {
+                let v = if key == "cement_bond" { b1[0] } else { b1[1] };
+                psc.insert("beta1_m_s".into(), toml::Value::Float(v));
+            }
             match bond.get_mut("psc") {
                 Some(toml::Value::Table(p)) => {
-                    p.insert("beta2".into(), toml::Value::Float(b));
+                    for (k, v) in psc {
+                        p.insert(k, v);
+                    }
                 }
                 _ => {
                     bond.insert("psc".into(), toml::Value::Table(psc));
@@ -225,19 +238,60 @@ fn trial_scenario(
     sc
 }
 
-/// Set β₂ on every bond material of `specimen` that has PSC.
-fn set_beta2(specimen: &mut Specimen, beta2: f64) {
+/// Set β₂ on every bond material of `specimen` that has PSC, and multiply its β₁ by
+/// `e^{ln_beta1_scale}` (none: β₁ untouched, bit for bit). Returns the β₁ of the
+/// cement-tailings and phyllite bonds of its description after the change.
+fn set_psc(specimen: &mut Specimen, beta2: f64, ln_beta1_scale: Option<f64>) -> [f64; 2] {
+    let scale = ln_beta1_scale.map(f64::exp);
     for m in &mut specimen.world.bond_materials {
         if let Some(p) = &mut m.psc {
             p.beta2 = beta2;
+            if let Some(s) = scale {
+                p.beta1_m_s *= s;
+            }
         }
     }
-    for m in [
+    let mut b1 = [0.0; 2];
+    for (k, m) in [
         &mut specimen.spec.cement_bond,
         &mut specimen.spec.phyllite_bond,
-    ] {
+    ]
+    .into_iter()
+    .enumerate()
+    {
         if let Some(p) = &mut m.psc {
             p.beta2 = beta2;
+            if let Some(s) = scale {
+                p.beta1_m_s *= s;
+            }
+            b1[k] = p.beta1_m_s;
+        }
+    }
+    b1
+}
+
+/// One trial to run.
+#[derive(Clone, Copy, Debug)]
+struct Plan {
+    role: &'static str,
+    specimen_type: SpecimenType,
+    beta2: f64,
+    seed: u64,
+    /// Stress over the specimen's UCS.
+    fraction: f64,
+    /// ln of the factor on β₁ (none: Table 1's, or the scenario's).
+    ln_beta1_scale: Option<f64>,
+}
+
+impl Plan {
+    fn at(role: &'static str, t: SpecimenType, beta2: f64, seed: u64, fraction: f64) -> Self {
+        Plan {
+            role,
+            specimen_type: t,
+            beta2,
+            seed,
+            fraction,
+            ln_beta1_scale: None,
         }
     }
 }
@@ -290,7 +344,7 @@ impl Job<'_> {
         ));
         let (set, origin, out) = (self.set, self.origin, self.out);
         let results = map(&todo, set.jobs, |&(t, seed)| -> Result<Prepared> {
-            let sc = trial_scenario(&set.base, t, seed, set.stress_fraction, None);
+            let sc = trial_scenario(&set.base, t, seed, set.stress_fraction, None, None);
             let dir = out
                 .join("specimens")
                 .join(format!("{}-seed-{seed}", type_dir(t)));
@@ -312,9 +366,10 @@ impl Job<'_> {
         Ok(())
     }
 
-    /// Run trials `(role, type, β₂, seed)`.
-    fn run(&mut self, plan: &[(&str, SpecimenType, f64, u64)]) -> Result<Vec<Trial>> {
-        let keys: Vec<(SpecimenType, u64)> = plan.iter().map(|p| (p.1, p.3)).collect();
+    /// Run trials.
+    fn run(&mut self, plan: &[Plan]) -> Result<Vec<Trial>> {
+        let keys: Vec<(SpecimenType, u64)> =
+            plan.iter().map(|p| (p.specimen_type, p.seed)).collect();
         self.prepare(&keys)?;
         self.log(&format!(
             "{} trial(s) on {} thread(s)",
@@ -324,15 +379,31 @@ impl Job<'_> {
         let (set, origin, out, t0) = (self.set, self.origin, self.out, self.t0);
         let prepared = &self.prepared;
         let done = AtomicUsize::new(0);
-        let results = map(plan, set.jobs, |&(role, t, b, seed)| -> Result<Trial> {
+        let results = map(plan, set.jobs, |pl| -> Result<Trial> {
+            let (role, t, b, seed) = (pl.role, pl.specimen_type, pl.beta2, pl.seed);
             let start = Instant::now();
             let p = find_prepared(prepared, (t, seed));
             let mut specimen = p.specimen.clone();
-            set_beta2(&mut specimen, b);
-            let sc = trial_scenario(&set.base, t, seed, set.stress_fraction, Some(b));
-            let dir = out
-                .join("trials")
-                .join(format!("{}-beta2-{b}-seed-{seed}", type_dir(t)));
+            let b1 = set_psc(&mut specimen, b, pl.ln_beta1_scale);
+            let sc = trial_scenario(
+                &set.base,
+                t,
+                seed,
+                pl.fraction,
+                Some(b),
+                pl.ln_beta1_scale.map(|_| b1),
+            );
+            let name = if pl.fraction == set.stress_fraction && pl.ln_beta1_scale.is_none() {
+                format!("{}-beta2-{b}-seed-{seed}", type_dir(t))
+            } else {
+                format!(
+                    "{}-beta2-{b}-f{}-beta1x{:.4}-seed-{seed}",
+                    type_dir(t),
+                    pl.fraction,
+                    pl.ln_beta1_scale.unwrap_or(0.0).exp()
+                )
+            };
+            let dir = out.join("trials").join(name);
             let run = CreepJob::new(&sc, origin, &dir)
                 .on(specimen, p.ucs.clone())
                 .run()?;
@@ -344,7 +415,9 @@ impl Job<'_> {
                 seed,
                 failure_time_s: s.failure_time_s,
                 status: s.status.to_string(),
-                stress_pa: set.stress_fraction * p.ucs.peak_stress_pa,
+                stress_fraction: pl.fraction,
+                beta1_scale: pl.ln_beta1_scale.map_or(1.0, f64::exp),
+                stress_pa: pl.fraction * p.ucs.peak_stress_pa,
                 ucs_pa: p.ucs.peak_stress_pa,
                 corrosion_steps: s.corrosion_steps,
                 cracks: s.cracks,
@@ -451,9 +524,10 @@ fn grid_of(job: &mut Job, t: SpecimenType, trials: &mut Vec<Trial>) -> Result<Ve
         .map_or(crate::dem::world::bond::BETA2_DEFAULT_RESOLUTION, |p| {
             p.beta2
         });
+    let f = set.stress_fraction;
     let pilot = job.run(&[
-        ("pilot", t, base_beta2, s1),
-        ("pilot", t, base_beta2 + PILOT_STEP, s1),
+        Plan::at("pilot", t, base_beta2, s1, f),
+        Plan::at("pilot", t, base_beta2 + PILOT_STEP, s1, f),
     ])?;
     let (t_lo, t_hi) = (pilot[0].failure_time_s, pilot[1].failure_time_s);
     trials.extend(pilot);
@@ -551,16 +625,21 @@ fn log_fit(job: &Job, f: &LineFit, x: f64, se: f64) {
 /// Run every seed at the verified β₂ `bv` (if asked), and of the other type (if asked).
 fn verify(job: &mut Job, t: SpecimenType, bv: f64) -> Result<Vec<Trial>> {
     let set = job.set;
-    let mut plan: Vec<(&str, SpecimenType, f64, u64)> = Vec::new();
+    let f = set.stress_fraction;
+    let mut plan: Vec<Plan> = Vec::new();
     if set.verify {
-        plan.extend(set.seeds.iter().map(|&s| ("verify", t, bv, s)));
+        plan.extend(set.seeds.iter().map(|&s| Plan::at("verify", t, bv, s, f)));
     }
     if set.other_type {
         let o = match t {
             SpecimenType::I => SpecimenType::II,
             SpecimenType::II => SpecimenType::I,
         };
-        plan.extend(set.seeds.iter().map(|&s| ("other-type", o, bv, s)));
+        plan.extend(
+            set.seeds
+                .iter()
+                .map(|&s| Plan::at("other-type", o, bv, s, f)),
+        );
     }
     if plan.is_empty() {
         return Ok(Vec::new());
@@ -610,6 +689,129 @@ fn log_means(job: &Job, means: &[SeedMeans]) {
     }
 }
 
+fn tests_of(set: &CalibrationSettings) -> &[lab::LabTest] {
+    set.lab.as_deref().unwrap_or(&[])
+}
+
+/// The verification per lab fraction: the lab's geometric mean there and the seed means
+/// of the trials of `roles` at that fraction.
+fn lab_verification(
+    trials: &[Trial],
+    tests: &[lab::LabTest],
+    roles: &[&str],
+) -> Vec<LabVerification> {
+    lab::fractions(tests)
+        .into_iter()
+        .filter_map(|f| {
+            let at: Vec<&Trial> = trials
+                .iter()
+                .filter(|t| roles.contains(&t.role.as_str()) && t.stress_fraction == f)
+                .collect();
+            if at.is_empty() {
+                return None;
+            }
+            let ln: Vec<f64> = tests
+                .iter()
+                .filter(|t| t.stress_fraction == f)
+                .map(|t| t.time_to_failure_s.ln())
+                .collect();
+            let g = (ln.iter().sum::<f64>() / ln.len() as f64).exp();
+            Some(LabVerification {
+                stress_fraction: f,
+                lab_geometric_mean_s: g,
+                simulated: seed_means(&at, g),
+            })
+        })
+        .collect()
+}
+
+/// The lab record's step ([`lab`]): its line; with two fractions or more and a grid
+/// line, β₂ and the β₁ factor from the slopes, then every seed at every lab fraction at
+/// that pair (β₂ rounded to 0.1), and the line through those runs.
+fn lab_step(
+    job: &mut Job,
+    t: SpecimenType,
+    tests: &[lab::LabTest],
+    found: &Found,
+    trials: &mut Vec<Trial>,
+) -> Result<LabCalibration> {
+    let set = job.set;
+    let line = lab::lab_line(tests);
+    let mut out = LabCalibration {
+        tests: tests.to_vec(),
+        line: line.clone(),
+        reference_fraction: set.stress_fraction,
+        reference_time_s: set.target_time_s,
+        fitted: None,
+        beta2_verified: None,
+        beta1_scale_verified: None,
+        beta1_m_s: None,
+        verification: Vec::new(),
+        simulated_line: None,
+        note: None,
+    };
+    let (Some(line), Some(grid), Some((b_star, b_star_se, _))) = (&line, &found.fit, found.beta2)
+    else {
+        out.note = Some(if line.is_none() {
+            "one lab fraction: β₂ only (β₁ stays), from the grid at that fraction".into()
+        } else {
+            "no β₂ from the grid at the reference fraction: β₁ and β₂ not fitted".into()
+        });
+        return Ok(out);
+    };
+    let fitted = lab::psc_from_lab(&line.fit, grid, set.stress_fraction, b_star, b_star_se);
+    job.log(&format!(
+        "lab line ln t_f = {:.3} {:+.3} ρ over {} tests; β₂ = {:.2} ± {:.2} from the slopes, \
+         β₁ × {:.4} (ln {:+.3} ± {:.3})",
+        line.fit.intercept,
+        line.fit.slope,
+        line.fit.n,
+        fitted.beta2,
+        fitted.beta2_se,
+        fitted.ln_beta1_scale.exp(),
+        fitted.ln_beta1_scale,
+        fitted.ln_beta1_scale_se
+    ));
+    out.fitted = Some(fitted);
+    if !(0.0..=500.0).contains(&fitted.beta2) {
+        out.note = Some(format!(
+            "β₂ from the slopes ({:.2}) is outside 0 to 500: not verified",
+            fitted.beta2
+        ));
+        return Ok(out);
+    }
+    let bv = (fitted.beta2 * 10.0).round() / 10.0;
+    // β₁'s factor at the rounded β₂, so that the line still passes the reference value.
+    let ln_s = grid.slope * (bv - b_star);
+    out.beta2_verified = Some(bv);
+    out.beta1_scale_verified = Some(ln_s.exp());
+    if set.verify {
+        let plan: Vec<Plan> = lab::fractions(tests)
+            .into_iter()
+            .flat_map(|f| {
+                set.seeds.iter().map(move |&s| Plan {
+                    ln_beta1_scale: Some(ln_s),
+                    ..Plan::at("lab-verify", t, bv, s, f)
+                })
+            })
+            .collect();
+        let runs = job.run(&plan)?;
+        // The calibrated β₁ values, from one trial's specimen description.
+        let p = find_prepared(&job.prepared, (t, set.seeds[0]));
+        let mut sp = p.specimen.clone();
+        out.beta1_m_s = Some(set_psc(&mut sp, bv, Some(ln_s)));
+        trials.extend(runs);
+        out.verification = lab_verification(trials, tests, &["lab-verify"]);
+        let pts: Vec<(f64, f64)> = trials
+            .iter()
+            .filter(|x| x.role == "lab-verify")
+            .filter_map(|x| x.failure_time_s.map(|tf| (x.stress_fraction, tf.ln())))
+            .collect();
+        out.simulated_line = fit_line(&pts);
+    }
+    Ok(out)
+}
+
 /// Run the calibration into `out`; `origin` names the base scenario in errors.
 pub fn calibrate(set: &CalibrationSettings, origin: &str, out: &Path) -> Result<Calibration> {
     set.check(origin)?;
@@ -627,20 +829,37 @@ pub fn calibrate(set: &CalibrationSettings, origin: &str, out: &Path) -> Result<
     // 1. The grid: given, or from the pilot pair's slope.
     let grid = grid_of(&mut job, t, &mut trials)?;
     job.log(&format!("grid β₂ = {grid:?}"));
-    let plan: Vec<(&str, SpecimenType, f64, u64)> = grid
+    let f = set.stress_fraction;
+    let plan: Vec<Plan> = grid
         .iter()
-        .flat_map(|&b| set.seeds.iter().map(move |&s| ("grid", t, b, s)))
+        .flat_map(|&b| set.seeds.iter().map(move |&s| Plan::at("grid", t, b, s, f)))
         .collect();
     trials.extend(job.run(&plan)?);
 
     // 2. The fit over the grid trials that failed.
     let found = fit_grid(&job, &trials, &grid);
 
-    // 3. Verification at β₂* rounded to 0.1, and the other type.
+    // 3. Verification at β₂* rounded to 0.1, and the other type; with a lab record of
+    //    two fractions or more, β₂ and β₁ from the slopes and every lab fraction instead.
     let b_verified = found.beta2.map(|(x, _, _)| (x * 10.0).round() / 10.0);
-    if let Some(bv) = b_verified {
+    let lab = match &set.lab {
+        Some(tests) => Some(lab_step(&mut job, t, tests, &found, &mut trials)?),
+        None => None,
+    };
+    let lab_pair = lab.as_ref().is_some_and(|l| l.fitted.is_some());
+    if let Some(bv) = b_verified
+        && !lab_pair
+    {
         trials.extend(verify(&mut job, t, bv)?);
     }
+    let lab = lab.map(|mut l| {
+        if !lab_pair {
+            // One fraction: the ordinary verification at β₂* is the lab's.
+            l.beta2_verified = b_verified;
+            l.verification = lab_verification(&trials, tests_of(set), &["verify"]);
+        }
+        l
+    });
 
     let cal = Calibration {
         version: env!("CARGO_PKG_VERSION").into(),
@@ -661,6 +880,7 @@ pub fn calibrate(set: &CalibrationSettings, origin: &str, out: &Path) -> Result<
         beta2_seed_scatter: found.beta2.map(|b| b.2),
         beta2_verified: b_verified,
         note: found.note,
+        lab,
         trials,
         wall_time_s: job.t0.elapsed().as_secs_f64(),
     };
