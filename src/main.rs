@@ -827,7 +827,11 @@ fn cmd_calibrate_static(args: CalibrateStaticArgs) -> Result<()> {
         last.youngs_modulus_mean_pa / 1e9,
         100.0 * last.modulus_error,
         last.poisson_mean,
-        last.poisson_sd,
+        if cal.seeds.len() > 1 {
+            last.poisson_sd
+        } else {
+            0.0
+        },
         cal.held_out_ucs_error
             .map_or("-".into(), |e| format!("{:+.2} %", 100.0 * e)),
         cal.held_out_modulus_error

@@ -334,6 +334,19 @@ pub fn calibrate_static(
             poisson_error: d_nu,
         });
         trials.extend(runs);
+        eprintln!(
+            "[{:7.1} s] calibrate-static: iteration {it}: s_E {:.4} s_σ {:.4} s_κ {:.4}: \
+             UCS {:.4} MPa ({:+.2} %), E {:.4} GPa ({:+.2} %), ν {:.3}",
+            t0.elapsed().as_secs_f64(),
+            x[0].exp(),
+            x[1].exp(),
+            x[2].exp(),
+            mean(&u) / 1e6,
+            100.0 * rel_u,
+            mean(&e) / 1e9,
+            100.0 * rel_e,
+            mean(&nu)
+        );
         if rel_e.abs() <= set.tolerance
             && rel_u.abs() <= set.tolerance
             && d_nu.is_none_or(|d| d.abs() <= set.poisson_tolerance)

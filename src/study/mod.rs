@@ -16,6 +16,7 @@
 //!   the angle and figures;
 //! * [`power`]: the runs per type F1-F3 need for 80 % power at the observed effects,
 //!   and equivalence bounds (TOST) of the measures not resolved (`study power DIR`);
+//! * [`number`]: how the tables print a number (4 significant digits);
 //! * [`report`]: REPRODUCTION.md and its figures (`study report DIR`).
 //!
 //! Folder of a study: `study.toml` + `base_scenario.toml` (the study, resolved),
@@ -24,6 +25,7 @@
 
 pub mod findings;
 pub mod mechanism;
+pub mod number;
 pub mod plan;
 pub mod power;
 pub mod report;

@@ -29,7 +29,7 @@
 //! the bound X, the smallest margin the test accepts: "no difference larger than X".
 
 use super::findings::{F2_LATERAL_NULL, F2_SHORTENING_NULL, Finding, Measure};
-use super::report::g;
+use super::number::g;
 use super::spec::{FindingSettings, Study, reading_label};
 use super::table;
 use crate::error::Result;

@@ -16,6 +16,7 @@
 
 use super::StudyJson;
 use super::findings::{Finding, Measure};
+pub use super::number::g;
 use super::spec::{Study, reading_label};
 use super::table::{CaseRow, rock_series};
 use crate::error::{Error, Result};
@@ -23,23 +24,6 @@ use crate::io::output::plot::{self, Figure, Panel, Series, XAxis, YScale};
 use crate::stats;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
-
-/// A number with 4 significant digits (`–` for NaN).
-pub fn g(x: f64) -> String {
-    if x.is_nan() {
-        return "–".into();
-    }
-    if x == 0.0 || x.is_infinite() {
-        return format!("{x}");
-    }
-    let a = x.abs();
-    if (1e-3..1e5).contains(&a) {
-        let d = (3 - libm::floor(libm::log10(a)) as i32).max(0) as usize;
-        format!("{x:.d$}")
-    } else {
-        format!("{x:.3e}")
-    }
-}
 
 fn sample_cell(s: &stats::Sample) -> String {
     if s.n == 0 {

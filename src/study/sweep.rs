@@ -317,16 +317,16 @@ pub fn analyse(rows: &[CaseRow], mech: &[MechanismRow]) -> SweepAnalysis {
 }
 
 fn cell(x: Option<f64>) -> String {
-    x.map_or("open".into(), super::report::g)
+    x.map_or("open".into(), super::number::g)
 }
 
 fn mean_sd(s: &stats::Sample) -> String {
     if s.n == 0 {
         "–".into()
     } else if s.n == 1 {
-        super::report::g(s.mean)
+        super::number::g(s.mean)
     } else {
-        format!("{} ± {}", super::report::g(s.mean), super::report::g(s.sd))
+        format!("{} ± {}", super::number::g(s.mean), super::number::g(s.sd))
     }
 }
 
@@ -351,7 +351,7 @@ pub fn section_md(a: &SweepAnalysis) -> String {
         let _ = writeln!(
             md,
             "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |",
-            super::report::g(s.angle_deg),
+            super::number::g(s.angle_deg),
             s.n,
             s.opening_onset,
             s.slip_onset,
@@ -382,10 +382,10 @@ pub fn section_md(a: &SweepAnalysis) -> String {
             t.at,
             t.n,
             t.opening,
-            t.x50_deg.map_or("no fit".into(), super::report::g),
+            t.x50_deg.map_or("no fit".into(), super::number::g),
             cell(t.x50_low_deg),
             cell(t.x50_high_deg),
-            t.slope_per_deg.map_or("–".into(), super::report::g),
+            t.slope_per_deg.map_or("–".into(), super::number::g),
             if t.separated { "yes" } else { "no" },
             yn(t.contains(PAPER_BOUNDARY_DEG)),
             yn(t.contains(90.0 - PAPER_BOUNDARY_DEG)),
@@ -405,12 +405,12 @@ pub fn section_md(a: &SweepAnalysis) -> String {
             t.measure,
             t.n,
             t.seeds,
-            super::report::g(t.slope),
-            super::report::g(t.se),
-            super::report::g(t.p),
-            super::report::g(t.pooled_slope),
-            super::report::g(t.pooled_se),
-            super::report::g(t.icc),
+            super::number::g(t.slope),
+            super::number::g(t.se),
+            super::number::g(t.p),
+            super::number::g(t.pooled_slope),
+            super::number::g(t.pooled_se),
+            super::number::g(t.icc),
         );
     }
     md.push('\n');
@@ -449,7 +449,7 @@ pub fn figures(
             format!(
                 "Firth fit at the {}: 50 % at {}°",
                 t.at,
-                super::report::g(x50)
+                super::number::g(x50)
             ),
             pts,
         ))

@@ -209,6 +209,15 @@ fn trial_scenario(
     sc.output.vtu_snapshots = 0;
     sc.output.progress = Progress::None;
     if let Some(b) = beta2 {
+        set_psc_overrides(&mut sc, b, beta1);
+    }
+    sc
+}
+
+/// Put β₂ (and the β₁ of the cement-tailings and phyllite bonds) into the scenario's
+/// `[specimen.overrides]`, merged into what it holds there.
+fn set_psc_overrides(sc: &mut CreepScenario, b: f64, beta1: Option<[f64; 2]>) {
+    {
         let mut over = sc.specimen.overrides.clone().unwrap_or_default();
         for key in ["cement_bond", "phyllite_bond"] {
             let mut psc = toml::Table::new();
@@ -235,7 +244,6 @@ fn trial_scenario(
         }
         sc.specimen.overrides = Some(over);
     }
-    sc
 }
 
 /// Set β₂ on every bond material of `specimen` that has PSC, and multiply its β₁ by
@@ -812,6 +820,34 @@ fn lab_step(
     Ok(out)
 }
 
+/// calibrated_scenario.toml: the base scenario (its stages kept) with the calibrated β₂
+/// (and, from a lab record of two fractions or more, β₁) in its specimen overrides, for
+/// `creep --scenario` or a study's `[scenario] base`. Not written when no β₂ was found.
+fn write_calibrated_scenario(job: &Job, cal: &Calibration, out: &Path) -> Result<()> {
+    let lab_pair = cal
+        .lab
+        .as_ref()
+        .and_then(|l| Some((l.beta2_verified?, l.beta1_m_s?)));
+    let (b2, b1) = match (lab_pair, cal.beta2_at_target) {
+        (Some((b2, b1)), _) => (b2, Some(b1)),
+        (None, Some(b)) => ((b * 10.0).round() / 10.0, None),
+        (None, None) => return Ok(()),
+    };
+    let mut sc = job.set.base.clone();
+    set_psc_overrides(&mut sc, b2, b1);
+    let p = out.join("calibrated_scenario.toml");
+    let text = format!(
+        "# backfill-creep calibrate-psc: the base scenario with the calibrated PSC\n\
+         # parameters (beta2 = {b2}{}) in [specimen.overrides].\n{}",
+        b1.map_or(String::new(), |b| format!(
+            ", beta1 = {:e} m/s cement-tailings, {:e} m/s phyllite",
+            b[0], b[1]
+        )),
+        toml::to_string(&sc).expect("a scenario serialises")
+    );
+    std::fs::write(&p, text).map_err(|e| Error::io(&p, e))
+}
+
 /// Run the calibration into `out`; `origin` names the base scenario in errors.
 pub fn calibrate(set: &CalibrationSettings, origin: &str, out: &Path) -> Result<Calibration> {
     set.check(origin)?;
@@ -886,6 +922,7 @@ pub fn calibrate(set: &CalibrationSettings, origin: &str, out: &Path) -> Result<
     };
     log_means(&job, &cal.means);
     write_outputs(&cal, out)?;
+    write_calibrated_scenario(&job, &cal, out)?;
     Ok(cal)
 }
 
