@@ -202,6 +202,23 @@ fn small_calibration_fits_its_trials() {
         "calibrate01.lab_beta2_test_seed1",
         f["beta2"].as_f64().unwrap(),
     );
+    // calibrated_scenario.toml: the base scenario with the verified pair in its
+    // overrides, loadable as a creep scenario; its specimen's β₁ is Table 1's × the factor.
+    let cs = backfill_creep::io::input::creep_scenario::load(&out.join("calibrated_scenario.toml"))
+        .unwrap();
+    let spec = cs.specimen_spec("calibrated").unwrap().unwrap();
+    let table1 = backfill_creep::specimen::spec::SpecimenSpec::preset(
+        backfill_creep::specimen::spec::SpecimenType::I,
+        backfill_creep::specimen::spec::Resolution::Test,
+    );
+    for (got, base) in [
+        (&spec.cement_bond, &table1.cement_bond),
+        (&spec.phyllite_bond, &table1.phyllite_bond),
+    ] {
+        let (g, b0) = (got.psc.unwrap(), base.psc.unwrap());
+        assert_eq!(g.beta2, bv);
+        assert!(rel(g.beta1_m_s, b0.beta1_m_s * sv) < 1e-8, "{g:?}");
+    }
     measured::record("calibrate01.slope_test_seed1", b);
     measured::record("calibrate01.beta2_test_seed1", got);
     measured::record("calibrate01.residual_sd_test_seed1", sd);

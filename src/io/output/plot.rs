@@ -176,6 +176,11 @@ pub struct Figure {
     pub markers: Vec<(f64, String)>,
 }
 
+/// Height of a legend row and the legend frame's padding, px (plotters' default label
+/// font at the figure's size).
+const LEGEND_ROW_PX: f64 = 15.0;
+const LEGEND_PAD_PX: f64 = 28.0;
+
 /// Note colour.
 const NOTE: RGBColor = RGBColor(160, 0, 0);
 
@@ -454,7 +459,23 @@ impl PanelFrame<'_> {
         let err = |e: &dyn std::fmt::Display| plot_error(self.path, e);
         let xr = &self.x.range;
         let (y_label, lines) = panel_lines(panel, self.x.div);
-        let yr = axis_range(lines.iter().flatten().map(|p| p.1));
+        let mut yr = axis_range(lines.iter().flatten().map(|p| p.1));
+        // Head room for the legend: the y range grows upward by the legend's height
+        // (a row per series with points, and its frame) over the plotting
+        // height, so no data lies under the legend.
+        let rows = panel
+            .series
+            .iter()
+            .zip(&lines)
+            .filter(|(_, l)| !l.is_empty())
+            .count();
+        if rows > 0 {
+            let (_, h) = area.dim_in_pixel();
+            let plot_h = (h as f64 - 2.0 * 15.0 - 45.0).max(60.0);
+            let legend_h = LEGEND_ROW_PX * rows as f64 + LEGEND_PAD_PX;
+            let f = (legend_h / plot_h).min(0.6);
+            yr.end = yr.start + (yr.end - yr.start) / (1.0 - f);
+        }
         let x_step = (xr.end - xr.start) / 10.0;
         let y_step = (yr.end - yr.start) / 10.0;
         let mut chart = ChartBuilder::on(area)

@@ -63,15 +63,14 @@ fn write_figure(cal: &StaticCalibration, out: &Path) -> Result<()> {
             .collect::<Vec<_>>()
     };
     let n = cal.iterates.len().max(1) as f64 - 1.0;
-    let band = |v: f64| vec![(0.0, v), (n.max(1.0), v)];
+    let (x1, t) = (n.max(1.0), cal.tolerance);
     let mut errors = vec![
         Series::new("E / target − 1", it(&|i| Some(i.modulus_error))),
         Series::new("UCS / target − 1", it(&|i| Some(i.ucs_error))),
         Series::new(
-            format!("± tolerance {}", cal.tolerance),
-            band(cal.tolerance),
+            format!("± tolerance {t} (E, UCS)"),
+            vec![(0.0, t), (x1, t), (f64::NAN, f64::NAN), (0.0, -t), (x1, -t)],
         ),
-        Series::new("", band(-cal.tolerance)),
     ];
     if cal.targets.poisson_ratio.is_some() {
         errors.insert(2, Series::new("ν − target", it(&|i| i.poisson_error)));

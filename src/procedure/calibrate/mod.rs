@@ -793,6 +793,12 @@ fn lab_step(
     let ln_s = grid.slope * (bv - b_star);
     out.beta2_verified = Some(bv);
     out.beta1_scale_verified = Some(ln_s.exp());
+    // The calibrated β₁ values, from the first seed's specimen description.
+    job.prepare(&[(t, set.seeds[0])])?;
+    let mut sp = find_prepared(&job.prepared, (t, set.seeds[0]))
+        .specimen
+        .clone();
+    out.beta1_m_s = Some(set_psc(&mut sp, bv, Some(ln_s)));
     if set.verify {
         let plan: Vec<Plan> = lab::fractions(tests)
             .into_iter()
@@ -804,10 +810,6 @@ fn lab_step(
             })
             .collect();
         let runs = job.run(&plan)?;
-        // The calibrated β₁ values, from one trial's specimen description.
-        let p = find_prepared(&job.prepared, (t, set.seeds[0]));
-        let mut sp = p.specimen.clone();
-        out.beta1_m_s = Some(set_psc(&mut sp, bv, Some(ln_s)));
         trials.extend(runs);
         out.verification = lab_verification(trials, tests, &["lab-verify"]);
         let pts: Vec<(f64, f64)> = trials
