@@ -17,6 +17,9 @@
 use super::StudyJson;
 use super::findings::{Finding, Measure};
 pub use super::number::g;
+
+/// The unfinished cases the report's first paragraph names (the rest are counted).
+const MISSING_LISTED: usize = 10;
 use super::spec::{Study, reading_label};
 use super::table::{CaseRow, rock_series};
 use crate::error::{Error, Result};
@@ -450,10 +453,14 @@ fn head_md(j: &StudyJson, dir: &Path, md: &mut String) {
         dir.display(),
         rows.len(),
         j.cases_total,
-        if j.missing.is_empty() {
-            String::new()
-        } else {
-            format!(" (not finished: {})", j.missing.join(", "))
+        match j.missing.len() {
+            0 => String::new(),
+            n if n <= MISSING_LISTED => format!(" (not finished: {})", j.missing.join(", ")),
+            n => format!(
+                " (not finished: {}, and {} more; study.json lists them)",
+                j.missing[..MISSING_LISTED].join(", "),
+                n - MISSING_LISTED
+            ),
         }
     );
     let wall: f64 = rows
