@@ -3,7 +3,9 @@
 //! * **The lab line** against the textbook least-squares formulas written out here
 //!   (normal equations by Cramer's rule; residual variance over n − 2; the slope's
 //!   interval with the t quantile of one degree of freedom in closed form,
-//!   `tan(π (0.975 − ½))`): 1e-12 relative, round-off of a few sums.
+//!   `tan(π (0.975 − ½))`; the band of the mean line `ŷ ± t s √(1/n + (x − x̄)²/Sxx)`):
+//!   1e-12 relative for the fit, 1e-6 for the interval and band (the crate's t quantile
+//!   is an iteration).
 //! * **β₂ and β₁ from the slopes** against a synthetic model that is exactly the
 //!   frozen-stress form the procedure assumes (`ln t = a + (b/ρ_r) ρ β₂ + ln(β₁⁰/β₁)`):
 //!   lab tests made from known (β₂, β₁) and the grid line at ρ_r are fitted back to
@@ -52,6 +54,16 @@ fn lab_line_matches_the_textbook_formulas() {
     let (lo, hi) = line.slope_interval.unwrap();
     approx::assert_relative_eq!(lo, b - q * se_b, max_relative = 1e-6);
     approx::assert_relative_eq!(hi, b + q * se_b, max_relative = 1e-6);
+    // The band of the mean line at each of its points: ŷ ± q s √(1/n + (x − x̄)²/Sxx).
+    let s_res = (sse / (n - 2.0)).sqrt();
+    let (mx, sxx_c) = (sx / n, sxx - sx * sx / n);
+    assert_eq!(line.band.len(), 21);
+    for &(xb, lo_b, hi_b) in &line.band {
+        let h = q * s_res * (1.0 / n + (xb - mx).powi(2) / sxx_c).sqrt();
+        let yb = a + b * xb;
+        approx::assert_relative_eq!(lo_b, yb - h, max_relative = 1e-6);
+        approx::assert_relative_eq!(hi_b, yb + h, max_relative = 1e-6);
+    }
     // The reference: the middle fraction and the line's time there.
     let (r, t) = lab::reference(&tests);
     assert_eq!(r, 0.8);

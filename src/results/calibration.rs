@@ -23,6 +23,9 @@ pub struct LabLine {
     /// The 95 % interval of the slope B (t distribution, n − 2 degrees of freedom; none
     /// with two points).
     pub slope_interval: Option<(f64, f64)>,
+    /// The 95 % confidence band of the line, `(ρ, low, high)` in `ln t_f`, at 21 points
+    /// over the tested fractions (empty with two points).
+    pub band: Vec<(f64, f64, f64)>,
 }
 
 /// The PSC parameters that put the model's line on the lab's (module doc).

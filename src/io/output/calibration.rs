@@ -59,6 +59,12 @@ fn write_lab_figure(l: &LabCalibration, out: &Path) -> Result<()> {
             ],
         ));
     }
+    if let Some(line) = l.line.as_ref().filter(|x| !x.band.is_empty()) {
+        let mut band: Vec<(f64, f64)> = line.band.iter().map(|b| (b.0, b.1)).collect();
+        band.push((f64::NAN, f64::NAN));
+        band.extend(line.band.iter().map(|b| (b.0, b.2)));
+        series.push(Series::new("lab line: 95 % band", band));
+    }
     let sim: Vec<(f64, f64)> = l
         .verification
         .iter()

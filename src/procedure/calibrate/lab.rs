@@ -13,7 +13,8 @@
 //! # The lab's line
 //! Ordinary least squares of `ln t_f` on the stress fraction `ρ` over the tests
 //! ([`crate::stats::fit_line`]): `ln t_f = A + B ρ`, with the 95 % interval of B from
-//! the t distribution (n − 2 degrees of freedom).
+//! the t distribution (n − 2 degrees of freedom), and the 95 % confidence band of the
+//! line, `ŷ(ρ) ± t √(var a + ρ² var b + 2ρ cov ab)`.
 //!
 //! # The model's line and the two parameters (Potyondy 2007, eq. 12-13)
 //! A bond under a frozen stress ratio fails after `t = ΔD/(β₁ e^{β₂ σ̄/σ̄_c})`; for the
@@ -149,13 +150,29 @@ pub fn lab_line(tests: &[LabTest]) -> Option<LabLine> {
         .map(|t| (t.stress_fraction, t.time_to_failure_s.ln()))
         .collect();
     let fit = fit_line(&pts)?;
-    let slope_interval = (fit.n > 2).then(|| {
-        let q = t_quantile(0.975, fit.n as f64 - 2.0);
-        (fit.slope - q * fit.slope_se, fit.slope + q * fit.slope_se)
-    });
+    let q = t_quantile(0.975, fit.n as f64 - 2.0);
+    let slope_interval =
+        (fit.n > 2).then(|| (fit.slope - q * fit.slope_se, fit.slope + q * fit.slope_se));
+    // The band of the mean line: ŷ ± q √(var a + ρ² var b + 2ρ cov ab).
+    let f = fractions(tests);
+    let (lo, hi) = (f[0], f[f.len() - 1]);
+    let band = if fit.n > 2 {
+        (0..=20)
+            .map(|k| {
+                let x = lo + (hi - lo) * k as f64 / 20.0;
+                let [va, cab, vb] = fit.covariance;
+                let h = q * (va + x * x * vb + 2.0 * x * cab).max(0.0).sqrt();
+                let y = fit.intercept + fit.slope * x;
+                (x, y - h, y + h)
+            })
+            .collect()
+    } else {
+        Vec::new()
+    };
     Some(LabLine {
         fit,
         slope_interval,
+        band,
     })
 }
 
