@@ -152,7 +152,7 @@ pub fn lab_line(tests: &[LabTest]) -> Option<LabLine> {
     let fit = fit_line(&pts)?;
     let q = t_quantile(0.975, fit.n as f64 - 2.0);
     let slope_interval =
-        (fit.n > 2).then(|| (fit.slope - q * fit.slope_se, fit.slope + q * fit.slope_se));
+        (fit.n > 2).then_some((fit.slope - q * fit.slope_se, fit.slope + q * fit.slope_se));
     // The band of the mean line: ŷ ± q √(var a + ρ² var b + 2ρ cov ab).
     let f = fractions(tests);
     let (lo, hi) = (f[0], f[f.len() - 1]);
