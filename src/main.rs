@@ -696,12 +696,7 @@ fn cmd_calibrate_psc(args: CalibratePscArgs) -> Result<()> {
             target_time.unwrap_or(86_400.0),
         ),
     };
-    if seeds == 0 || seeds > 1000 {
-        return Err(backfill_creep::Error::argument(
-            "--seeds",
-            format!("{seeds} is out of range; accepted: 1 to 1000"),
-        ));
-    }
+    let seed_list = seed_list(seeds)?;
     let jobs = jobs.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
     let out = out.unwrap_or_else(|| {
         PathBuf::from(format!(
@@ -714,7 +709,7 @@ fn cmd_calibrate_psc(args: CalibratePscArgs) -> Result<()> {
         base: sc,
         stress_fraction,
         target_time_s: target_time,
-        seeds: (1..=seeds).collect(),
+        seeds: seed_list,
         beta2_grid: beta2,
         jobs,
         verify: !no_verify,
@@ -773,12 +768,7 @@ fn cmd_calibrate_static(args: CalibrateStaticArgs) -> Result<()> {
              overrides), whose material is scaled",
         ));
     };
-    if a.seeds == 0 || a.seeds > 1000 {
-        return Err(backfill_creep::Error::argument(
-            "--seeds",
-            format!("{} is out of range; accepted: 1 to 1000", a.seeds),
-        ));
-    }
+    let seed_list = seed_list(a.seeds)?;
     let jobs = a
         .jobs
         .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
@@ -798,7 +788,7 @@ fn cmd_calibrate_static(args: CalibrateStaticArgs) -> Result<()> {
             youngs_modulus_pa: a.modulus,
             poisson_ratio: a.poisson,
         },
-        seeds: (1..=a.seeds).collect(),
+        seeds: seed_list,
         held_out_seed: match a.held_out_seed {
             Some(0) => None,
             Some(s) => Some(s),
@@ -840,17 +830,13 @@ fn cmd_calibrate_static(args: CalibrateStaticArgs) -> Result<()> {
         out.join("material.toml").display()
     );
     if !cal.converged {
-        let note = cal.note.clone().unwrap_or_default();
-        let field = if note.contains("--poisson") {
-            "--poisson"
-        } else if note.contains("out of reach") {
-            "--ucs"
-        } else {
-            "--max-iterations"
-        };
         return Err(backfill_creep::Error::argument(
-            field,
-            format!("{note}; outputs in {}", out.display()),
+            cal.unreached.as_deref().unwrap_or("--max-iterations"),
+            format!(
+                "{}; outputs in {}",
+                cal.note.as_deref().unwrap_or_default(),
+                out.display()
+            ),
         ));
     }
     Ok(())
@@ -1115,6 +1101,17 @@ fn main() {
 /// The creep scenario a command starts from: the file, or the built-in default (the
 /// graded preset with `graded`), with the command line's type, resolution and seed
 /// applied; and its name for error messages.
+/// Seeds 1 to `n` of a calibration's `--seeds N` (1 to 1000).
+fn seed_list(n: u64) -> Result<Vec<u64>> {
+    if n == 0 || n > 1000 {
+        return Err(backfill_creep::Error::argument(
+            "--seeds",
+            format!("{n} is out of range; accepted: 1 to 1000"),
+        ));
+    }
+    Ok((1..=n).collect())
+}
+
 fn base_scenario(
     file: Option<&std::path::Path>,
     graded: bool,

@@ -58,6 +58,7 @@
 
 use crate::dem::world::material::Stiffness;
 use crate::error::{Error, Result};
+use crate::procedure::calibrate::check_seeds_and_jobs;
 use crate::procedure::parallel::map;
 use crate::procedure::ucs::run_ucs;
 use crate::results::static_calibration::{Iterate, StaticCalibration, StaticTargets, StaticTrial};
@@ -66,7 +67,7 @@ use crate::specimen::genesis;
 use crate::specimen::material_file::MaterialFile;
 use crate::specimen::spec::{HomogeneousMaterial, SpecimenSpec};
 use crate::stats::{mean, sd};
-use crate::validate::{MAX_ITEMS, Range};
+use crate::validate::Range;
 use faer::Mat;
 use faer::linalg::solvers::Solve;
 use std::time::Instant;
@@ -109,8 +110,8 @@ pub struct StaticCalibrationSettings {
 impl StaticCalibrationSettings {
     /// Check every field, naming it as the command line does: `--ucs` and `--modulus`
     /// `> 0` and finite (at most 1e10 and 1e12 Pa), `--poisson` in `[0, 0.5)`,
-    /// `--tolerance` in `(0, 0.5)`, `--poisson-tolerance` in `(0, 0.1]`, 1 to
-    /// [`MAX_ITEMS`] `--seeds`, `--max-iterations` 1 to 50, `--jobs` 1 to 256, the held-out
+    /// `--tolerance` in `(0, 0.5)`, `--poisson-tolerance` in `(0, 0.1]`, the seeds and
+    /// jobs as every calibration's, `--max-iterations` 1 to 50, the held-out
     /// seed not among the seeds; the description as every specimen's.
     pub fn check(&self, origin: &str) -> Result<()> {
         self.base.validate(origin)?;
@@ -143,22 +144,13 @@ impl StaticCalibrationSettings {
                 "(0, 0.1]",
             );
         }
-        if self.seeds.is_empty() || self.seeds.len() as u64 > MAX_ITEMS {
-            return bad(
-                "--seeds",
-                self.seeds.len().to_string(),
-                &format!("1 to {MAX_ITEMS} seeds"),
-            );
-        }
+        check_seeds_and_jobs(&self.seeds, self.jobs)?;
         if !(1..=50).contains(&self.max_iterations) {
             return bad(
                 "--max-iterations",
                 self.max_iterations.to_string(),
                 "1 to 50",
             );
-        }
-        if !(1..=256).contains(&self.jobs) {
-            return bad("--jobs", self.jobs.to_string(), "1 to 256");
         }
         if let Some(h) = self.held_out_seed
             && self.seeds.contains(&h)
@@ -302,6 +294,7 @@ pub fn calibrate_static(
     let mut prev: Option<([f64; 3], [f64; 3])> = None;
     let mut converged = false;
     let mut note = None;
+    let mut unreached: Option<&'static str> = None;
     for it in 0..set.max_iterations {
         let m = scaled_material(&base, x);
         let runs = map(&set.seeds, set.jobs, |&seed| {
@@ -386,6 +379,7 @@ pub fn calibrate_static(
             nx[2] = nx[2].clamp(klo, khi);
             if nx[2] == x[2] && (x[2] == klo || x[2] == khi) {
                 let d = d_nu.unwrap_or(0.0);
+                unreached = Some("--poisson");
                 note = Some(format!(
                     "--poisson {} is out of reach: kn/ks at its bound ({} to {}) gives a \
                      Poisson's ratio of {:.3}",
@@ -400,6 +394,8 @@ pub fn calibrate_static(
         if (nx[0] == x[0] && (x[0] == slo || x[0] == shi))
             || (nx[1] == x[1] && (x[1] == slo || x[1] == shi))
         {
+            let e_stuck = nx[0] == x[0] && (x[0] == slo || x[0] == shi);
+            unreached = Some(if e_stuck { "--modulus" } else { "--ucs" });
             note = Some(format!(
                 "the targets are out of reach: a scale factor is at its bound ({} to {} of \
                  the base material)",
@@ -455,6 +451,7 @@ pub fn calibrate_static(
         tolerance: set.tolerance,
         poisson_tolerance: set.poisson_tolerance,
         converged,
+        unreached: unreached.map(String::from),
         note,
         base_material: base,
         material,

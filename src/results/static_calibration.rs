@@ -91,6 +91,9 @@ pub struct StaticCalibration {
     pub poisson_tolerance: f64,
     /// Whether the last iterate meets every tolerance.
     pub converged: bool,
+    /// The option whose target is out of reach (`--ucs`, `--modulus`, `--poisson`),
+    /// if the iteration stopped at a bound.
+    pub unreached: Option<String>,
     /// Why not, if not.
     pub note: Option<String>,
     /// The material the scale factors act on.

@@ -25,6 +25,19 @@ pub fn write_outputs(cal: &Calibration, out: &Path) -> Result<()> {
     Ok(())
 }
 
+/// Segments from `(x, y − dy)` to `(x + dx, y + dy)` about each point, broken by NaN
+/// (the plot draws lines, so a short tick marks a point).
+fn ticks(pts: impl IntoIterator<Item = (f64, f64)>, dx: f64, dy: f64) -> Vec<(f64, f64)> {
+    pts.into_iter()
+        .flat_map(|(x, y)| [(x - dx, y - dy), (x + dx, y + dy), (f64::NAN, f64::NAN)])
+        .collect()
+}
+
+/// The line `y = a + b x` drawn from `lo` to `hi`.
+fn line_over(name: String, (a, b): (f64, f64), lo: f64, hi: f64) -> Series {
+    Series::new(name, vec![(lo, a + b * lo), (hi, a + b * hi)])
+}
+
 /// lab.svg: ln t_f against the stress fraction: the lab tests and their line, the
 /// verification's runs at the fitted pair and their line.
 fn write_lab_figure(l: &LabCalibration, out: &Path) -> Result<()> {
@@ -33,31 +46,20 @@ fn write_lab_figure(l: &LabCalibration, out: &Path) -> Result<()> {
         fr.iter().copied().fold(f64::INFINITY, f64::min) - 0.02,
         fr.iter().copied().fold(f64::NEG_INFINITY, f64::max) + 0.02,
     );
-    let tick = |pts: Vec<(f64, f64)>| {
-        let mut v = Vec::new();
-        for (x, y) in pts {
-            v.extend([(x - 0.004, y), (x + 0.004, y), (f64::NAN, f64::NAN)]);
-        }
-        v
-    };
     let mut series = vec![Series::new(
         "lab tests",
-        tick(
+        ticks(
             l.tests
                 .iter()
-                .map(|t| (t.stress_fraction, t.time_to_failure_s.ln()))
-                .collect(),
+                .map(|t| (t.stress_fraction, t.time_to_failure_s.ln())),
+            0.004,
+            0.0,
         ),
     )];
     if let Some(line) = &l.line {
         let f = &line.fit;
-        series.push(Series::new(
-            format!("lab line ln t_f = {:.2} {:+.2} ρ", f.intercept, f.slope),
-            vec![
-                (lo, f.intercept + f.slope * lo),
-                (hi, f.intercept + f.slope * hi),
-            ],
-        ));
+        let name = format!("lab line ln t_f = {:.2} {:+.2} ρ", f.intercept, f.slope);
+        series.push(line_over(name, (f.intercept, f.slope), lo, hi));
     }
     if let Some(line) = l.line.as_ref().filter(|x| !x.band.is_empty()) {
         let mut band: Vec<(f64, f64)> = line.band.iter().map(|b| (b.0, b.1)).collect();
@@ -65,31 +67,25 @@ fn write_lab_figure(l: &LabCalibration, out: &Path) -> Result<()> {
         band.extend(line.band.iter().map(|b| (b.0, b.2)));
         series.push(Series::new("lab line: 95 % band", band));
     }
-    let sim: Vec<(f64, f64)> = l
+    let bars: Vec<(f64, f64)> = l
         .verification
         .iter()
-        .flat_map(|v| {
-            v.simulated
-                .range_s
-                .map(|(a, b)| vec![(v.stress_fraction, a.ln()), (v.stress_fraction, b.ln())])
-                .unwrap_or_default()
+        .filter_map(|v| {
+            let (a, b) = v.simulated.range_s?;
+            Some([
+                (v.stress_fraction, a.ln()),
+                (v.stress_fraction, b.ln()),
+                (f64::NAN, f64::NAN),
+            ])
         })
+        .flatten()
         .collect();
-    if !sim.is_empty() {
-        let mut bars = Vec::new();
-        for c in sim.chunks(2) {
-            bars.extend([c[0], c[1], (f64::NAN, f64::NAN)]);
-        }
+    if !bars.is_empty() {
         series.push(Series::new("model: seed range at the fitted pair", bars));
     }
     if let Some(f) = &l.simulated_line {
-        series.push(Series::new(
-            format!("model line ln t_f = {:.2} {:+.2} ρ", f.intercept, f.slope),
-            vec![
-                (lo, f.intercept + f.slope * lo),
-                (hi, f.intercept + f.slope * hi),
-            ],
-        ));
+        let name = format!("model line ln t_f = {:.2} {:+.2} ρ", f.intercept, f.slope);
+        series.push(line_over(name, (f.intercept, f.slope), lo, hi));
     }
     let mut notes = Vec::new();
     if let (Some(f), Some(s)) = (&l.fitted, l.beta1_scale_verified) {
@@ -181,13 +177,10 @@ fn series_of(cal: &Calibration) -> Vec<Series> {
         if pts.is_empty() {
             continue;
         }
-        let mut tick = Vec::new();
-        for (x, y) in pts {
-            tick.push((x, y - 0.15));
-            tick.push((x, y + 0.15));
-            tick.push((f64::NAN, f64::NAN));
-        }
-        series.push(Series::new(format!("{role} trials (ln t_f)"), tick));
+        series.push(Series::new(
+            format!("{role} trials (ln t_f)"),
+            ticks(pts, 0.0, 0.15),
+        ));
     }
     let xs: Vec<f64> = cal.trials.iter().map(|t| t.beta2).collect();
     let (lo, hi) = (
@@ -195,13 +188,8 @@ fn series_of(cal: &Calibration) -> Vec<Series> {
         xs.iter().copied().fold(f64::NEG_INFINITY, f64::max),
     );
     if let Some(f) = &cal.fit {
-        series.push(Series::new(
-            format!("fit: ln t_f = {:.2} {:+.3} β₂", f.intercept, f.slope),
-            vec![
-                (lo, f.intercept + f.slope * lo),
-                (hi, f.intercept + f.slope * hi),
-            ],
-        ));
+        let name = format!("fit: ln t_f = {:.2} {:+.3} β₂", f.intercept, f.slope);
+        series.push(line_over(name, (f.intercept, f.slope), lo, hi));
     }
     series.push(Series::new(
         format!("target {:.3e} s", cal.target_time_s),

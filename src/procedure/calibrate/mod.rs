@@ -111,16 +111,7 @@ impl CalibrationSettings {
                 "> 0 s, finite",
             );
         }
-        if self.seeds.is_empty() || self.seeds.len() as u64 > MAX_ITEMS {
-            return bad(
-                "--seeds",
-                self.seeds.len().to_string(),
-                &format!("1 to {MAX_ITEMS} seeds"),
-            );
-        }
-        if !(1..=256).contains(&self.jobs) {
-            return bad("--jobs", self.jobs.to_string(), "1 to 256");
-        }
+        check_seeds_and_jobs(&self.seeds, self.jobs)?;
         if let Some(g) = &self.beta2_grid {
             if g.is_empty() || g.len() as u64 > MAX_ITEMS {
                 return bad(
@@ -141,6 +132,28 @@ impl CalibrationSettings {
         }
         Ok(())
     }
+}
+
+/// The seeds and the parallel trials of a calibration (`calibrate-psc`,
+/// `calibrate-static`), named as the command line does: 1 to [`MAX_ITEMS`] `--seeds`,
+/// `--jobs` 1 to 256.
+pub(crate) fn check_seeds_and_jobs(seeds: &[u64], jobs: usize) -> Result<()> {
+    if seeds.is_empty() || seeds.len() as u64 > MAX_ITEMS {
+        return Err(Error::argument(
+            "--seeds",
+            format!(
+                "{} is out of range; accepted: 1 to {MAX_ITEMS} seeds",
+                seeds.len()
+            ),
+        ));
+    }
+    if !(1..=256).contains(&jobs) {
+        return Err(Error::argument(
+            "--jobs",
+            format!("{jobs} is out of range; accepted: 1 to 256"),
+        ));
+    }
+    Ok(())
 }
 
 /// Parse a duration: a number of seconds, or a number with a unit `s`, `min` (or `m`, as
