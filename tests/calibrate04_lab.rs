@@ -6,11 +6,14 @@
 //!   `tan(π (0.975 − ½))`; the band of the mean line `ŷ ± t s √(1/n + (x − x̄)²/Sxx)`):
 //!   1e-12 relative for the fit, 1e-6 for the interval and band (the crate's t quantile
 //!   is an iteration).
-//! * **β₂ and β₁ from the slopes** against a synthetic model that is exactly the
-//!   frozen-stress form the procedure assumes (`ln t = a + (b/ρ_r) ρ β₂ + ln(β₁⁰/β₁)`):
-//!   lab tests made from known (β₂, β₁) and the grid line at ρ_r are fitted back to
-//!   1e-10; the delta-method standard errors against central finite differences of the
-//!   same maps (1e-6 relative).
+//! * **β₂ and β₁ from the grid lines of every lab fraction** (least squares on the
+//!   design `[b_i, 1]`): lab tests made from known (β₂, β₁) on grid lines that are not of
+//!   the frozen-stress form, fitted back to 1e-10 (the tests' residuals sum to zero at
+//!   each fraction, so least squares returns the truth exactly); with `a_i = 0`,
+//!   `b_i = ρ_i` the fit is the ordinary lab line and its errors the line's (1e-10);
+//!   the delta-method grid term against central finite differences of the estimator
+//!   itself, the lab term against `σ²(XᵀX)⁻¹` written out (1e-6 relative: the
+//!   differences' truncation); an unidentifiable pair (equal slopes) is refused.
 //! * **Bad files** are refused naming the file, the row and the column.
 
 use backfill_creep::procedure::calibrate::lab::{self, LabTest};
@@ -105,53 +108,194 @@ fn line(a: f64, b: f64, cov: [f64; 3]) -> LineFit {
     }
 }
 
-#[test]
-fn beta2_and_beta1_from_the_slopes_recover_a_synthetic_model() {
-    // The model: at β₁⁰, ln t = a + (b/ρ_r) ρ β₂; β₁ shifts it by ln(β₁⁰/β₁).
-    let (a, b, rho_r) = (14.0, -0.31, 0.8);
-    let (beta2_true, ln_s_true) = (61.5, -0.7);
-    let model = |rho: f64| a + (b / rho_r) * rho * beta2_true - ln_s_true;
-    // The lab's line is the model's line (exact points at three fractions).
-    let tests: Vec<LabTest> = [0.7, 0.8, 0.9]
+fn at(f: f64, a: f64, b: f64, cov: [f64; 3]) -> lab::FractionLine {
+    lab::FractionLine {
+        stress_fraction: f,
+        fit: line(a, b, cov),
+    }
+}
+
+fn test(f: f64, ln_t: f64) -> LabTest {
+    LabTest {
+        stress_fraction: f,
+        time_to_failure_s: ln_t.exp(),
+    }
+}
+
+/// Grid lines that are not of the frozen-stress form: the intercept falls with ρ and
+/// −b grows faster than ρ (what the worked example's runs showed).
+fn grid_lines(cov: [f64; 3]) -> Vec<lab::FractionLine> {
+    [0.7, 0.8, 0.9]
         .iter()
-        .map(|&r| LabTest {
-            stress_fraction: r,
-            time_to_failure_s: model(r).exp(),
-        })
+        .map(|&f| at(f, 14.0 + 25.0 * (0.8 - f), -0.30 - 1.6 * (f - 0.8), cov))
+        .collect()
+}
+
+#[test]
+fn beta2_and_beta1_from_the_grid_lines_recover_a_synthetic_model() {
+    let (beta2, c) = (42.0, 3.8); // c = ln(β₁⁰/β₁)
+    let lines = grid_lines([0.0; 3]);
+    // Two tests per fraction, ±0.4 about the model: residuals summing to zero at each
+    // fraction are orthogonal to the design [b_i, 1], so least squares returns the truth.
+    let mut tests = Vec::new();
+    for l in &lines {
+        let m = l.fit.intercept + l.fit.slope * beta2 + c;
+        tests.push(test(l.stress_fraction, m - 0.4));
+        tests.push(test(l.stress_fraction, m + 0.4));
+    }
+    let got = lab::psc_from_grids(&tests, &lines).unwrap();
+    approx::assert_relative_eq!(got.beta2, beta2, max_relative = 1e-10);
+    approx::assert_relative_eq!(got.ln_beta1_scale, -c, max_relative = 1e-10);
+    // The residual sd: six residuals of ±0.4 over 6 − 2 degrees of freedom.
+    let sd = (6.0 * 0.16f64 / 4.0).sqrt();
+    approx::assert_relative_eq!(got.residual_sd.unwrap(), sd, max_relative = 1e-10);
+    for p in &got.per_fraction {
+        approx::assert_relative_eq!(p.model_ln, p.lab_ln_mean, max_relative = 1e-12);
+    }
+    // At the fitted β₂, the factor at a fixed β₂ is the fitted one; two fractions fit
+    // exactly.
+    let s = lab::ln_beta1_scale_at(&tests, &lines, got.beta2).unwrap();
+    approx::assert_relative_eq!(s, got.ln_beta1_scale, max_relative = 1e-12);
+    let two: Vec<LabTest> = tests
+        .iter()
+        .filter(|t| t.stress_fraction != 0.8)
+        .copied()
         .collect();
-    let lab_fit = lab::lab_line(&tests).unwrap().fit;
-    let (rr, t_ref) = lab::reference(&tests);
-    assert_eq!(rr, rho_r);
-    // The grid at ρ_r (β₁⁰): ln t = a + b β₂, inverted at the lab's value there.
-    let grid = line(a, b, [0.0; 3]);
-    let (beta2_star, _) = grid.inverse(t_ref.ln());
-    let got = lab::psc_from_lab(&lab_fit, &grid, rho_r, beta2_star, 0.0);
-    approx::assert_relative_eq!(got.beta2, beta2_true, max_relative = 1e-10);
-    approx::assert_relative_eq!(got.ln_beta1_scale, ln_s_true, max_relative = 1e-10);
+    let got2 = lab::psc_from_grids(&two, &lines).unwrap();
+    approx::assert_relative_eq!(got2.beta2, beta2, max_relative = 1e-10);
+    // The frozen-stress form (β₂ = Bρ_r/b from the lab slope and the grid at 0.8 only)
+    // would miss this model, whose intercept and −b/ρ both change with ρ.
+    let lab_slope = lab::lab_line(&tests).unwrap().fit.slope;
+    let frozen = lab_slope * 0.8 / lines[1].fit.slope;
+    assert!(
+        (frozen - beta2).abs() > 5.0,
+        "frozen-stress form {frozen} vs {beta2}"
+    );
+}
+
+#[test]
+fn the_lab_term_is_the_textbook_line_fit() {
+    // With a_i = 0 and b_i = ρ_i the fit is the ordinary line of ln t on ρ: β₂ is its
+    // slope, −ln(β₁/β₁⁰) its intercept, and with exact grid lines their standard errors
+    // are the line's (checked against the textbook formulas in the test above).
+    let lines: Vec<lab::FractionLine> = [0.7, 0.8, 0.9]
+        .iter()
+        .map(|&f| at(f, 0.0, f, [0.0; 3]))
+        .collect();
+    let tests = vec![
+        test(0.7, 14.9),
+        test(0.8, 12.1),
+        test(0.8, 11.7),
+        test(0.9, 9.9),
+    ];
+    let got = lab::psc_from_grids(&tests, &lines).unwrap();
+    let l = lab::lab_line(&tests).unwrap().fit;
+    approx::assert_relative_eq!(got.beta2, l.slope, max_relative = 1e-12);
+    approx::assert_relative_eq!(-got.ln_beta1_scale, l.intercept, max_relative = 1e-12);
+    approx::assert_relative_eq!(got.beta2_se, l.slope_se, max_relative = 1e-10);
+    approx::assert_relative_eq!(
+        got.ln_beta1_scale_se,
+        l.covariance[0].sqrt(),
+        max_relative = 1e-10
+    );
+    approx::assert_relative_eq!(
+        got.residual_sd.unwrap(),
+        l.residual_sd,
+        max_relative = 1e-10
+    );
 }
 
 #[test]
 fn delta_method_errors_match_finite_differences() {
-    let (bl, b, rho_r, beta2_star) = (-28.0, -0.35, 0.8, 55.0);
-    let (var_bl, var_b, var_star): (f64, f64, f64) = (4.0, 1e-3, 2.5);
-    let lab_fit = line(30.0, bl, [1.0, 0.0, var_bl]);
-    let grid = line(14.0, b, [1.0, 0.0, var_b]);
-    let got = lab::psc_from_lab(&lab_fit, &grid, rho_r, beta2_star, var_star.sqrt());
-    let beta2 = |bl: f64, b: f64| bl * rho_r / b;
-    let ln_s = |bl: f64, b: f64, bs: f64| b * (beta2(bl, b) - bs);
-    let d = |f: &dyn Fn(f64) -> f64, x: f64| {
-        let h = 1e-6 * x.abs().max(1.0);
-        (f(x + h) - f(x - h)) / (2.0 * h)
+    // Grid lines with their own covariances; lab tests off the model (residuals), so
+    // both terms count. The grid term is checked against central finite differences of
+    // the estimator itself, the lab term against the textbook σ² (XᵀX)⁻¹.
+    let cov = [0.09, -1.5e-3, 4.0e-5];
+    let lines = grid_lines(cov);
+    let tests = vec![
+        test(0.7, 17.3),
+        test(0.7, 16.6),
+        test(0.8, 13.4),
+        test(0.9, 9.2),
+        test(0.9, 9.9),
+    ];
+    let got = lab::psc_from_grids(&tests, &lines).unwrap();
+    let est = |ls: &[lab::FractionLine]| {
+        let p = lab::psc_from_grids(&tests, ls).unwrap();
+        [p.beta2, p.ln_beta1_scale]
     };
-    let g1 = d(&|x| beta2(x, b), bl);
-    let g2 = d(&|x| beta2(bl, x), b);
-    let se2 = (g1 * g1 * var_bl + g2 * g2 * var_b).sqrt();
-    approx::assert_relative_eq!(got.beta2_se, se2, max_relative = 1e-6);
-    let h1 = d(&|x| ln_s(x, b, beta2_star), bl);
-    let h2 = d(&|x| ln_s(bl, x, beta2_star), b);
-    let h3 = d(&|x| ln_s(bl, b, x), beta2_star);
-    let se_s = (h1 * h1 * var_bl + h2 * h2 * var_b + h3 * h3 * var_star).sqrt();
-    approx::assert_relative_eq!(got.ln_beta1_scale_se, se_s, max_relative = 1e-6);
+    let mut grid_var = [0.0f64; 2];
+    for i in 0..lines.len() {
+        let mut jac = [[0.0f64; 2]; 2]; // [estimate][a or b]
+        for (k, h) in [(0usize, 1e-5), (1, 1e-7)] {
+            let shifted = |d: f64| {
+                let mut ls = lines.clone();
+                if k == 0 {
+                    ls[i].fit.intercept += d;
+                } else {
+                    ls[i].fit.slope += d;
+                }
+                est(&ls)
+            };
+            let (p, m) = (shifted(h), shifted(-h));
+            for e in 0..2 {
+                jac[e][k] = (p[e] - m[e]) / (2.0 * h);
+            }
+        }
+        for e in 0..2 {
+            let [ja, jb] = jac[e];
+            grid_var[e] += ja * ja * cov[0] + 2.0 * ja * jb * cov[1] + jb * jb * cov[2];
+        }
+    }
+    // The lab term: σ² (XᵀX)⁻¹ with X_j = [b_i, 1].
+    let b: Vec<f64> = tests
+        .iter()
+        .map(|t| {
+            lines
+                .iter()
+                .find(|l| l.stress_fraction == t.stress_fraction)
+                .unwrap()
+                .fit
+                .slope
+        })
+        .collect();
+    let n = b.len() as f64;
+    let (sb, sbb) = (b.iter().sum::<f64>(), b.iter().map(|x| x * x).sum::<f64>());
+    let det = n * sbb - sb * sb;
+    let s2 = got.residual_sd.unwrap().powi(2);
+    let lab_var = [s2 * n / det, s2 * sbb / det];
+    approx::assert_relative_eq!(
+        got.beta2_se,
+        (lab_var[0] + grid_var[0]).sqrt(),
+        max_relative = 1e-6
+    );
+    approx::assert_relative_eq!(
+        got.ln_beta1_scale_se,
+        (lab_var[1] + grid_var[1]).sqrt(),
+        max_relative = 1e-6
+    );
+    assert!(
+        grid_var[0] > 0.1 * lab_var[0],
+        "the grid term must matter here"
+    );
+}
+
+#[test]
+fn an_unidentifiable_pair_is_refused_with_its_reason() {
+    // Equal slopes at every fraction: β₂ moves every fraction alike, as β₁ does.
+    let lines: Vec<lab::FractionLine> = [0.7, 0.9]
+        .iter()
+        .map(|&f| at(f, 20.0 - 10.0 * f, -0.4, [0.0; 3]))
+        .collect();
+    let tests = vec![test(0.7, 14.0), test(0.9, 10.0)];
+    let e = lab::psc_from_grids(&tests, &lines).unwrap_err();
+    assert!(e.contains("equal"), "{e}");
+    // A test at a fraction without a line.
+    let e = lab::psc_from_grids(&[test(0.7, 14.0), test(0.8, 12.0)], &lines).unwrap_err();
+    assert!(e.contains("0.8"), "{e}");
+    // One fraction.
+    let e = lab::psc_from_grids(&[test(0.7, 14.0), test(0.7, 13.0)], &lines).unwrap_err();
+    assert!(e.contains("one lab fraction"), "{e}");
 }
 
 #[test]

@@ -28,17 +28,41 @@ pub struct LabLine {
     pub band: Vec<(f64, f64, f64)>,
 }
 
-/// The PSC parameters that put the model's line on the lab's (module doc).
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+/// The PSC parameters that put the model's static-fatigue line on the lab's tests
+/// ([`crate::procedure::calibrate::lab`]: least squares on the grid lines of every lab
+/// fraction).
+#[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct PscFromLab {
-    /// β₂ from the slopes, `B ρ_r / b`.
+    /// β₂.
     pub beta2: f64,
-    /// Its standard error.
+    /// Its standard error (the lab residuals and the grid fits, delta method).
     pub beta2_se: f64,
-    /// `ln(β₁/β₁⁰) = b (β₂ − β₂*)`: the factor on every material's β₁ is its exp.
+    /// `ln(β₁/β₁⁰)`: the factor on every material's β₁ is its exp.
     pub ln_beta1_scale: f64,
     /// Its standard error.
     pub ln_beta1_scale_se: f64,
+    /// Correlation of the two estimates.
+    pub correlation: f64,
+    /// Residual standard deviation of the lab's ln t_f about the model (n − 2 degrees of
+    /// freedom; none with two tests, where the fit is exact).
+    pub residual_sd: Option<f64>,
+    /// The grid line and the fit at each lab fraction.
+    pub per_fraction: Vec<FractionFit>,
+}
+
+/// One lab fraction in the fit of β₂ and β₁.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct FractionFit {
+    /// Stress over the UCS.
+    pub stress_fraction: f64,
+    /// The grid's `ln t_f = a + b β₂` at Table 1's β₁: a.
+    pub grid_intercept: f64,
+    /// b (−b is the effective stress ratio of the bonds that decide failure).
+    pub grid_slope: f64,
+    /// Mean ln t_f of the lab tests at this fraction.
+    pub lab_ln_mean: f64,
+    /// The fitted model's ln t_f there, `a + b β₂ + ln(β₁⁰/β₁)`.
+    pub model_ln: f64,
 }
 
 /// The model against the lab at one lab fraction (the verification at the fitted pair).
@@ -65,6 +89,9 @@ pub struct LabCalibration {
     pub reference_time_s: f64,
     /// β₂ and the β₁ factor from the slopes (two fractions or more, and a grid line).
     pub fitted: Option<PscFromLab>,
+    /// Rounds of lab grids run (the first at the calibration's grid values, each further
+    /// one re-centred on the fitted β₂).
+    pub grid_rounds: usize,
     /// β₂ run in the verification (rounded to 0.1).
     pub beta2_verified: Option<f64>,
     /// The factor on β₁ run in the verification.
@@ -80,7 +107,7 @@ pub struct LabCalibration {
 }
 
 /// One trial: a creep run of one seed at one β₂.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, serde::Deserialize)]
 pub struct Trial {
     /// `pilot`, `grid`, `verify` or `other-type`.
     pub role: String,

@@ -39,7 +39,8 @@ fn line_over(name: String, (a, b): (f64, f64), lo: f64, hi: f64) -> Series {
 }
 
 /// lab.svg: ln t_f against the stress fraction: the lab tests and their line, the
-/// verification's runs at the fitted pair and their line.
+/// fitted model at each lab fraction (its grid lines at the fitted pair), the
+/// verification's runs at that pair and their line.
 fn write_lab_figure(l: &LabCalibration, out: &Path) -> Result<()> {
     let fr: Vec<f64> = l.tests.iter().map(|t| t.stress_fraction).collect();
     let (lo, hi) = (
@@ -66,6 +67,16 @@ fn write_lab_figure(l: &LabCalibration, out: &Path) -> Result<()> {
         band.push((f64::NAN, f64::NAN));
         band.extend(line.band.iter().map(|b| (b.0, b.2)));
         series.push(Series::new("lab line: 95 % band", band));
+    }
+    if let Some(f) = &l.fitted {
+        let pts = f
+            .per_fraction
+            .iter()
+            .map(|p| (p.stress_fraction, p.model_ln));
+        series.push(Series::new(
+            "model: the grid lines at the fitted pair",
+            ticks(pts, 0.006, 0.0),
+        ));
     }
     let bars: Vec<(f64, f64)> = l
         .verification

@@ -16,31 +16,38 @@
 //! the t distribution (n − 2 degrees of freedom), and the 95 % confidence band of the
 //! line, `ŷ(ρ) ± t √(var a + ρ² var b + 2ρ cov ab)`.
 //!
-//! # The model's line and the two parameters (Potyondy 2007, eq. 12-13)
-//! A bond under a frozen stress ratio fails after `t = ΔD/(β₁ e^{β₂ σ̄/σ̄_c})`; for the
-//! specimen (the module doc of [`super`]) `ln t_f = ln(ΔD/β₁) − ρ_eff β₂`, where the
-//! effective bond stress ratio `ρ_eff` of the bonds that decide failure is proportional to
-//! the applied fraction in a linear network, `ρ_eff = κ ρ`. So at a reference fraction
-//! `ρ_r` the β₂ grid's line `ln t_f = a + b β₂` (run at Table 1's β₁⁰) gives
-//! `κ = −b/ρ_r`, and the model's line in ρ is
+//! # The two parameters from a grid at every lab fraction (Potyondy 2007, eq. 12-13)
+//! A bond under a frozen stress ratio fails after `t = ΔD/(β₁ e^{β₂ σ̄/σ̄_c})`, so at a
+//! fixed applied fraction `ρ_i` the specimen's `ln t_f` is close to linear in β₂ (the
+//! β₂ grid shows how close), and β₁ multiplies every rate, so `t_f ∝ 1/β₁` exactly at
+//! fixed β₂ (psc05, CS10). A grid at each lab fraction, run at Table 1's β₁⁰, gives
+//! `ln t_f(ρ_i, β₂) = a_i + b_i β₂`, and the model is
 //!
 //! ```text
-//! ln t_f(ρ) = a + (b/ρ_r) ρ β₂ + ln(β₁⁰/β₁).
+//! ln t_f(ρ_i) = a_i + b_i β₂ + c,     c = ln(β₁⁰/β₁).
 //! ```
 //!
-//! Matching its slope to the lab's, `β₂ = B ρ_r / b`; matching its value at `ρ_r`
-//! (where the grid was inverted at the lab line's value, giving `β₂*`),
-//! `ln(β₁/β₁⁰) = b (β₂ − β₂*)`. β₁ scales every rate, so `t_f ∝ 1/β₁` exactly at fixed
-//! β₂ (the psc.fis step control's times scale with the rates): it moves the line, β₂
-//! tilts it. Standard errors by the delta method from the two independent fits. With one
-//! stress (or one distinct fraction) only β₂ is fitted (`β₂ = β₂*`, β₁ stays).
+//! β₂ and `c` follow by ordinary least squares of the lab tests' `ln t_j − a_i` on the
+//! design `[b_i, 1]` (each test a row, so a fraction weighs by its tests):
+//! `θ = (XᵀX)⁻¹ Xᵀ z`. With two fractions the fit is exact. Nothing is assumed about how
+//! `a_i` and `b_i` (−b_i is the effective bond stress ratio of the bonds that decide
+//! failure) depend on ρ: an earlier form took `b_i ∝ ρ_i` and `a_i` constant (a linear
+//! network with frozen stresses), and the worked example showed the model's line twice as
+//! steep as that form predicted (VALIDATION, "The worked example").
 //!
-//! `κ` constant in ρ and `a` independent of ρ are the frozen-stress model's assumptions,
-//! not facts: the verification runs every lab stress at the fitted pair and reports the
-//! simulated points and their line against the lab's.
+//! Standard errors by the delta method, the lab scatter and the grid fits independent:
+//! - the lab: `σ² (XᵀX)⁻¹`, σ² the residual variance over `n − 2` degrees of freedom
+//!   (none with two tests, where the fit is exact): it holds the lab scatter and any
+//!   misfit of the model's shape to the lab's;
+//! - each fraction's grid fit (covariance Σ_i of `(a_i, b_i)`): `J_i Σ_i J_iᵀ`, with
+//!   `∂θ/∂a_i = −M Xᵀ1_i` and `∂θ/∂b_i = M ([R_i, 0]ᵀ − θ₀ Xᵀ1_i)`, `M = (XᵀX)⁻¹`,
+//!   `1_i` the indicator of fraction i's tests and `R_i` the sum of their residuals.
+//!
+//! The ln β₁ factor reported is `ln(β₁/β₁⁰) = −c`. With one stress (or one distinct
+//! fraction) only β₂ is fitted (the grid inverted at the lab time, β₁ stays).
 
 use crate::error::{Error, Result};
-pub use crate::results::calibration::{LabLine, LabTest, PscFromLab};
+pub use crate::results::calibration::{FractionFit, LabLine, LabTest, PscFromLab};
 use crate::stats::{LineFit, fit_line, t_quantile};
 use std::path::Path;
 
@@ -191,32 +198,129 @@ pub fn reference(tests: &[LabTest]) -> (f64, f64) {
     }
 }
 
-/// β₂ and the β₁ factor from the lab line (A, B with B's variance) and the grid line at
-/// `rho_ref` (a, b with their covariance) inverted at the lab's value there (`beta2_star`
-/// with its standard error); module doc. Delta method, the two fits independent:
-/// `var β₂ = (ρ_r/b)² var B + (B ρ_r/b²)² var b`; for `ln s₁ = b β₂ − b β₂*` with
-/// `β₂ = Bρ_r/b`, `ln s₁ = B ρ_r − b β₂*`, so `var ln s₁ = ρ_r² var B + β₂*² var b +
-/// b² var β₂*`, where `β₂*`'s own variance already holds the grid's (a, b) covariance;
-/// its covariance with b is left out (a bound, not an equality: stated in VALIDATION).
-pub fn psc_from_lab(
-    lab: &LineFit,
-    grid: &LineFit,
-    rho_ref: f64,
-    beta2_star: f64,
-    beta2_star_se: f64,
-) -> PscFromLab {
-    let (bl, b) = (lab.slope, grid.slope);
-    let (var_bl, var_b) = (lab.covariance[2], grid.covariance[2]);
-    let beta2 = bl * rho_ref / b;
-    let var_beta2 = (rho_ref / b).powi(2) * var_bl + (bl * rho_ref / (b * b)).powi(2) * var_b;
-    let ln_s = bl * rho_ref - b * beta2_star;
-    let var_ln_s = rho_ref * rho_ref * var_bl
-        + beta2_star * beta2_star * var_b
-        + b * b * beta2_star_se * beta2_star_se;
-    PscFromLab {
-        beta2,
-        beta2_se: var_beta2.max(0.0).sqrt(),
-        ln_beta1_scale: ln_s,
-        ln_beta1_scale_se: var_ln_s.max(0.0).sqrt(),
+/// The β₂ grid's line at one lab fraction, `ln t_f = a + b β₂` at Table 1's β₁.
+#[derive(Clone, Debug)]
+pub struct FractionLine {
+    /// Stress over the UCS.
+    pub stress_fraction: f64,
+    /// The least-squares line over that fraction's failed grid trials.
+    pub fit: LineFit,
+}
+
+/// β₂ and `ln(β₁/β₁⁰)` by least squares of the lab tests on the grid lines of their
+/// fractions (module doc). Errors (as text for the calibration's note): a test whose
+/// fraction has no line, fewer than two distinct fractions, or slopes too alike to tell
+/// β₂ from β₁ (`XᵀX` singular).
+pub fn psc_from_grids(
+    tests: &[LabTest],
+    lines: &[FractionLine],
+) -> std::result::Result<PscFromLab, String> {
+    let line_of = |f: f64| lines.iter().position(|l| l.stress_fraction == f);
+    let mut idx = Vec::with_capacity(tests.len());
+    for t in tests {
+        idx.push(
+            line_of(t.stress_fraction)
+                .ok_or_else(|| format!("no grid line at the lab fraction {}", t.stress_fraction))?,
+        );
     }
+    if fractions(tests).len() < 2 {
+        return Err("one lab fraction: β₁ cannot be told from β₂".into());
+    }
+    // z_j = ln t_j − a_i, X_j = [b_i, 1].
+    let z: Vec<f64> = tests
+        .iter()
+        .zip(&idx)
+        .map(|(t, &i)| t.time_to_failure_s.ln() - lines[i].fit.intercept)
+        .collect();
+    let b: Vec<f64> = idx.iter().map(|&i| lines[i].fit.slope).collect();
+    let n = tests.len() as f64;
+    let (sb, sbb) = (b.iter().sum::<f64>(), b.iter().map(|x| x * x).sum::<f64>());
+    let det = n * sbb - sb * sb;
+    // Relative to the slopes' own scale: a spread of slopes below 1e-9 of their size.
+    if det.is_nan() || det <= 1e-18 * n * sbb.max(f64::MIN_POSITIVE) {
+        return Err(format!(
+            "the grid slopes at the lab fractions are equal ({:?}): β₂ cannot be told \
+             from β₁",
+            lines.iter().map(|l| l.fit.slope).collect::<Vec<_>>()
+        ));
+    }
+    // M = (XᵀX)⁻¹ for XᵀX = [[Σb², Σb], [Σb, n]].
+    let m = [[n / det, -sb / det], [-sb / det, sbb / det]];
+    let mul = |v: [f64; 2]| {
+        [
+            m[0][0] * v[0] + m[0][1] * v[1],
+            m[1][0] * v[0] + m[1][1] * v[1],
+        ]
+    };
+    let xtz = [
+        b.iter().zip(&z).map(|(b, z)| b * z).sum::<f64>(),
+        z.iter().sum::<f64>(),
+    ];
+    let theta = mul(xtz);
+    let resid: Vec<f64> = z
+        .iter()
+        .zip(&b)
+        .map(|(z, b)| z - b * theta[0] - theta[1])
+        .collect();
+    let dof = tests.len().saturating_sub(2);
+    let residual_sd =
+        (dof > 0).then(|| (resid.iter().map(|r| r * r).sum::<f64>() / dof as f64).sqrt());
+    // The lab term σ² M, then each fraction's grid term J Σ Jᵀ.
+    let s2 = residual_sd.map_or(0.0, |s| s * s);
+    let mut cov = [[s2 * m[0][0], s2 * m[0][1]], [s2 * m[1][0], s2 * m[1][1]]];
+    let mut per_fraction = Vec::new();
+    for (i, l) in lines.iter().enumerate() {
+        let members: Vec<usize> = (0..tests.len()).filter(|&j| idx[j] == i).collect();
+        if members.is_empty() {
+            continue;
+        }
+        let ni = members.len() as f64;
+        let r_i: f64 = members.iter().map(|&j| resid[j]).sum();
+        let x1 = [ni * l.fit.slope, ni];
+        let da = mul(x1).map(|v| -v);
+        let db = mul([r_i - theta[0] * x1[0], -theta[0] * x1[1]]);
+        let [va, cab, vb] = l.fit.covariance;
+        for p in 0..2 {
+            for q in 0..2 {
+                let (jp, jq) = ([da[p], db[p]], [da[q], db[q]]);
+                cov[p][q] +=
+                    jp[0] * (va * jq[0] + cab * jq[1]) + jp[1] * (cab * jq[0] + vb * jq[1]);
+            }
+        }
+        let lab_ln = members
+            .iter()
+            .map(|&j| tests[j].time_to_failure_s.ln())
+            .sum::<f64>()
+            / ni;
+        per_fraction.push(FractionFit {
+            stress_fraction: l.stress_fraction,
+            grid_intercept: l.fit.intercept,
+            grid_slope: l.fit.slope,
+            lab_ln_mean: lab_ln,
+            model_ln: l.fit.intercept + l.fit.slope * theta[0] + theta[1],
+        });
+    }
+    per_fraction.sort_by(|a, b| a.stress_fraction.total_cmp(&b.stress_fraction));
+    Ok(PscFromLab {
+        beta2: theta[0],
+        beta2_se: cov[0][0].max(0.0).sqrt(),
+        ln_beta1_scale: -theta[1],
+        ln_beta1_scale_se: cov[1][1].max(0.0).sqrt(),
+        correlation: cov[0][1] / (cov[0][0] * cov[1][1]).sqrt(),
+        residual_sd,
+        per_fraction,
+    })
+}
+
+/// `ln(β₁/β₁⁰)` that puts the model through the lab tests at a fixed β₂ (the verified,
+/// rounded one): `−mean_j(ln t_j − a_i − b_i β₂)`, the least-squares `c` at that β₂.
+pub fn ln_beta1_scale_at(tests: &[LabTest], lines: &[FractionLine], beta2: f64) -> Option<f64> {
+    let mut s = 0.0;
+    for t in tests {
+        let l = lines
+            .iter()
+            .find(|l| l.stress_fraction == t.stress_fraction)?;
+        s += t.time_to_failure_s.ln() - l.fit.intercept - l.fit.slope * beta2;
+    }
+    Some(-s / tests.len() as f64)
 }

@@ -317,6 +317,45 @@ impl Plan {
     }
 }
 
+/// A finished trial's record in its folder: its scenario hash and build, and the
+/// trial. A calibration run again into the same folder (after an interruption, or with
+/// more seeds or lab fractions) takes a trial from it instead of running it again when
+/// both match; a trial that was running when it stopped resumes from its creep
+/// checkpoint.
+const TRIAL_FILE: &str = "trial.json";
+
+#[derive(serde::Serialize, serde::Deserialize)]
+struct StoredTrial {
+    key: String,
+    trial: Trial,
+}
+
+/// The stored trial at `path` if its key is `key` and it is the trial `pl` asks for
+/// (anything else, a missing or unreadable file included: none, and the trial runs),
+/// in `pl`'s role.
+fn read_trial(path: &Path, key: &str, pl: &Plan) -> Option<Trial> {
+    let text = std::fs::read_to_string(path).ok()?;
+    let s: StoredTrial = serde_json::from_str(&text).ok()?;
+    let mut t = s.trial;
+    // The same scenario run in another role (a verification at a grid value) is the
+    // same run.
+    t.role = pl.role.into();
+    (s.key == key && t.beta2 == pl.beta2 && t.seed == pl.seed && t.stress_fraction == pl.fraction)
+        .then_some(t)
+}
+
+fn write_trial(path: &Path, key: &str, trial: &Trial) -> Result<()> {
+    let s = StoredTrial {
+        key: key.into(),
+        trial: trial.clone(),
+    };
+    std::fs::write(
+        path,
+        serde_json::to_string_pretty(&s).expect("a trial serialises"),
+    )
+    .map_err(|e| Error::io(path, e))
+}
+
 /// The calibration job: state shared by its phases.
 struct Job<'a> {
     set: &'a CalibrationSettings,
@@ -425,6 +464,24 @@ impl Job<'_> {
                 )
             };
             let dir = out.join("trials").join(name);
+            let key = format!(
+                "{}:{}",
+                crate::procedure::creep::cache::scenario_hash(&sc, origin),
+                crate::procedure::creep::checkpoint::source_hash()
+            );
+            let stored = dir.join(TRIAL_FILE);
+            if let Some(trial) = read_trial(&stored, &key, pl) {
+                let n = done.fetch_add(1, Ordering::SeqCst) + 1;
+                eprintln!(
+                    "[{:7.1} s] calibrate-psc: trial {n}/{}: {role} type {} β₂ {b} seed {seed}: \
+                     done in an earlier sitting ({})",
+                    t0.elapsed().as_secs_f64(),
+                    plan.len(),
+                    t.label(),
+                    stored.display()
+                );
+                return Ok(trial);
+            }
             let run = CreepJob::new(&sc, origin, &dir)
                 .on(specimen, p.ucs.clone())
                 .run()?;
@@ -457,6 +514,7 @@ impl Job<'_> {
                     )),
                 trial.wall_time_s
             );
+            write_trial(&stored, &key, &trial)?;
             Ok(trial)
         });
         results.into_iter().collect()
@@ -746,14 +804,71 @@ fn lab_verification(
         .collect()
 }
 
-/// The lab record's step ([`lab`]): its line; with two fractions or more and a grid
-/// line, β₂ and the β₁ factor from the slopes, then every seed at every lab fraction at
-/// that pair (β₂ rounded to 0.1), and the line through those runs.
+/// Rounds of the lab grids re-centred on the fitted β₂ when it falls outside them.
+const LAB_RECENTRE_ROUNDS: usize = 2;
+
+/// The line of the grid trials at fraction `f` (Table 1's β₁) over the β₂ `values`:
+/// the failed trials, from 3 on, with a falling slope; or why there is none.
+fn fraction_line(
+    trials: &[Trial],
+    f: f64,
+    values: &[f64],
+) -> std::result::Result<lab::FractionLine, String> {
+    let at = |x: &&Trial| {
+        (x.role == "grid" || x.role == "lab-grid")
+            && x.stress_fraction == f
+            && x.beta1_scale == 1.0
+            && values.contains(&x.beta2)
+    };
+    let pts: Vec<(f64, f64)> = trials
+        .iter()
+        .filter(at)
+        .filter_map(|x| {
+            x.failure_time_s
+                .filter(|&tf| tf > 0.0)
+                .map(|tf| (x.beta2, tf.ln()))
+        })
+        .collect();
+    let censored = trials.iter().filter(at).count() - pts.len();
+    let fit = (pts.len() >= 3).then(|| fit_line(&pts)).flatten();
+    match fit {
+        Some(fit) if fit.slope < 0.0 => Ok(lab::FractionLine {
+            stress_fraction: f,
+            fit,
+        }),
+        Some(fit) => Err(format!(
+            "at the lab fraction {f} t_f does not fall with β₂ over {values:?} (slope {:+.4})",
+            fit.slope
+        )),
+        None => Err(format!(
+            "at the lab fraction {f}: {} failed grid trial(s) over {values:?} ({censored} \
+             censored), fewer than 3 or one β₂ value: no line",
+            pts.len()
+        )),
+    }
+}
+
+/// Three β₂ values about `centre` spanning `span` (rounded to 0.5, none negative).
+fn three_about(centre: f64, span: f64) -> Vec<f64> {
+    let lo = (centre - span / 2.0).max(0.0);
+    let mut v: Vec<f64> = (0..3)
+        .map(|k| (2.0 * (lo + k as f64 * span / 2.0)).round() / 2.0)
+        .collect();
+    v.dedup();
+    v
+}
+
+/// The lab record's step ([`lab`]): its line; with two fractions or more, the β₂ grid at
+/// every lab fraction (the reference's grid, and its first, middle and last values at
+/// the others), β₂ and the β₁ factor by least squares on the grid lines, the grids
+/// re-centred on β₂ when it falls outside them (a computed grid only, at most
+/// [`LAB_RECENTRE_ROUNDS`] times), then every seed at every lab fraction at that pair
+/// (β₂ rounded to 0.1), and the line through those runs.
 fn lab_step(
     job: &mut Job,
     t: SpecimenType,
     tests: &[lab::LabTest],
-    found: &Found,
+    grid: &[f64],
     trials: &mut Vec<Trial>,
 ) -> Result<LabCalibration> {
     let set = job.set;
@@ -764,6 +879,7 @@ fn lab_step(
         reference_fraction: set.stress_fraction,
         reference_time_s: set.target_time_s,
         fitted: None,
+        grid_rounds: 0,
         beta2_verified: None,
         beta1_scale_verified: None,
         beta1_m_s: None,
@@ -771,39 +887,129 @@ fn lab_step(
         simulated_line: None,
         note: None,
     };
-    let (Some(line), Some(grid), Some((b_star, b_star_se, _))) = (&line, &found.fit, found.beta2)
-    else {
-        out.note = Some(if line.is_none() {
-            "one lab fraction: β₂ only (β₁ stays), from the grid at that fraction".into()
-        } else {
-            "no β₂ from the grid at the reference fraction: β₁ and β₂ not fitted".into()
-        });
+    if line.is_none() {
+        out.note =
+            Some("one lab fraction: β₂ only (β₁ stays), from the grid at that fraction".into());
         return Ok(out);
+    }
+    let fr = lab::fractions(tests);
+    let span = grid.iter().copied().fold(f64::NEG_INFINITY, f64::max)
+        - grid.iter().copied().fold(f64::INFINITY, f64::min);
+    let mut sorted = grid.to_vec();
+    sorted.sort_by(f64::total_cmp);
+    let mut values: Vec<f64> = if sorted.len() > 3 {
+        vec![
+            sorted[0],
+            sorted[sorted.len() / 2],
+            sorted[sorted.len() - 1],
+        ]
+    } else {
+        sorted
     };
-    let fitted = lab::psc_from_lab(&line.fit, grid, set.stress_fraction, b_star, b_star_se);
-    job.log(&format!(
-        "lab line ln t_f = {:.3} {:+.3} ρ over {} tests; β₂ = {:.2} ± {:.2} from the slopes, \
-         β₁ × {:.4} (ln {:+.3} ± {:.3})",
-        line.fit.intercept,
-        line.fit.slope,
-        line.fit.n,
-        fitted.beta2,
-        fitted.beta2_se,
-        fitted.ln_beta1_scale.exp(),
-        fitted.ln_beta1_scale,
-        fitted.ln_beta1_scale_se
-    ));
-    out.fitted = Some(fitted);
+    let mut round = 0;
+    let (fitted, lines) = loop {
+        // The reference fraction's grid is the calibration's own (round 0).
+        let at = |f: f64| {
+            if round == 0 && f == set.stress_fraction {
+                grid.to_vec()
+            } else {
+                values.clone()
+            }
+        };
+        let plan: Vec<Plan> = fr
+            .iter()
+            .flat_map(|&f| {
+                let v = at(f);
+                v.into_iter().flat_map(move |b| {
+                    set.seeds
+                        .iter()
+                        .map(move |&s| Plan::at("lab-grid", t, b, s, f))
+                })
+            })
+            .filter(|p| {
+                !trials.iter().any(|x| {
+                    (x.role == "grid" || x.role == "lab-grid")
+                        && x.stress_fraction == p.fraction
+                        && x.beta1_scale == 1.0
+                        && x.beta2 == p.beta2
+                        && x.seed == p.seed
+                })
+            })
+            .collect();
+        if !plan.is_empty() {
+            job.log(&format!(
+                "lab grids, round {round}: β₂ {values:?} at the fractions {fr:?}"
+            ));
+            trials.extend(job.run(&plan)?);
+        }
+        let lines: std::result::Result<Vec<lab::FractionLine>, String> = fr
+            .iter()
+            .map(|&f| fraction_line(trials, f, &at(f)))
+            .collect();
+        let fitted = lines.and_then(|l| lab::psc_from_grids(tests, &l).map(|p| (p, l)));
+        let (fitted, lines) = match fitted {
+            Ok(x) => x,
+            Err(why) => {
+                job.log(&why);
+                out.note = Some(format!("{why}: β₁ and β₂ not fitted"));
+                out.grid_rounds = round + 1;
+                return Ok(out);
+            }
+        };
+        for (l, p) in lines.iter().zip(&fitted.per_fraction) {
+            job.log(&format!(
+                "fraction {}: grid ln t_f = {:.3} {:+.4} β₂ (n {}, residual sd {:.3}); lab \
+                 ln t_f {:.3}, model {:.3}",
+                l.stress_fraction,
+                l.fit.intercept,
+                l.fit.slope,
+                l.fit.n,
+                l.fit.residual_sd,
+                p.lab_ln_mean,
+                p.model_ln
+            ));
+        }
+        job.log(&format!(
+            "β₂ = {:.2} ± {:.2}, β₁ × {:.4} (ln {:+.3} ± {:.3}, correlation {:+.3}) by least \
+             squares on the grid lines",
+            fitted.beta2,
+            fitted.beta2_se,
+            fitted.ln_beta1_scale.exp(),
+            fitted.ln_beta1_scale,
+            fitted.ln_beta1_scale_se,
+            fitted.correlation
+        ));
+        let (lo, hi) = (
+            values.iter().copied().fold(f64::INFINITY, f64::min),
+            values.iter().copied().fold(f64::NEG_INFINITY, f64::max),
+        );
+        let inside = (lo..=hi).contains(&fitted.beta2);
+        if inside || set.beta2_grid.is_some() || round == LAB_RECENTRE_ROUNDS || fitted.beta2 < 0.0
+        {
+            if !inside {
+                out.note = Some(format!(
+                    "β₂ ({:.2}) lies outside the lab grids {values:?}: extrapolated",
+                    fitted.beta2
+                ));
+            }
+            out.grid_rounds = round + 1;
+            break (fitted, lines);
+        }
+        values = three_about(fitted.beta2, span.max(1.0));
+        round += 1;
+    };
+    out.fitted = Some(fitted.clone());
     if !(0.0..=500.0).contains(&fitted.beta2) {
         out.note = Some(format!(
-            "β₂ from the slopes ({:.2}) is outside 0 to 500: not verified",
+            "β₂ from the lab fit ({:.2}) is outside 0 to 500: the model cannot follow the \
+             lab's line with these materials; not verified",
             fitted.beta2
         ));
         return Ok(out);
     }
     let bv = (fitted.beta2 * 10.0).round() / 10.0;
-    // β₁'s factor at the rounded β₂, so that the line still passes the reference value.
-    let ln_s = grid.slope * (bv - b_star);
+    // β₁'s factor at the rounded β₂: the least-squares one at that β₂.
+    let ln_s = lab::ln_beta1_scale_at(tests, &lines, bv).expect("every fraction has a line");
     out.beta2_verified = Some(bv);
     out.beta1_scale_verified = Some(ln_s.exp());
     // The calibrated β₁ values, from the first seed's specimen description.
@@ -813,9 +1019,9 @@ fn lab_step(
         .clone();
     out.beta1_m_s = Some(set_psc(&mut sp, bv, Some(ln_s)));
     if set.verify {
-        let plan: Vec<Plan> = lab::fractions(tests)
-            .into_iter()
-            .flat_map(|f| {
+        let plan: Vec<Plan> = fr
+            .iter()
+            .flat_map(|&f| {
                 set.seeds.iter().map(move |&s| Plan {
                     ln_beta1_scale: Some(ln_s),
                     ..Plan::at("lab-verify", t, bv, s, f)
@@ -894,7 +1100,7 @@ pub fn calibrate(set: &CalibrationSettings, origin: &str, out: &Path) -> Result<
     //    two fractions or more, β₂ and β₁ from the slopes and every lab fraction instead.
     let b_verified = found.beta2.map(|(x, _, _)| (x * 10.0).round() / 10.0);
     let lab = match &set.lab {
-        Some(tests) => Some(lab_step(&mut job, t, tests, &found, &mut trials)?),
+        Some(tests) => Some(lab_step(&mut job, t, tests, &grid, &mut trials)?),
         None => None,
     };
     let lab_pair = lab.as_ref().is_some_and(|l| l.fitted.is_some());
