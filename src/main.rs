@@ -60,6 +60,10 @@ enum Command {
     /// factors over the base material. Writes material.toml, calibration.json,
     /// trials.csv, calibration.svg.
     CalibrateStatic(CalibrateStaticArgs),
+    /// A lab creep curve against creep runs: the shape of strain over the instantaneous
+    /// strain against t/t_f, reported and not fitted. Writes curve_comparison.json and
+    /// curve.svg.
+    CompareCurve(CompareCurveArgs),
     /// Creep laws: evaluate and fit Nishihara eq (2) and the non-stationary eq (7).
     #[command(subcommand)]
     CreepLaw(creep_law::cli::CreepLawCommand),
@@ -212,11 +216,18 @@ struct CalibratePscArgs {
     target_time: Option<f64>,
     /// A laboratory creep record (CSV: time_to_failure_s with stress_fraction, or with
     /// stress_pa and ucs_pa; one row per test). The grid runs at its middle stress
-    /// fraction and the lab line's time there; with two fractions or more β₁ is fitted
-    /// besides β₂ (from the slopes of ln t_f against the stress) and every lab
-    /// fraction is verified.
+    /// fraction and the lab line's time there; with two fractions or more the grid runs
+    /// at every lab fraction, β₁ is fitted besides β₂ (least squares of the lab times
+    /// on the grid lines) and every lab fraction is verified. Finished trials are
+    /// stored in the output folder, so a calibration run again there resumes.
     #[arg(long)]
     lab: Option<PathBuf>,
+    /// A lab creep curve (CSV: time_s from the creep start, axial_strain, optional
+    /// stress_fraction; the last row the failure) to compare, by shape, with the lab
+    /// verification's runs at its fraction (the middle lab fraction if it names none):
+    /// lab_curve.svg and calibration.json `lab.curve`. Not fitted.
+    #[arg(long, requires = "lab")]
+    lab_curve: Option<PathBuf>,
     /// Base scenario TOML (default: the built-in one); its stages are replaced.
     #[arg(long)]
     scenario: Option<PathBuf>,
@@ -239,6 +250,21 @@ struct CalibratePscArgs {
     #[arg(long)]
     other_type: bool,
     /// Output folder (default: out/calibrate-psc-type-<T>-<resolution>).
+    #[arg(long)]
+    out: Option<PathBuf>,
+}
+
+// `compare-curve`: a lab creep curve against creep runs' folders.
+#[derive(clap::Args)]
+struct CompareCurveArgs {
+    /// The lab creep curve (CSV: time_s from the creep start, axial_strain; the last row
+    /// the failure).
+    lab_curve: PathBuf,
+    /// Creep run folders (history.csv and summary.json: a `creep` run, a study case, a
+    /// calibration trial).
+    #[arg(required = true)]
+    runs: Vec<PathBuf>,
+    /// Output folder [default: out/compare-curve].
     #[arg(long)]
     out: Option<PathBuf>,
 }
@@ -524,6 +550,7 @@ fn run(cli: Cli) -> Result<()> {
         Command::Ucs(args) => cmd_ucs(args),
         Command::CalibratePsc(args) => cmd_calibrate_psc(args),
         Command::CalibrateStatic(args) => cmd_calibrate_static(args),
+        Command::CompareCurve(args) => cmd_compare_curve(args),
         Command::Creep(args) => cmd_creep(args),
         Command::CreepLaw(cmd) => creep_law::cli::run(cmd),
         Command::Study {
@@ -669,6 +696,48 @@ fn cmd_ucs(args: UcsArgs) -> Result<()> {
     Ok(())
 }
 
+/// `compare-curve`: the lab curve, the runs, the comparison's JSON and figure.
+fn cmd_compare_curve(args: CompareCurveArgs) -> Result<()> {
+    use backfill_creep::procedure::calibrate::curve;
+    let lab = curve::load(&args.lab_curve)?;
+    let names: Vec<(String, PathBuf)> = args
+        .runs
+        .iter()
+        .map(|d| (d.display().to_string(), d.clone()))
+        .collect();
+    let runs: Vec<(String, &std::path::Path)> = names
+        .iter()
+        .map(|(n, d)| (n.clone(), d.as_path()))
+        .collect();
+    let cmp = curve::compare(&lab, &runs);
+    if cmp.simulated.is_empty() {
+        return Err(backfill_creep::Error::argument(
+            "RUNS",
+            format!(
+                "no run with a failed creep curve; accepted: creep run folders whose run \
+                 failed ({})",
+                cmp.note.as_deref().unwrap_or("")
+            ),
+        ));
+    }
+    let out = args
+        .out
+        .unwrap_or_else(|| PathBuf::from("out/compare-curve"));
+    backfill_creep::io::output::calibration::write_curve_comparison(&cmp, &out)?;
+    for s in &cmp.simulated {
+        eprintln!(
+            "compare-curve: {}: RMS difference of eps/eps0 over t/t_f {:.4} (at t/t_f 0.5: \
+             {:.4}, lab {:.4})",
+            s.run, s.rms_difference, s.shape[5], cmp.lab_shape[5]
+        );
+    }
+    if let Some(n) = &cmp.note {
+        eprintln!("compare-curve: {n}");
+    }
+    eprintln!("compare-curve: outputs in {}", out.display());
+    Ok(())
+}
+
 /// `calibrate-psc`: the base scenario, the checked settings, the calibration, and the
 /// line that reports the β₂ found (or why none was).
 fn cmd_calibrate_psc(args: CalibratePscArgs) -> Result<()> {
@@ -685,10 +754,28 @@ fn cmd_calibrate_psc(args: CalibratePscArgs) -> Result<()> {
         no_verify,
         other_type,
         lab,
+        lab_curve,
         out,
     } = args;
     let (sc, origin) = base_scenario(file.as_deref(), false, specimen_type, resolution, None)?;
     let lab = lab.map(|p| calibrate::lab::load(&p)).transpose()?;
+    let lab_curve = lab_curve
+        .map(|p| -> Result<_> {
+            let c = calibrate::curve::load(&p)?;
+            let fr = calibrate::lab::fractions(lab.as_deref().unwrap_or(&[]));
+            match c.stress_fraction {
+                Some(f) if !fr.contains(&f) => Err(backfill_creep::Error::argument(
+                    "--lab-curve",
+                    format!(
+                        "{}: its stress_fraction {f} is not among the lab record's {fr:?}; \
+                         accepted: one of them (the runs compared are the verification's)",
+                        p.display()
+                    ),
+                )),
+                _ => Ok(c),
+            }
+        })
+        .transpose()?;
     let (stress_fraction, target_time) = match &lab {
         Some(tests) => calibrate::lab::reference(tests),
         None => (
@@ -715,6 +802,7 @@ fn cmd_calibrate_psc(args: CalibratePscArgs) -> Result<()> {
         verify: !no_verify,
         other_type,
         lab,
+        lab_curve,
     };
     let cal = calibrate::calibrate(&set, &origin, &out)?;
     if let Some(l) = &cal.lab {

@@ -7,14 +7,15 @@
 //!   line and the β₂ at the target in calibration.json are recomputed here from
 //!   trials.csv by the textbook least-squares formulas (the oracle: the same numbers by
 //!   an independent computation, to 1e-9 relative, round-off of ~15 sums), and so are
-//!   the lab step's β₂ and β₁ factor from the slopes (`procedure::calibrate::lab`'s
-//!   formulas, to 1e-8); the figure parses and draws the fit; the calibrated β₂
-//!   reproduces the target by the fitted line. The trials run the faster
+//!   the lab step's β₂ and β₁ factor (its grid at the second lab fraction, 0.9, and
+//!   the exact two-fraction solution of `ln t = a_i + b_i β₂ + c`, to 1e-8); the figure
+//!   parses and draws the fit; run again into the same folder, every trial is read
+//!   from its stored record and the fit is the same to the bit. The trials run the faster
 //!   equilibrium option (`eq_wave_floor = "after_crack"`, criterion "both", given by
 //!   `--scenario`): what is checked is the command's arithmetic and files, not the
 //!   equilibrium setting, and the option is a third of the default's cycles.
 //!
-//! Cost: one test-resolution genesis and UCS, three creep runs on two threads (~1 min).
+//! Cost: one test-resolution genesis and UCS, six creep runs on two threads (~1.5 min).
 
 mod measured;
 
@@ -42,6 +43,12 @@ fn out_dir(name: &str) -> PathBuf {
 #[case(&["--jobs", "0"], "--jobs", "accepted: 1 to 256")]
 #[case(&["--lab", "x.csv", "--stress-fraction", "0.7"], "--stress-fraction", "cannot be used with")]
 #[case(&["--lab", "/nonexistent/lab.csv"], "lab.csv", "")]
+#[case(&["--lab-curve", "examples/own-backfill/creep_curve_0.8.csv"], "--lab", "required")]
+#[case(
+    &["--lab", "examples/own-backfill/creep_tests.csv", "--lab-curve", "tests/data/lab_curve_0.75.csv"],
+    "--lab-curve",
+    "not among the lab record's"
+)]
 fn bad_input_is_refused_naming_the_argument(
     #[case] args: &[&str],
     #[case] field: &str,
@@ -105,7 +112,8 @@ fn small_calibration_fits_its_trials() {
     // The target as a lab record (issue 31): two tests, at 0.8 of the UCS in 1 d (the
     // reference: the lower middle fraction, where the line passes 1 d) and at 0.9 in
     // e⁻³ d, so the lab line's slope is −30 per unit fraction. No verification: the
-    // lab step adds no run, only β₂ and β₁ from the slopes, checked below.
+    // lab step adds only the grid at 0.9, and β₂ and β₁ from the two grid lines,
+    // checked below.
     let lab_file = out.join("lab.csv");
     std::fs::write(
         &lab_file,
@@ -115,53 +123,60 @@ fn small_calibration_fits_its_trials() {
         ),
     )
     .unwrap();
-    let o = bin()
-        .args([
-            "calibrate-psc",
-            "--type",
-            "I",
-            "--resolution",
-            "test",
-            "--seeds",
-            "1",
-            "--beta2",
-            "50,55,60",
-            "--no-verify",
-            "--jobs",
-            "2",
-        ])
-        .arg("--scenario")
-        .arg(&scenario)
-        .arg("--lab")
-        .arg(&lab_file)
-        .arg("--out")
-        .arg(&out)
-        .output()
-        .unwrap();
+    let run = || {
+        bin()
+            .args([
+                "calibrate-psc",
+                "--type",
+                "I",
+                "--resolution",
+                "test",
+                "--seeds",
+                "1",
+                "--beta2",
+                "50,55,60",
+                "--no-verify",
+                "--jobs",
+                "2",
+            ])
+            .arg("--scenario")
+            .arg(&scenario)
+            .arg("--lab")
+            .arg(&lab_file)
+            .arg("--out")
+            .arg(&out)
+            .output()
+            .unwrap()
+    };
+    let o = run();
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(o.status.success(), "{err}");
 
     let mut rd = csv::Reader::from_path(out.join("trials.csv")).unwrap();
     let head: Vec<String> = rd.headers().unwrap().iter().map(String::from).collect();
     let col = |n: &str| head.iter().position(|h| h == n).unwrap();
-    let mut pts = Vec::new();
+    // The grid at the reference fraction 0.8, and the lab step's grid at 0.9.
+    let (mut pts, mut pts_09) = (Vec::new(), Vec::new());
     for r in rd.records() {
         let r = r.unwrap();
-        assert_eq!(&r[col("role")], "grid");
-        assert_eq!(
-            &r[col("status")],
-            "failed",
-            "every grid trial fails at 0.8 UCS"
+        let f: f64 = r[col("stress_fraction")].parse().unwrap();
+        let role = &r[col("role")];
+        assert!(
+            (role == "grid" && f == 0.8) || (role == "lab-grid" && f == 0.9),
+            "{role} at {f}"
         );
+        assert_eq!(&r[col("status")], "failed", "every grid trial fails");
         let b: f64 = r[col("beta2")].parse().unwrap();
         let tf: f64 = r[col("failure_time_s")].parse().unwrap();
         let ln: f64 = r[col("ln_failure_time")].parse().unwrap();
         assert!((ln - tf.ln()).abs() < 1e-12);
-        pts.push((b, tf.ln()));
+        if f == 0.8 { &mut pts } else { &mut pts_09 }.push((b, tf.ln()));
     }
-    let mut betas: Vec<f64> = pts.iter().map(|p| p.0).collect();
-    betas.sort_by(f64::total_cmp);
-    assert_eq!(betas, vec![50.0, 55.0, 60.0]);
+    for p in [&pts, &pts_09] {
+        let mut betas: Vec<f64> = p.iter().map(|p| p.0).collect();
+        betas.sort_by(f64::total_cmp);
+        assert_eq!(betas, vec![50.0, 55.0, 60.0]);
+    }
 
     let (a, b, sd) = least_squares(&pts);
     let j: serde_json::Value = serde_json::from_str(&read(&out.join("calibration.json"))).unwrap();
@@ -175,25 +190,60 @@ fn small_calibration_fits_its_trials() {
     let got = j["beta2_at_target"].as_f64().unwrap();
     assert!(rel(got, beta_star) < 1e-9, "{got} vs {beta_star}");
     assert!(b < 0.0, "t_f must fall as beta2 rises: slope {b}");
-    // The lab step: β₂ = B ρ_r / b with B = −30, ρ_r = 0.8; ln(β₁/β₁⁰) = B ρ_r − b β₂*;
-    // at the β₂ rounded to 0.1, the factor exp(b (β₂ᵥ − β₂*)).
+    // The lab step: with two fractions the model ln t = a_i + b_i β₂ + c through both
+    // lab times is exact: β₂ = ((y₁ − a₁) − (y₂ − a₂))/(b₁ − b₂), c = y₁ − a₁ − b₁ β₂,
+    // and the factor on β₁ is e^{−c}; at the β₂ rounded to 0.1, c is the mean of
+    // y_i − a_i − b_i β₂ᵥ.
     let l = &j["lab"];
     assert_eq!(l["reference_fraction"].as_f64().unwrap(), 0.8);
     assert!(rel(l["reference_time_s"].as_f64().unwrap(), 86_400.0) < 1e-12);
     let slope_lab = l["line"]["fit"]["slope"].as_f64().unwrap();
     assert!(rel(slope_lab, -30.0) < 1e-9, "{slope_lab}");
-    let beta2_lab = -30.0 * 0.8 / b;
+    let (a9, b9, _) = least_squares(&pts_09);
+    let (y8, y9) = (86_400f64.ln(), 86_400f64.ln() - 3.0);
+    let beta2_lab = ((y8 - a) - (y9 - a9)) / (b - b9);
+    let c = y8 - a - b * beta2_lab;
     let f = &l["fitted"];
     assert!(rel(f["beta2"].as_f64().unwrap(), beta2_lab) < 1e-8, "{f}");
-    let ln_s = -30.0 * 0.8 - b * beta_star;
     assert!(
-        (f["ln_beta1_scale"].as_f64().unwrap() - ln_s).abs() < 1e-8,
+        (f["ln_beta1_scale"].as_f64().unwrap() + c).abs() < 1e-8,
         "{f}"
     );
-    let bv = (beta2_lab * 10.0).round() / 10.0;
-    assert_eq!(l["beta2_verified"].as_f64().unwrap(), bv);
-    let sv = (b * (bv - beta_star)).exp();
-    assert!(rel(l["beta1_scale_verified"].as_f64().unwrap(), sv) < 1e-8);
+    assert!(f["residual_sd"].is_null(), "two tests: an exact fit");
+    assert_eq!(
+        l["grid_rounds"].as_u64().unwrap(),
+        1,
+        "a given grid is not re-centred"
+    );
+    if (0.0..=500.0).contains(&beta2_lab) {
+        let bv = (beta2_lab * 10.0).round() / 10.0;
+        assert_eq!(l["beta2_verified"].as_f64().unwrap(), bv);
+        let cv = ((y8 - a - b * bv) + (y9 - a9 - b9 * bv)) / 2.0;
+        let sv = (-cv).exp();
+        assert!(rel(l["beta1_scale_verified"].as_f64().unwrap(), sv) < 1e-8);
+        // calibrated_scenario.toml: the base scenario with the verified pair in its
+        // overrides, loadable as a creep scenario; its specimen's β₁ is Table 1's × the
+        // factor.
+        let cs =
+            backfill_creep::io::input::creep_scenario::load(&out.join("calibrated_scenario.toml"))
+                .unwrap();
+        let spec = cs.specimen_spec("calibrated").unwrap().unwrap();
+        let table1 = backfill_creep::specimen::spec::SpecimenSpec::preset(
+            backfill_creep::specimen::spec::SpecimenType::I,
+            backfill_creep::specimen::spec::Resolution::Test,
+        );
+        for (got, base) in [
+            (&spec.cement_bond, &table1.cement_bond),
+            (&spec.phyllite_bond, &table1.phyllite_bond),
+        ] {
+            let (g, b0) = (got.psc.unwrap(), base.psc.unwrap());
+            assert_eq!(g.beta2, bv);
+            assert!(rel(g.beta1_m_s, b0.beta1_m_s * sv) < 1e-8, "{g:?}");
+        }
+    } else {
+        assert!(l["beta2_verified"].is_null());
+        assert!(l["note"].as_str().unwrap().contains("outside 0 to 500"));
+    }
     assert!(
         l["verification"].as_array().unwrap().is_empty(),
         "--no-verify"
@@ -202,23 +252,6 @@ fn small_calibration_fits_its_trials() {
         "calibrate01.lab_beta2_test_seed1",
         f["beta2"].as_f64().unwrap(),
     );
-    // calibrated_scenario.toml: the base scenario with the verified pair in its
-    // overrides, loadable as a creep scenario; its specimen's β₁ is Table 1's × the factor.
-    let cs = backfill_creep::io::input::creep_scenario::load(&out.join("calibrated_scenario.toml"))
-        .unwrap();
-    let spec = cs.specimen_spec("calibrated").unwrap().unwrap();
-    let table1 = backfill_creep::specimen::spec::SpecimenSpec::preset(
-        backfill_creep::specimen::spec::SpecimenType::I,
-        backfill_creep::specimen::spec::Resolution::Test,
-    );
-    for (got, base) in [
-        (&spec.cement_bond, &table1.cement_bond),
-        (&spec.phyllite_bond, &table1.phyllite_bond),
-    ] {
-        let (g, b0) = (got.psc.unwrap(), base.psc.unwrap());
-        assert_eq!(g.beta2, bv);
-        assert!(rel(g.beta1_m_s, b0.beta1_m_s * sv) < 1e-8, "{g:?}");
-    }
     measured::record("calibrate01.slope_test_seed1", b);
     measured::record("calibrate01.beta2_test_seed1", got);
     measured::record("calibrate01.residual_sd_test_seed1", sd);
@@ -232,4 +265,18 @@ fn small_calibration_fits_its_trials() {
             .is_some_and(|t| t.trim().starts_with("fit: ln t_f"))),
         "no fitted line in calibration.svg"
     );
+
+    // Run again into the same folder: every trial is taken from its trial.json (same
+    // scenario, same build), and the calibration is the same to the bit.
+    let o = run();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(o.status.success(), "{err}");
+    assert_eq!(
+        err.matches("done in an earlier sitting").count(),
+        6,
+        "{err}"
+    );
+    let j2: serde_json::Value = serde_json::from_str(&read(&out.join("calibration.json"))).unwrap();
+    assert_eq!(j2["lab"]["fitted"], j["lab"]["fitted"]);
+    assert_eq!(j2["fit"], j["fit"]);
 }

@@ -15,7 +15,14 @@
 //!   itself, the lab term against `σ²(XᵀX)⁻¹` written out (1e-6 relative: the
 //!   differences' truncation); an unidentifiable pair (equal slopes) is refused.
 //! * **Bad files** are refused naming the file, the row and the column.
+//! * **A lab creep curve's shape** (`ε/ε₀` against `t/t_f`, `procedure::calibrate::curve`):
+//!   read exactly at the compared τ it is `1 + f(τ)` for any f, and linear between
+//!   readings (1e-12); a creep run's folder is read from its creep rows (the last row at
+//!   one PSC time standing, post-failure rows left out), and two runs' RMS differences
+//!   from a lab curve against the closed form `|Δslope| √(mean τ²)` (1e-12); a run that
+//!   did not fail is left out and named; bad curve files are named by row and column.
 
+use backfill_creep::procedure::calibrate::curve;
 use backfill_creep::procedure::calibrate::lab::{self, LabTest};
 use backfill_creep::stats::LineFit;
 use std::path::PathBuf;
@@ -351,4 +358,140 @@ fn bad_lab_files_are_named_by_row_and_column() {
         .unwrap_err()
         .to_string();
     assert!(e.contains("lab.csv"), "{e}");
+}
+
+/// A lab curve file of `ε₀ (1 + f(τ))` read at `taus` with failure time `tf`.
+fn curve_file(name: &str, tf: f64, e0: f64, taus: &[f64], f: impl Fn(f64) -> f64) -> PathBuf {
+    let mut text = String::from("stress_fraction,time_s,axial_strain\n");
+    for &tau in taus {
+        text.push_str(&format!("0.8,{:e},{:e}\n", tau * tf, e0 * (1.0 + f(tau))));
+    }
+    tmp(name, &text)
+}
+
+#[test]
+fn a_lab_curve_shape_is_strain_over_the_instantaneous_strain_at_t_over_tf() {
+    // A curve read exactly at the compared τ (and 0 and 1): its shape is 1 + f(τ) there,
+    // whatever f; a linear one read anywhere is linear between readings.
+    let mut taus = vec![0.0];
+    taus.extend(curve::TAU);
+    taus.push(1.0);
+    let f = |t: f64| 0.1 * (1.0 - (-t / 0.05f64).exp()) + 0.3 * t.powi(8);
+    let c = curve::load(&curve_file("c1.csv", 1.7e5, 2.5e-3, &taus, f)).unwrap();
+    assert_eq!(c.stress_fraction, Some(0.8));
+    approx::assert_relative_eq!(c.failure_time_s(), 1.7e5, max_relative = 1e-15);
+    for (s, &tau) in c.shape().iter().zip(&curve::TAU) {
+        approx::assert_relative_eq!(*s, 1.0 + f(tau), max_relative = 1e-12);
+    }
+    let lin = curve::load(&curve_file("c2.csv", 3.0e4, 1e-3, &[0.0, 0.33, 1.0], |t| {
+        0.2 * t
+    }))
+    .unwrap();
+    for (s, &tau) in lin.shape().iter().zip(&curve::TAU) {
+        approx::assert_relative_eq!(*s, 1.0 + 0.2 * tau, max_relative = 1e-12);
+    }
+}
+
+/// A creep run's folder: history.csv with load, creep (two rows at one PSC time) and
+/// post-failure rows; summary.json with its failure time (none: did not fail).
+fn run_folder(name: &str, tf: Option<f64>, e0: f64, slope: f64) -> PathBuf {
+    let d = std::env::temp_dir()
+        .join(format!("bc-calibrate04-{}", std::process::id()))
+        .join(name);
+    std::fs::create_dir_all(&d).unwrap();
+    let t_end = tf.unwrap_or(1e4);
+    let mut h = String::from("psc_time_s,step,phase,axial_strain\n");
+    h.push_str(&format!("0,0,load,0\n0,10,load,{:e}\n", e0 / 2.0));
+    for k in 0..=20 {
+        let t = t_end * k as f64 / 20.0;
+        let e = e0 * (1.0 + slope * k as f64 / 20.0);
+        if k == 7 {
+            // An equilibrium before the step's last one: the last row at a time stands.
+            h.push_str(&format!("{t:e},{},creep,{:e}\n", 100 + k, e * 0.5));
+        }
+        h.push_str(&format!("{t:e},{},creep,{e:e}\n", 101 + k));
+    }
+    h.push_str(&format!("{:e},999,post_failure,{:e}\n", t_end, 9.0 * e0));
+    std::fs::write(d.join("history.csv"), h).unwrap();
+    let tf_json = tf.map_or("null".to_string(), |t| format!("{t:e}"));
+    std::fs::write(
+        d.join("summary.json"),
+        format!("{{\"failure_time_s\": {tf_json}}}"),
+    )
+    .unwrap();
+    d
+}
+
+#[test]
+fn simulated_runs_are_compared_by_the_rms_of_their_shape_difference() {
+    // Lab 1 + 0.2 τ, runs 1 + 0.5 τ and 1 + 0.2 τ: RMS |0.5 − 0.2| √(mean τ²) and 0;
+    // a run that did not fail is left out and named.
+    let lab = curve::load(&curve_file("c3.csv", 2e5, 2e-3, &[0.0, 0.5, 1.0], |t| {
+        0.2 * t
+    }))
+    .unwrap();
+    let a = run_folder("run-a", Some(5e4), 1.4e-3, 0.5);
+    let b = run_folder("run-b", Some(8e5), 1.1e-3, 0.2);
+    let c = run_folder("run-c", None, 1.1e-3, 0.2);
+    let runs = [
+        ("a".to_string(), a.as_path()),
+        ("b".to_string(), b.as_path()),
+        ("c".to_string(), c.as_path()),
+    ];
+    let cmp = curve::compare(&lab, &runs);
+    assert_eq!(cmp.simulated.len(), 2);
+    let mean_tau2 = curve::TAU.iter().map(|t| t * t).sum::<f64>() / curve::TAU.len() as f64;
+    approx::assert_relative_eq!(
+        cmp.simulated[0].rms_difference,
+        0.3 * mean_tau2.sqrt(),
+        max_relative = 1e-12
+    );
+    assert!(cmp.simulated[1].rms_difference < 1e-12);
+    approx::assert_relative_eq!(cmp.simulated[0].instantaneous_strain, 1.4e-3);
+    approx::assert_relative_eq!(cmp.simulated[0].failure_time_s, 5e4);
+    let note = cmp.note.unwrap();
+    assert!(
+        note.contains("c: ") && note.contains("did not fail"),
+        "{note}"
+    );
+}
+
+#[test]
+fn bad_lab_curves_are_named_by_row_and_column() {
+    let cases = [
+        (
+            "no_col.csv",
+            "time_s,strain\n0,1e-3\n",
+            "time_s and axial_strain",
+        ),
+        (
+            "start.csv",
+            "time_s,axial_strain\n5,1e-3\n9,2e-3\n10,3e-3\n",
+            "row 2, time_s",
+        ),
+        (
+            "back.csv",
+            "time_s,axial_strain\n0,1e-3\n9,2e-3\n8,3e-3\n",
+            "row 4, time_s",
+        ),
+        (
+            "neg.csv",
+            "time_s,axial_strain\n0,1e-3\n9,-2e-3\n10,3e-3\n",
+            "row 3, axial_strain",
+        ),
+        (
+            "frac.csv",
+            "stress_fraction,time_s,axial_strain\n0.8,0,1e-3\n0.7,9,2e-3\n0.8,10,3e-3\n",
+            "row 3, stress_fraction",
+        ),
+        (
+            "short.csv",
+            "time_s,axial_strain\n0,1e-3\n9,2e-3\n",
+            "3 or more",
+        ),
+    ];
+    for (name, text, words) in cases {
+        let e = curve::load(&tmp(name, text)).unwrap_err().to_string();
+        assert!(e.contains(name) && e.contains(words), "{name}: {e}");
+    }
 }

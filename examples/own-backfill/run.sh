@@ -2,7 +2,8 @@
 # The worked example of a user's own backfill (issue 31, point 3), end to end:
 #   examples/own-backfill/run.sh [OUT] [JOBS]      (default out/own-backfill, all cores)
 # 1. calibrate-static for the matrix (UCS, E, Poisson's ratio) and the rock (UCS, E);
-# 2. calibrate-psc from the three composite creep tests (beta2 and beta1);
+# 2. calibrate-psc from the three composite creep tests (beta2 and beta1), and the
+#    0.8 test's creep curve compared by shape with the verification's runs;
 # 3. a Type-I/Type-II study at the pillar stress with the calibrated scenario.
 # Every number the commands calibrate to is in lab.toml and creep_tests.csv.
 set -euo pipefail
@@ -25,8 +26,8 @@ stamp "1b. the rock: UCS 60 MPa, E 25 GPa"
     --resolution test --seeds 2 --jobs "$jobs" --out "$out/phyllite"
 stamp "2. the PSC time scale from the creep tests (Type-I composite with both materials)"
 "$bin" calibrate-psc --scenario "$out/scenario.toml" --lab "$here/creep_tests.csv" \
-    --seeds 2 --jobs "$jobs" --out "$out/calibrate-psc"
+    --lab-curve "$here/creep_curve_0.8.csv" --seeds 2 --jobs "$jobs" --out "$out/calibrate-psc"
 stamp "3. Type-I and Type-II at the pillar stress, 2.4 MPa"
 "$bin" study "$out/study.toml" --out "$out/study" --jobs "$jobs"
 "$bin" study report "$out/study" --report "$out/study/REPORT.md" || true
-stamp "done: $out/{cement,phyllite}/material.toml, $out/calibrate-psc/{calibration.json,lab.svg,calibrated_scenario.toml}, $out/study/study.csv"
+stamp "done: $out/{cement,phyllite}/material.toml, $out/calibrate-psc/{calibration.json,lab.svg,lab_curve.svg,calibrated_scenario.toml}, $out/study/study.csv"

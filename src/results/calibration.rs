@@ -87,7 +87,8 @@ pub struct LabCalibration {
     pub reference_fraction: f64,
     /// The lab time at the reference fraction, s.
     pub reference_time_s: f64,
-    /// β₂ and the β₁ factor from the slopes (two fractions or more, and a grid line).
+    /// β₂ and the β₁ factor from the grid lines at the lab fractions (two fractions or
+    /// more, each with a falling grid line).
     pub fitted: Option<PscFromLab>,
     /// Rounds of lab grids run (the first at the calibration's grid values, each further
     /// one re-centred on the fitted β₂).
@@ -102,6 +103,9 @@ pub struct LabCalibration {
     pub verification: Vec<LabVerification>,
     /// The line through the verification's failed trials, `ln t_f` on ρ.
     pub simulated_line: Option<LineFit>,
+    /// A lab creep curve's shape against the verification's runs at its fraction
+    /// (`--lab-curve`).
+    pub curve: Option<CurveComparison>,
     /// What could not be done, if anything.
     pub note: Option<String>,
 }
@@ -109,7 +113,7 @@ pub struct LabCalibration {
 /// One trial: a creep run of one seed at one β₂.
 #[derive(Clone, Debug, Serialize, serde::Deserialize)]
 pub struct Trial {
-    /// `pilot`, `grid`, `verify` or `other-type`.
+    /// `pilot`, `grid`, `verify`, `other-type`, `lab-grid` or `lab-verify`.
     pub role: String,
     /// Specimen type.
     pub specimen_type: String,
@@ -135,6 +139,9 @@ pub struct Trial {
     pub cracks: (usize, usize),
     /// Wall time of the trial, s.
     pub wall_time_s: f64,
+    /// The trial's folder, relative to the calibration's.
+    #[serde(default)]
+    pub folder: String,
 }
 
 /// The seed means of t_f at one β₂.
@@ -198,4 +205,45 @@ pub struct Calibration {
     pub trials: Vec<Trial>,
     /// Wall time, s.
     pub wall_time_s: f64,
+}
+
+/// A lab creep curve's shape against simulated runs' ([`crate::procedure::calibrate::curve`]):
+/// strain over the instantaneous strain at τ = t/t_f.
+#[derive(Clone, Debug, Serialize)]
+pub struct CurveComparison {
+    /// The lab test's stress over its UCS, if its file says.
+    pub stress_fraction: Option<f64>,
+    /// The τ sampled.
+    pub tau: Vec<f64>,
+    /// The lab test's time to failure, s.
+    pub lab_failure_time_s: f64,
+    /// Its strain at the creep start.
+    pub lab_instantaneous_strain: f64,
+    /// `ε(τ)/ε₀` of the lab curve at each τ.
+    pub lab_shape: Vec<f64>,
+    /// The lab readings (t, ε) (for the figure; not serialised).
+    #[serde(skip)]
+    pub lab_curve: Vec<(f64, f64)>,
+    /// The simulated runs.
+    pub simulated: Vec<SimulatedCurve>,
+    /// Runs left out, and why.
+    pub note: Option<String>,
+}
+
+/// One simulated run in a [`CurveComparison`].
+#[derive(Clone, Debug, Serialize)]
+pub struct SimulatedCurve {
+    /// The run (its folder's name).
+    pub run: String,
+    /// Its time to failure, s.
+    pub failure_time_s: f64,
+    /// Its strain at the creep start.
+    pub instantaneous_strain: f64,
+    /// `ε(τ)/ε₀` at each τ.
+    pub shape: Vec<f64>,
+    /// Root mean square of `shape − lab_shape`.
+    pub rms_difference: f64,
+    /// Its creep rows (t from the creep start, ε) (for the figure; not serialised).
+    #[serde(skip)]
+    pub curve: Vec<(f64, f64)>,
 }

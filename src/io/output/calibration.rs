@@ -6,7 +6,7 @@
 use crate::error::{Error, Result};
 use crate::io::output::csv_err;
 use crate::io::output::plot::{Figure, Panel, Series, XAxis, YScale, draw};
-use crate::results::calibration::{Calibration, LabCalibration};
+use crate::results::calibration::{Calibration, CurveComparison, LabCalibration};
 use std::path::{Path, PathBuf};
 
 /// trials.csv, calibration.json and calibration.svg.
@@ -21,8 +21,81 @@ pub fn write_outputs(cal: &Calibration, out: &Path) -> Result<()> {
     write_figure(cal, out)?;
     if let Some(l) = &cal.lab {
         write_lab_figure(l, out)?;
+        if let Some(c) = &l.curve {
+            write_curve_figure(c, &out.join("lab_curve.svg"))?;
+        }
     }
     Ok(())
+}
+
+/// curve_comparison.json and curve.svg of a lab curve against creep runs
+/// (`compare-curve`).
+pub fn write_curve_comparison(c: &CurveComparison, out: &Path) -> Result<()> {
+    std::fs::create_dir_all(out).map_err(|e| Error::io(out, e))?;
+    let j = out.join("curve_comparison.json");
+    std::fs::write(
+        &j,
+        serde_json::to_string_pretty(c).expect("a comparison serialises"),
+    )
+    .map_err(|e| Error::io(&j, e))?;
+    write_curve_figure(c, &out.join("curve.svg"))
+}
+
+/// At most `n` points of `pts`, evenly by index, the last kept.
+fn thin(pts: &[(f64, f64)], n: usize) -> Vec<(f64, f64)> {
+    let step = pts.len().div_ceil(n).max(1);
+    let mut v: Vec<(f64, f64)> = pts.iter().step_by(step).copied().collect();
+    if let Some(&last) = pts.last()
+        && v.last() != Some(&last)
+    {
+        v.push(last);
+    }
+    v
+}
+
+/// The curves' shapes: ε/ε₀ against t/t_f, the lab's and each run's, the sampled τ
+/// marked on the lab's.
+fn write_curve_figure(c: &CurveComparison, path: &Path) -> Result<()> {
+    let scaled = |pts: &[(f64, f64)], tf: f64| -> Vec<(f64, f64)> {
+        let e0 = pts.first().map_or(1.0, |p| p.1);
+        thin(pts, 400)
+            .iter()
+            .map(|&(t, e)| (t / tf, e / e0))
+            .collect()
+    };
+    let mut series = vec![Series::new(
+        "lab curve",
+        scaled(&c.lab_curve, c.lab_failure_time_s),
+    )];
+    series.push(Series::new(
+        "lab at the compared t/t_f",
+        ticks(
+            c.tau.iter().copied().zip(c.lab_shape.iter().copied()),
+            0.006,
+            0.0,
+        ),
+    ));
+    for s in &c.simulated {
+        series.push(Series::new(
+            format!("{} (RMS {:.3})", s.run, s.rms_difference),
+            scaled(&s.curve, s.failure_time_s),
+        ));
+    }
+    let notes = c.note.iter().cloned().collect();
+    draw(
+        path,
+        &Figure {
+            title: "Creep curve shape: the lab test against the model".into(),
+            x: XAxis::Plain("t / t_f".into()),
+            panels: vec![Panel {
+                y_label: "axial strain / instantaneous strain".into(),
+                y_scale: YScale::Plain,
+                series,
+                notes,
+            }],
+            markers: Vec::new(),
+        },
+    )
 }
 
 /// Segments from `(x, y − dy)` to `(x + dx, y + dy)` about each point, broken by NaN

@@ -24,6 +24,9 @@
 //!    deviation) says how far one specimen's own β₂ spreads.
 //! 4. **Verification**: every seed at `β₂*` rounded to 0.1: the geometric and arithmetic
 //!    seed means of t_f against the target; optionally the other specimen type too.
+//! 5. **A lab record of two fractions or more** ([`lab`]): the grid at every other lab
+//!    fraction too, β₂ and β₁ by least squares on the grid lines, and the verification
+//!    at every lab fraction instead of step 4.
 //!
 //! β₂ is set on every bond material with PSC (cement-tailings matrix and interface,
 //! phyllite rock clusters), in the trial scenario's `[specimen.overrides]` (so its
@@ -34,14 +37,20 @@
 //!
 //! Outputs in the calibration folder: `trials.csv` (every trial), `calibration.json`
 //! (fit, β₂*, verification), `calibration.svg` (ln t_f against β₂ with the fitted line
-//! and the target), and the specimens' caches under `specimens/`.
+//! and the target), the specimens' caches under `specimens/`, and each trial's folder
+//! under `trials/` with its `trial.json` once it has finished: a calibration run again
+//! into the folder takes a finished trial from it (same scenario hash and build) and
+//! resumes an unfinished one from its creep checkpoint, so an interrupted calibration
+//! (or one given more seeds or lab fractions) costs only what is new.
 
 use crate::error::{Error, Result};
 use crate::io::input::creep_scenario::{CreepScenario, Progress, StageSpec};
 use crate::io::output::calibration::write_outputs;
 use crate::procedure::creep::{CreepJob, obtain_specimen, obtain_ucs};
 use crate::procedure::parallel::map;
-use crate::results::calibration::{Calibration, LabCalibration, LabVerification, SeedMeans, Trial};
+use crate::results::calibration::{
+    Calibration, CurveComparison, LabCalibration, LabVerification, SeedMeans, Trial,
+};
 use crate::results::ucs::UcsResult;
 use crate::specimen::genesis::Specimen;
 use crate::specimen::spec::SpecimenType;
@@ -50,6 +59,7 @@ use crate::validate::{MAX_ITEMS, Range};
 use std::path::Path;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
+pub mod curve;
 pub mod lab;
 use std::time::Instant;
 
@@ -83,6 +93,9 @@ pub struct CalibrationSettings {
     /// fitted besides β₂, and the verification runs every lab fraction. The caller sets
     /// `stress_fraction` and `target_time_s` to [`lab::reference`]'s.
     pub lab: Option<Vec<lab::LabTest>>,
+    /// A lab creep curve ([`curve`]) to compare with the lab verification's runs at its
+    /// fraction (the reference fraction if its file names none).
+    pub lab_curve: Option<curve::Curve>,
 }
 
 impl CalibrationSettings {
@@ -463,7 +476,7 @@ impl Job<'_> {
                     pl.ln_beta1_scale.unwrap_or(0.0).exp()
                 )
             };
-            let dir = out.join("trials").join(name);
+            let dir = out.join("trials").join(&name);
             let key = format!(
                 "{}:{}",
                 crate::procedure::creep::cache::scenario_hash(&sc, origin),
@@ -500,6 +513,7 @@ impl Job<'_> {
                 corrosion_steps: s.corrosion_steps,
                 cracks: s.cracks,
                 wall_time_s: start.elapsed().as_secs_f64(),
+                folder: format!("trials/{name}"),
             };
             let n = done.fetch_add(1, Ordering::SeqCst) + 1;
             eprintln!(
@@ -880,6 +894,7 @@ fn lab_step(
         reference_time_s: set.target_time_s,
         fitted: None,
         grid_rounds: 0,
+        curve: None,
         beta2_verified: None,
         beta1_scale_verified: None,
         beta1_m_s: None,
@@ -1037,8 +1052,30 @@ fn lab_step(
             .filter_map(|x| x.failure_time_s.map(|tf| (x.stress_fraction, tf.ln())))
             .collect();
         out.simulated_line = fit_line(&pts);
+        out.curve = compare_curve(job, trials, &["lab-verify"]);
     }
     Ok(out)
+}
+
+/// The lab creep curve (if given) against the runs of `roles` at its fraction (the
+/// reference fraction if it names none).
+fn compare_curve(job: &Job, trials: &[Trial], roles: &[&str]) -> Option<CurveComparison> {
+    let c = job.set.lab_curve.as_ref()?;
+    let f = c.stress_fraction.unwrap_or(job.set.stress_fraction);
+    let dirs: Vec<(String, std::path::PathBuf)> = trials
+        .iter()
+        .filter(|t| roles.contains(&t.role.as_str()) && t.stress_fraction == f)
+        .map(|t| (t.folder.clone(), job.out.join(&t.folder)))
+        .collect();
+    let runs: Vec<(String, &Path)> = dirs.iter().map(|(n, d)| (n.clone(), d.as_path())).collect();
+    let cmp = curve::compare(c, &runs);
+    for s in &cmp.simulated {
+        job.log(&format!(
+            "lab curve at {f}: {} ε/ε₀ at τ 0.5 {:.3} (lab {:.3}), RMS difference over τ {:.3}",
+            s.run, s.shape[5], cmp.lab_shape[5], s.rms_difference
+        ));
+    }
+    Some(cmp)
 }
 
 /// calibrated_scenario.toml: the base scenario (its stages kept) with the calibrated β₂
@@ -1097,7 +1134,8 @@ pub fn calibrate(set: &CalibrationSettings, origin: &str, out: &Path) -> Result<
     let found = fit_grid(&job, &trials, &grid);
 
     // 3. Verification at β₂* rounded to 0.1, and the other type; with a lab record of
-    //    two fractions or more, β₂ and β₁ from the slopes and every lab fraction instead.
+    //    two fractions or more, β₂ and β₁ from the grids at every lab fraction, verified
+    //    at every lab fraction instead.
     let b_verified = found.beta2.map(|(x, _, _)| (x * 10.0).round() / 10.0);
     let lab = match &set.lab {
         Some(tests) => Some(lab_step(&mut job, t, tests, &grid, &mut trials)?),
@@ -1114,6 +1152,7 @@ pub fn calibrate(set: &CalibrationSettings, origin: &str, out: &Path) -> Result<
             // One fraction: the ordinary verification at β₂* is the lab's.
             l.beta2_verified = b_verified;
             l.verification = lab_verification(&trials, tests_of(set), &["verify"]);
+            l.curve = compare_curve(&job, &trials, &["verify"]);
         }
         l
     });
