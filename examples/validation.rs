@@ -104,10 +104,10 @@ fn read_manifest() -> Result<Manifest, String> {
 }
 
 /// The records' problems: stale fingerprints, then coverage.
-fn check_stored_records(current: &str) -> Result<Vec<String>, String> {
+fn check_stored_records(fp: &fingerprint::Fingerprints) -> Result<Vec<String>, String> {
     let manifest = read_manifest()?;
     let stored: Vec<String> = read_store(&store_path())?.into_keys().collect();
-    let mut problems = fingerprint::check_records(&manifest, current);
+    let mut problems = fingerprint::check_records(&manifest, fp);
     problems.extend(fingerprint::check_coverage(
         &manifest,
         &stored,
@@ -577,7 +577,7 @@ fn store() -> Result<(usize, Vec<String>), String> {
         return Ok((0, Vec::new()));
     }
     let mut manifest = read_manifest()?;
-    let ids = manifest.stamp_keys(&keys, &fingerprint::current(), &fingerprint::today());
+    let ids = manifest.stamp_keys(&keys, &fingerprint::current_both(), &fingerprint::today());
     let path = records_path();
     std::fs::write(&path, manifest.to_json()).map_err(|e| format!("{}: {e}", path.display()))?;
     Ok((n, ids))
@@ -608,11 +608,12 @@ fn run() -> Result<bool, String> {
                     numbers_ok = false;
                 }
             }
-            let current = fingerprint::current();
-            let stale = check_stored_records(&current)?;
+            let fp = fingerprint::current_both();
+            let stale = check_stored_records(&fp)?;
             let records_ok = if stale.is_empty() {
                 println!(
-                    "validation/records.json: every stored record was made by the current physics ({current})"
+                    "validation/records.json: every stored record was made by the current physics ({}) and its fitted numbers by the current fit ({})",
+                    fp.physics, fp.fit
                 );
                 true
             } else {
@@ -629,11 +630,11 @@ fn run() -> Result<bool, String> {
         }
         "status" => {
             let manifest = read_manifest()?;
-            let current = fingerprint::current();
-            for line in fingerprint::status_lines(&manifest, &current, &fingerprint::today()) {
+            let fp = fingerprint::current_both();
+            for line in fingerprint::status_lines(&manifest, &fp, &fingerprint::today()) {
                 println!("{line}");
             }
-            let problems = check_stored_records(&current)?;
+            let problems = check_stored_records(&fp)?;
             for p in &problems {
                 eprintln!("{p}");
             }

@@ -42,7 +42,10 @@
 //! 4. *static fatigue*: one bond held at 0.6 of its strength, corroded by the PSC loop
 //!    (psc.fis step control) until it breaks: a crack made by corrosion.
 //! 5. *fit*: `fit_creep_record` of a fixed synthetic accelerating creep curve (eq (2),
-//!    eq (7) and the accelerating-stage fit): the report, numbers and messages.
+//!    eq (7) and the accelerating-stage fit): the report, numbers and messages. This
+//!    part is the *fit fingerprint* ([`Fingerprints::fit`]), kept apart from the physics
+//!    fingerprint (the other parts): a record quoting fitted creep-law numbers carries
+//!    both ([`Record::fit_fingerprint`]), so that a change of the fit stales only those.
 //! 6. *genesis*: a tiny Type-I specimen (radius 12 mm, height 30 mm, balls of 1.5-2.5 mm,
 //!    two rocks made clumps, the joint band) built by `specimen::genesis::build`: the
 //!    radius expansion, grain scaling, floater removal, rock assignment, bond
@@ -87,19 +90,53 @@ pub enum Nudge {
     GrainModulusUlp,
 }
 
-/// The fingerprint of the physics as it stands: [`fingerprint_with`] without a nudge.
+/// The two fingerprints of the code as it stands: the physics (every canonical part but
+/// the fit) and the creep-law fit (the `fit` part).
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Fingerprints {
+    /// Of the physics: [`fingerprint_with`].
+    pub physics: String,
+    /// Of the creep-law fit: [`FIT_PART`] alone.
+    pub fit: String,
+}
+
+/// The canonical part that is the creep-law fit, fingerprinted apart from the physics: a
+/// change of the fit moves only the records that quote fitted numbers (those with a
+/// `fit_fingerprint`), not the others.
+pub const FIT_PART: &str = "fit";
+
+/// The physics fingerprint as it stands: [`fingerprint_with`] without a nudge.
 pub fn current() -> String {
     fingerprint_with(Nudge::None).expect("the canonical run runs")
 }
 
-/// The fingerprint of the canonical run with `nudge` applied (16 hex digits).
-pub fn fingerprint_with(nudge: Nudge) -> Result<String> {
-    let mut h = StateHasher::default();
+/// Both fingerprints as they stand (one canonical run).
+pub fn current_both() -> Fingerprints {
+    fingerprints_with(Nudge::None).expect("the canonical run runs")
+}
+
+/// Both fingerprints of the canonical run with `nudge` applied (16 hex digits each).
+pub fn fingerprints_with(nudge: Nudge) -> Result<Fingerprints> {
+    let (mut physics, mut fit) = (StateHasher::default(), StateHasher::default());
     for (name, part) in canonical_parts(nudge)? {
+        let h = if name == FIT_PART {
+            &mut fit
+        } else {
+            &mut physics
+        };
         h.str(name);
         h.u64(part);
     }
-    Ok(format!("{:016x}", h.value()))
+    Ok(Fingerprints {
+        physics: format!("{:016x}", physics.value()),
+        fit: format!("{:016x}", fit.value()),
+    })
+}
+
+/// The physics fingerprint of the canonical run with `nudge` applied (16 hex digits):
+/// every part but [`FIT_PART`].
+pub fn fingerprint_with(nudge: Nudge) -> Result<String> {
+    Ok(fingerprints_with(nudge)?.physics)
 }
 
 /// The canonical run's parts, each with the hash of its final state (module doc).
@@ -755,6 +792,10 @@ pub struct Record {
     pub command: String,
     /// [`current`] of the physics that made it.
     pub fingerprint: String,
+    /// The fit fingerprint ([`Fingerprints::fit`]) of the creep-law fit that made its
+    /// fitted numbers; none for a record that quotes no fit.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub fit_fingerprint: Option<String>,
     /// The day it was made (or stamped), `YYYY-MM-DD`.
     pub date: String,
     /// `regenerated` (the command ran at this fingerprint) or `stamped` (the record
@@ -780,16 +821,19 @@ impl Manifest {
             .find(|r| r.keys.iter().any(|p| key.starts_with(p.as_str())))
     }
 
-    /// Mark the records that own any of `keys` as regenerated at `fingerprint` on
-    /// `date`; returns their ids.
-    pub fn stamp_keys(&mut self, keys: &[String], fingerprint: &str, date: &str) -> Vec<String> {
+    /// Mark the records that own any of `keys` as regenerated at `fp` on `date` (the fit
+    /// fingerprint too where the record has one); returns their ids.
+    pub fn stamp_keys(&mut self, keys: &[String], fp: &Fingerprints, date: &str) -> Vec<String> {
         let mut ids = Vec::new();
         for r in &mut self.records {
             if keys
                 .iter()
                 .any(|k| r.keys.iter().any(|p| k.starts_with(p.as_str())))
             {
-                r.fingerprint = fingerprint.to_string();
+                r.fingerprint = fp.physics.clone();
+                if r.fit_fingerprint.is_some() {
+                    r.fit_fingerprint = Some(fp.fit.clone());
+                }
                 r.date = date.to_string();
                 r.made = "regenerated".to_string();
                 ids.push(r.id.clone());
@@ -799,10 +843,11 @@ impl Manifest {
     }
 }
 
-/// The problems of a manifest against the physics fingerprint `current` (empty: every
-/// record was made by the physics as it stands). Each problem names the record and the
-/// command that regenerates it.
-pub fn check_records(manifest: &Manifest, current: &str) -> Vec<String> {
+/// The problems of a manifest against the fingerprints `fp` (empty: every record was
+/// made by the physics, and every fitted number by the fit, as they stand). Each problem
+/// names the record and the command that regenerates it.
+pub fn check_records(manifest: &Manifest, fp: &Fingerprints) -> Vec<String> {
+    let current = fp.physics.as_str();
     let mut out = Vec::new();
     let mut seen = std::collections::BTreeSet::new();
     for r in &manifest.records {
@@ -832,6 +877,13 @@ pub fn check_records(manifest: &Manifest, current: &str) -> Vec<String> {
                 "record `{}` is stale: made by physics {} ({}), the physics is now {current}; \
                  regenerate it: {}",
                 r.id, r.fingerprint, r.date, r.command
+            ));
+        }
+        if let Some(f) = r.fit_fingerprint.as_deref().filter(|&f| f != fp.fit) {
+            out.push(format!(
+                "record `{}`'s fitted numbers are stale: made by the creep-law fit {f} ({}), \
+                 the fit is now {}; regenerate it: {}",
+                r.id, r.date, fp.fit, r.command
             ));
         }
     }
@@ -884,10 +936,16 @@ pub fn check_coverage(
     out
 }
 
-/// `status`: one block per record (id, fingerprint and whether it is `current`, date
-/// and age in days on `today`, how it was made, what it covers, command).
-pub fn status_lines(manifest: &Manifest, current: &str, today: &str) -> Vec<String> {
-    let mut out = vec![format!("physics fingerprint now: {current}")];
+/// `status`: the two fingerprints (physics first, then fit: one line each, the value
+/// last), then one block per record (id, fingerprint and whether it is `current`, its
+/// fit fingerprint if it has one, date and age in days on `today`, how it was made, what
+/// it covers, command).
+pub fn status_lines(manifest: &Manifest, fp: &Fingerprints, today: &str) -> Vec<String> {
+    let current = fp.physics.as_str();
+    let mut out = vec![
+        format!("physics fingerprint now: {current}"),
+        format!("fit fingerprint now: {}", fp.fit),
+    ];
     for r in &manifest.records {
         let age = match (parse_date(&r.date), parse_date(today)) {
             (Some(a), Some(b)) => format!("{} days old", b - a),
@@ -905,8 +963,13 @@ pub fn status_lines(manifest: &Manifest, current: &str, today: &str) -> Vec<Stri
         if !r.files.is_empty() {
             covers.push(format!("{} file(s)", r.files.len()));
         }
+        let fit = match &r.fit_fingerprint {
+            Some(f) if *f == fp.fit => format!(", fit {f} current"),
+            Some(f) => format!(", fit {f} STALE"),
+            None => String::new(),
+        };
         out.push(format!(
-            "{}: {} {state}; {} ({age}, {}); {}\n    {}",
+            "{}: {} {state}{fit}; {} ({age}, {}); {}\n    {}",
             r.id,
             r.fingerprint,
             r.date,

@@ -16,7 +16,8 @@
 //!   number, so it is not recorded for VALIDATION.md.)
 
 use backfill_creep::fingerprint::{
-    Manifest, Nudge, Record, canonical_parts, check_coverage, check_records, fingerprint_with,
+    Fingerprints, Manifest, Nudge, Record, canonical_parts, check_coverage, check_records,
+    fingerprint_with, fingerprints_with,
 };
 use std::path::Path;
 use std::sync::OnceLock;
@@ -26,10 +27,23 @@ fn root() -> &'static Path {
     Path::new(env!("CARGO_MANIFEST_DIR"))
 }
 
-/// The current fingerprint, computed once for this binary.
+/// The current fingerprints, computed once for this binary.
+fn both() -> &'static Fingerprints {
+    static FP: OnceLock<Fingerprints> = OnceLock::new();
+    FP.get_or_init(|| fingerprints_with(Nudge::None).unwrap())
+}
+
+/// The current physics fingerprint.
 fn current() -> &'static str {
-    static FP: OnceLock<String> = OnceLock::new();
-    FP.get_or_init(|| fingerprint_with(Nudge::None).unwrap())
+    &both().physics
+}
+
+/// The fingerprints with another physics value.
+fn with_physics(p: &str) -> Fingerprints {
+    Fingerprints {
+        physics: p.into(),
+        fit: both().fit.clone(),
+    }
 }
 
 fn record(id: &str, fingerprint: &str) -> Manifest {
@@ -41,6 +55,7 @@ fn record(id: &str, fingerprint: &str) -> Manifest {
             files: vec![],
             command: "cargo test --release --test heavy01 -- --ignored".into(),
             fingerprint: fingerprint.into(),
+            fit_fingerprint: None,
             date: "2026-12-22".into(),
             made: "regenerated".into(),
         }],
@@ -99,9 +114,9 @@ fn a_one_ulp_change_of_a_stiffness_makes_the_records_stale() {
     assert_ne!(nudged, current(), "one ulp of the ball modulus is not seen");
 
     // a record made by the physics as it stands passes
-    assert!(check_records(&record("heavy01", current()), current()).is_empty());
+    assert!(check_records(&record("heavy01", current()), both()).is_empty());
     // a record made by the nudged physics fails, naming itself and its command
-    let bad = check_records(&record("heavy01", &nudged), current());
+    let bad = check_records(&record("heavy01", &nudged), both());
     assert_eq!(bad.len(), 1, "{bad:?}");
     assert!(
         bad[0].contains("heavy01") && bad[0].contains("stale"),
@@ -116,9 +131,56 @@ fn a_one_ulp_change_of_a_stiffness_makes_the_records_stale() {
     assert!(bad[0].contains(&nudged) && bad[0].contains(current()));
     // and the other way: had the physics moved, today's record would be stale
     assert_eq!(
-        check_records(&record("heavy01", current()), &nudged).len(),
+        check_records(&record("heavy01", current()), &with_physics(&nudged)).len(),
         1
     );
+}
+
+#[test]
+fn the_fit_is_fingerprinted_apart_from_the_physics() {
+    // The parts are independent runs, so a change of the physics leaves the fit's
+    // fingerprint as it is, and the physics fingerprint is that of every part but the
+    // fit.
+    let nudged = fingerprints_with(Nudge::GrainModulusUlp).unwrap();
+    assert_ne!(nudged.physics, both().physics);
+    assert_eq!(nudged.fit, both().fit);
+    assert_ne!(both().fit, both().physics);
+    // A record with fitted numbers is stale when the fit moves; one without is not.
+    let other_fit = Fingerprints {
+        physics: current().into(),
+        fit: "0123456789abcdef".into(),
+    };
+    let plain = record("heavy01", current());
+    assert!(check_records(&plain, &other_fit).is_empty());
+    let mut fitted = record("heavy01", current());
+    fitted.records[0].fit_fingerprint = Some(both().fit.clone());
+    assert!(check_records(&fitted, both()).is_empty());
+    let bad = check_records(&fitted, &other_fit);
+    assert_eq!(bad.len(), 1, "{bad:?}");
+    assert!(
+        bad[0].contains("fitted numbers are stale")
+            && bad[0].contains(&both().fit)
+            && bad[0].contains("0123456789abcdef")
+            && bad[0].contains("--test heavy01"),
+        "{}",
+        bad[0]
+    );
+    // Stamping renews the fit fingerprint only where the record has one.
+    let mut m = fitted.clone();
+    m.records.push(record("heavy02", "old").records[0].clone());
+    m.records[1].keys = vec!["heavy02.".into()];
+    let ids = m.stamp_keys(
+        &["heavy01.a".into(), "heavy02.b".into()],
+        &other_fit,
+        "2026-12-23",
+    );
+    assert_eq!(ids, vec!["heavy01", "heavy02"]);
+    assert_eq!(
+        m.records[0].fit_fingerprint.as_deref(),
+        Some("0123456789abcdef")
+    );
+    assert_eq!(m.records[1].fit_fingerprint, None);
+    assert_eq!(m.records[1].fingerprint, current());
 }
 
 #[test]
@@ -130,10 +192,11 @@ fn the_manifest_checks_its_own_form_and_coverage() {
         files: vec!["validation/x/a.csv".into()],
         command: " ".into(),
         fingerprint: current().into(),
+        fit_fingerprint: None,
         date: "22.12.2026".into(),
         made: "guessed".into(),
     });
-    let bad = check_records(&m, current());
+    let bad = check_records(&m, both());
     assert_eq!(
         bad.len(),
         4,
@@ -154,7 +217,7 @@ fn the_manifest_checks_its_own_form_and_coverage() {
 fn the_committed_records_are_current_and_cover_every_stored_value() {
     let text = std::fs::read_to_string(root().join("validation/records.json")).unwrap();
     let m = Manifest::parse(&text).unwrap();
-    let problems = check_records(&m, current());
+    let problems = check_records(&m, both());
     assert!(
         problems.is_empty(),
         "stale records (regenerate each with its command):\n{}",

@@ -2,7 +2,10 @@
 """Write the angle sweep's entry of validation/records.json (id `angle-sweep`): every
 file under validation/angle-sweep/, the physics fingerprint given, today's date.
 
-    reproduction/angle-sweep/record.py FINGERPRINT
+    reproduction/angle-sweep/record.py FINGERPRINT FIT_FINGERPRINT
+
+(the physics and the creep-law fit fingerprints, `validation -- status`'s first two
+lines: the cases' summary.json and study.csv hold fitted numbers).
 
 Refuses when the entry exists with another fingerprint and cases are committed: the
 cases of a sweep must all come from one physics (their done.json holds the scenario's
@@ -12,7 +15,7 @@ hash, which a physics change does not move), so a changed physics restarts the s
 import datetime, json, os, sys
 
 root = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
-fp = sys.argv[1]
+fp, fit = sys.argv[1], sys.argv[2]
 path = os.path.join(root, "validation", "records.json")
 m = json.load(open(path))
 files = []
@@ -29,14 +32,21 @@ entry = {
     "skipped), then `study report validation/angle-sweep --report "
     "reproduction/angle-sweep/REPRODUCTION.md`",
     "fingerprint": fp,
+    "fit_fingerprint": fit,
     "date": datetime.date.today().isoformat(),
     "made": "regenerated",
 }
 old = [r for r in m["records"] if r["id"] == "angle-sweep"]
-if old and old[0]["fingerprint"] != fp and any("/cases/" in f for f in old[0].get("files", [])):
+has_cases = old and any("/cases/" in f for f in old[0].get("files", []))
+if has_cases and old[0]["fingerprint"] != fp:
     sys.exit(
         f"angle-sweep: the record's cases were made by physics {old[0]['fingerprint']}, "
         f"the code's is {fp}: restart the sweep (remove validation/angle-sweep/cases/)"
+    )
+if has_cases and old[0].get("fit_fingerprint", fit) != fit:
+    sys.exit(
+        f"angle-sweep: the record's cases were fitted by the creep-law fit "
+        f"{old[0]['fit_fingerprint']}, the code's is {fit}: refit them or restart the sweep"
     )
 m["records"] = [r for r in m["records"] if r["id"] != "angle-sweep"] + [entry]
 with open(path, "w") as fh:

@@ -17,7 +17,9 @@ dir=$1
 jobs=${2:-1}
 bin=${BIN:-$root/target/release/backfill-creep}
 mkdir -p "$dir/cases"
-fp=$(cd "$root" && cargo run --release --quiet --example validation -- status | head -1 | awk '{print $NF}')
+st=$(cd "$root" && cargo run --release --quiet --example validation -- status 2>/dev/null || true)
+fp=$(echo "$st" | sed -n 1p | awk '{print $NF}')
+fit=$(echo "$st" | sed -n 2p | awk '{print $NF}')
 for c in "$rec"/cases/*/; do
     [[ -d $c ]] || continue
     n=$(basename "$c")
@@ -29,5 +31,5 @@ for s in 1 2 3 4 5 6 7 8 9 10; do
     python3 "$here/slim.py" "$dir" "$rec"
     sed "s/^seeds = .*/seeds = [1, 2, 3, 4, 5, 6, 7, 8, 9, 10]/" "$dir/study.toml" > "$rec/study.toml"
     "$bin" study collect "$rec" || true
-    python3 "$here/record.py" "$fp"
+    python3 "$here/record.py" "$fp" "$fit"
 done
