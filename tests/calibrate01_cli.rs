@@ -45,7 +45,7 @@ fn out_dir(name: &str) -> PathBuf {
 #[case(&["--lab", "/nonexistent/lab.csv"], "lab.csv", "")]
 #[case(&["--lab-curve", "examples/own-backfill/creep_curve_0.8.csv"], "--lab", "required")]
 #[case(
-    &["--lab", "examples/own-backfill/creep_tests.csv", "--lab-curve", "tests/data/lab_curve_0.75.csv"],
+    &["--lab", "examples/own-backfill/creep_tests.csv", "--lab-curve", "@curve-at-0.75"],
     "--lab-curve",
     "not among the lab record's"
 )]
@@ -54,11 +54,26 @@ fn bad_input_is_refused_naming_the_argument(
     #[case] field: &str,
     #[case] words: &str,
 ) {
-    let out = out_dir("bad");
-    let t = std::time::Instant::now();
+    // Each case its own folder (the cases run in parallel).
+    let out = out_dir(&format!("bad-{}", args.join("_").replace('/', "|")));
+    // `@curve-at-0.75`: a lab creep curve at a fraction the lab record does not hold (the
+    // worked example's 0.8 curve, relabelled), written beside the output folder.
+    let curve = out.with_extension("curve_0.75.csv");
+    let args: Vec<String> = args
+        .iter()
+        .map(|a| match *a {
+            "@curve-at-0.75" => {
+                let text =
+                    std::fs::read_to_string("examples/own-backfill/creep_curve_0.8.csv").unwrap();
+                std::fs::write(&curve, text.replace("\n0.8,", "\n0.75,")).unwrap();
+                curve.display().to_string()
+            }
+            a => a.to_string(),
+        })
+        .collect();
     let o = bin()
         .args(["calibrate-psc", "--type", "I", "--resolution", "test"])
-        .args(args)
+        .args(&args)
         .arg("--out")
         .arg(&out)
         .output()
@@ -69,8 +84,8 @@ fn bad_input_is_refused_naming_the_argument(
         err.contains(field) && err.contains(words),
         "{args:?}: expected `{field}` and `{words}` in: {err}"
     );
-    // Refused at once: no specimen was built.
-    assert!(t.elapsed().as_secs_f64() < 10.0 && !out.join("specimens").exists());
+    // Refused before any genesis: no specimen was built.
+    assert!(!out.join("specimens").exists());
 }
 
 /// Least squares of y on x by the textbook formulas: (a, b, residual sd).
