@@ -110,7 +110,10 @@ fn small_calibration_fits_its_trials() {
     let out = out_dir("small");
     std::fs::create_dir_all(&out).unwrap();
     let scenario = out.join("fast.toml");
-    // The shipped default scenario with the faster equilibrium option.
+    // The shipped default scenario with the faster equilibrium option, a coarser PSC step
+    // (psc.fis divisor 2, about half the corrosion steps) and the UCS test and the load
+    // at 0.3 /s instead of 0.1 /s: what is checked is the command's arithmetic and files,
+    // not the equilibrium, the step control or the rates.
     let base = read(&Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/creep_default.toml"));
     let fast = base
         .replacen(
@@ -118,10 +121,19 @@ fn small_calibration_fits_its_trials() {
             "eq_wave_floor = \"after_crack\"",
             1,
         )
-        .replacen("criterion = \"average\"", "criterion = \"both\"", 1);
+        .replacen("criterion = \"average\"", "criterion = \"both\"", 1)
+        .replacen(
+            "control = { mode = \"psc_fis\", divisor = 4, growth = 2.0 }",
+            "control = { mode = \"psc_fis\", divisor = 2, growth = 2.0 }",
+            1,
+        )
+        .replace("strain_rate_per_s = 0.1", "strain_rate_per_s = 0.3");
     assert!(
-        base.contains("eq_wave_floor = \"every\"") && base.contains("criterion = \"average\""),
-        "examples/creep_default.toml no longer has the two settings"
+        base.contains("eq_wave_floor = \"every\"")
+            && base.contains("criterion = \"average\"")
+            && base.contains("control = { mode = \"psc_fis\", divisor = 4, growth = 2.0 }")
+            && base.matches("strain_rate_per_s = 0.1").count() == 2,
+        "examples/creep_default.toml no longer has the four settings"
     );
     std::fs::write(&scenario, fast).unwrap();
     // The target as a lab record (issue 31): two tests, at 0.8 of the UCS in 1 d (the
@@ -151,8 +163,10 @@ fn small_calibration_fits_its_trials() {
                 "--beta2",
                 "50,55,60",
                 "--no-verify",
+                // Three trials per batch: on 2 cores three threads end a batch sooner
+                // than two rounds of two (the results do not depend on the threads).
                 "--jobs",
-                "2",
+                "3",
             ])
             .arg("--scenario")
             .arg(&scenario)
