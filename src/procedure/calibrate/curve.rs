@@ -73,15 +73,7 @@ pub fn load(path: &Path) -> Result<Curve> {
         field,
         message,
     };
-    let mut rd = csv::ReaderBuilder::new()
-        .trim(csv::Trim::All)
-        .comment(Some(b'#'))
-        .from_path(path)
-        .map_err(|e| bad("".into(), format!("cannot be read as CSV: {e}")))?;
-    let header = rd
-        .headers()
-        .map_err(|e| bad("header".into(), e.to_string()))?
-        .clone();
+    let (mut rd, header) = super::lab::open_table(path)?;
     let col = |name: &str| header.iter().position(|h| h == name);
     let (Some(t_col), Some(e_col)) = (col("time_s"), col("axial_strain")) else {
         return Err(bad(

@@ -51,6 +51,26 @@ pub use crate::results::calibration::{FractionFit, LabLine, LabTest, PscFromLab}
 use crate::stats::{LineFit, fit_line, t_quantile};
 use std::path::Path;
 
+/// A lab CSV file (`#` comments, cells trimmed) and its header; errors name the file.
+/// Shared with [`super::curve::load`].
+pub(super) fn open_table(path: &Path) -> Result<(csv::Reader<std::fs::File>, csv::StringRecord)> {
+    let bad = |field: &str, message: String| Error::Scenario {
+        file: path.display().to_string(),
+        field: field.into(),
+        message,
+    };
+    let mut rd = csv::ReaderBuilder::new()
+        .trim(csv::Trim::All)
+        .comment(Some(b'#'))
+        .from_path(path)
+        .map_err(|e| bad("", format!("cannot be read as CSV: {e}")))?;
+    let header = rd
+        .headers()
+        .map_err(|e| bad("header", e.to_string()))?
+        .clone();
+    Ok((rd, header))
+}
+
 /// Read a lab creep file (module doc); errors name the file, the row and the column.
 pub fn load(path: &Path) -> Result<Vec<LabTest>> {
     let file = path.display().to_string();
@@ -59,15 +79,7 @@ pub fn load(path: &Path) -> Result<Vec<LabTest>> {
         field,
         message,
     };
-    let mut rd = csv::ReaderBuilder::new()
-        .trim(csv::Trim::All)
-        .comment(Some(b'#'))
-        .from_path(path)
-        .map_err(|e| bad("".into(), format!("cannot be read as CSV: {e}")))?;
-    let header = rd
-        .headers()
-        .map_err(|e| bad("header".into(), e.to_string()))?
-        .clone();
+    let (mut rd, header) = open_table(path)?;
     let col = |name: &str| header.iter().position(|h| h == name);
     let t_col = col("time_to_failure_s").ok_or_else(|| {
         bad(
