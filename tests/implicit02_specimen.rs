@@ -125,3 +125,88 @@ fn loaded_specimen_implicit_against_tightly_cycled_explicit() {
     assert!(dx <= 1e-4 * scale, "positions differ by {dx:e} m");
     assert!(platen <= 1e-4 * scale, "platen differs by {platen:e} m");
 }
+
+/// The implicit loop keeps its factor from one corrosion step to the next, so a resumed
+/// loop must get it back to continue bit for bit (`World::implicit_factor`, saved by the
+/// creep checkpoint). Oracle: the loop that was not interrupted. The world and the
+/// factor go through their JSON forms, as in a checkpoint. The same resume without the
+/// factor is shown to differ, so the comparison can fail.
+#[test]
+fn implicit_loop_resumed_with_its_factor_continues_bit_for_bit() {
+    use backfill_creep::dem::corrosion::{
+        Equilibrium, PscSettings, PscState, StepControl, run_psc_from,
+    };
+    use backfill_creep::dem::implicit::FactorInputs;
+    let s = genesis::build(&SpecimenSpec::preset(SpecimenType::I, Resolution::Test)).unwrap();
+    let mut w = s.world.clone();
+    w.settings.damping = 0.7;
+    for wall in &mut w.walls {
+        wall.velocity = DVec3::ZERO;
+    }
+    let area = std::f64::consts::PI * s.spec.radius_m.powi(2);
+    w.servos.clear();
+    w.servos.push(Servo::new(TOP as u32, 5.257e6 * area, 0.05));
+    w.prepare().unwrap();
+    assert!(
+        w.equilibrate_by(&test(1e-4, 1e-2, 400_000))
+            .unwrap()
+            .reached
+    );
+    let (n, k) = (40u64, 20u64);
+    let set = PscSettings {
+        ratio_limit: 1e-4,
+        max_ratio_limit: 1e-2,
+        min_eq_steps: 10,
+        settle_after_crack: 139,
+        check_interval: 50,
+        max_eq_steps: 20000,
+        control: StepControl::PscFis {
+            divisor: 4,
+            growth: 2.0,
+        },
+        max_psc_steps: n,
+        density_scaling: true,
+        equilibrium: Equilibrium::Implicit(ImplicitSettings::default()),
+        ..PscSettings::default()
+    };
+    let mut whole = w.clone();
+    let mut saved: Option<(String, String, String)> = None;
+    run_psc_from(&mut whole, &set, None, |w, reached, st| {
+        if reached && st.steps == k {
+            saved = Some((
+                serde_json::to_string(w).unwrap(),
+                serde_json::to_string(st).unwrap(),
+                serde_json::to_string(&w.implicit_factor().expect("a factor")).unwrap(),
+            ));
+        }
+        false
+    })
+    .unwrap();
+    let (world_json, state_json, factor_json) = saved.expect("the loop passed step k");
+    assert!(
+        whole.implicit_counts.converged > k,
+        "{:?}",
+        whole.implicit_counts
+    );
+    let resume = |with_factor: bool| {
+        let mut r: World = serde_json::from_str(&world_json).unwrap();
+        if with_factor {
+            let f: FactorInputs<'static> = serde_json::from_str(&factor_json).unwrap();
+            r.restore_implicit_factor(&f).unwrap();
+        }
+        let st: PscState = serde_json::from_str(&state_json).unwrap();
+        run_psc_from(&mut r, &set, Some(st), |_, _, _| false).unwrap();
+        r
+    };
+    let text = |w: &World| serde_json::to_string(w).unwrap();
+    let resumed = resume(true);
+    assert_eq!(resumed.implicit_counts, whole.implicit_counts);
+    assert!(
+        text(&resumed) == text(&whole),
+        "the resumed world differs from the whole loop's"
+    );
+    assert!(
+        text(&resume(false)) != text(&whole),
+        "without its factor the resumed loop should differ in the last bits"
+    );
+}

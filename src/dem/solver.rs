@@ -25,7 +25,7 @@ use crate::dem::world::wall::WallShape;
 use crate::dem::world::{Crack, TimeStep, World};
 use crate::error::{Error, Result};
 use crate::laws::geometry::{PlaneRotation, same_bits};
-use crate::laws::linear::strain_energy;
+use crate::laws::linear::{linear_force_return_map, return_map_dissipation, strain_energy};
 use crate::laws::parallel_bond::{self, FailureMode, Increment};
 use glam::DVec3;
 
@@ -479,8 +479,10 @@ impl World {
             time: self.time,
             psc_time: self.psc_time,
         };
+        let rm = &mut self.return_map;
         let mut pass = PairPass {
             hold: self.hold_bonds,
+            rm: rm.on.then_some(&mut rm.bb),
             b: &mut self.balls,
             c: &mut self.contacts,
             bonds: &mut self.bonds,
@@ -497,6 +499,7 @@ impl World {
     /// linear law; the force on the ball is booked against the wall.
     #[inline]
     fn ball_wall_forces(&mut self, dt_incr: f64, slip: &mut f64) {
+        let rm = &mut self.return_map;
         let b = &mut self.balls;
         let c = &mut self.wall_contacts;
         for k in 0..c.a.len() {
@@ -509,6 +512,9 @@ impl World {
                 if c.rec[k].active {
                     c.deactivate(k);
                 }
+                if rm.on {
+                    rm.bw[k] = [DVec3::ZERO; 2];
+                }
                 continue;
             }
             let xc = x - n * (r - 0.5 * overlap);
@@ -516,7 +522,12 @@ impl World {
             let v_rel = b.vel[i] + spin.cross(xc - x) - w.surface_velocity(n);
             let du = v_rel * dt_incr;
             let dus = du - n * du.dot(n);
-            let (f, d) = c.update_linear(k, overlap, overlap, n, dus, 0.5 * spin.dot(n) * dt_incr);
+            let twist = 0.5 * spin.dot(n) * dt_incr;
+            let (f, d) = if rm.on {
+                wall_return_map(c, k, overlap, n, dus, twist, &mut rm.bw[k])
+            } else {
+                c.update_linear(k, overlap, overlap, n, dus, twist)
+            };
             *slip += d;
             b.force[i] += f;
             b.force_mag[i] += f.length();
@@ -636,6 +647,9 @@ struct CrackStamp {
 struct PairPass<'a> {
     /// Bonds are not tested for failure (the implicit solve's iterates).
     hold: bool,
+    /// The return-mapping state of the pairs, by index, while the implicit solve's
+    /// iterates run ([`crate::dem::world::ReturnMap`]).
+    rm: Option<&'a mut Vec<[DVec3; 2]>>,
     b: &'a mut Balls,
     c: &'a mut ContactList,
     bonds: &'a mut BondList,
@@ -697,6 +711,9 @@ impl PairPass<'_> {
             if c.rec[k].active {
                 c.deactivate(k);
             }
+            if let Some(rm) = self.rm.as_deref_mut() {
+                rm[k] = [DVec3::ZERO; 2];
+            }
             return;
         }
         let dist = libm::sqrt(d2);
@@ -715,7 +732,8 @@ impl PairPass<'_> {
             dus: du - n * dun,
             twist: 0.5 * (wi + wj).dot(n) * self.dt_incr,
         };
-        let (mut f, lin_rot) = linear_part(c, k, overlap, overlap - linear_ref, &m, slip);
+        let rm = self.rm.as_deref_mut().map(|v| &mut v[k]);
+        let (mut f, lin_rot) = linear_part(c, k, overlap, overlap - linear_ref, &m, slip, rm);
         let mut m_pure = DVec3::ZERO;
         if bonded {
             let br = &mut self.bonds.rec[bk as usize];
@@ -788,7 +806,11 @@ fn linear_part(
     lin_overlap: f64,
     m: &PairMotion,
     slip: &mut f64,
+    rm: Option<&mut [DVec3; 2]>,
 ) -> (DVec3, Option<(DVec3, PlaneRotation)>) {
+    if let Some(rm) = rm {
+        return linear_part_return_map(c, k, overlap, lin_overlap, m, slip, rm);
+    }
     let mut f = DVec3::ZERO;
     let mut lin_rot: Option<(DVec3, PlaneRotation)> = None;
     if lin_overlap > 0.0 {
@@ -809,6 +831,83 @@ fn linear_part(
         c.deactivate(k);
     }
     (f, lin_rot)
+}
+
+/// [`linear_part`] in the implicit solve's iterates: the linear contact as a return
+/// mapping from the solve's start ([`crate::laws::linear::linear_force_return_map`];
+/// `rm` the pair's start force and trial, turned with its stored shear force). The slip
+/// booked is the change of the pair's dissipation since the start
+/// ([`crate::laws::linear::return_map_dissipation`]), so the solve books the
+/// dissipation of its whole step, however its iterates went.
+#[inline]
+fn linear_part_return_map(
+    c: &mut ContactList,
+    k: usize,
+    overlap: f64,
+    lin_overlap: f64,
+    m: &PairMotion,
+    slip: &mut f64,
+    rm: &mut [DVec3; 2],
+) -> (DVec3, Option<(DVec3, PlaneRotation)>) {
+    let r = &c.rec[k];
+    if lin_overlap <= 0.0 {
+        if r.active {
+            c.deactivate(k);
+        }
+        *rm = [DVec3::ZERO; 2];
+        return (DVec3::ZERO, None);
+    }
+    let ks = r.params.ks;
+    let mut lin_rot: Option<(DVec3, PlaneRotation)> = None;
+    let (fs_rot, start, trial) = if !r.active || ks == 0.0 {
+        (DVec3::ZERO, DVec3::ZERO, DVec3::ZERO)
+    } else {
+        let n_old = r.normal;
+        let rot = PlaneRotation::new(n_old, m.n, m.twist);
+        lin_rot = Some((n_old, rot));
+        (rot.apply(r.fs), rot.apply(rm[0]), rot.apply(rm[1]))
+    };
+    let before = if ks == 0.0 {
+        0.0
+    } else {
+        return_map_dissipation(ks, start, trial, fs_rot)
+    };
+    let (out, trial) = linear_force_return_map(&r.params, lin_overlap, m.dus, trial, start);
+    *slip += out.slip_dissipation - before;
+    *rm = [start, trial];
+    let r = &mut c.rec[k];
+    r.active = true;
+    r.normal = m.n;
+    r.fn_ = out.fn_;
+    r.fs = out.fs;
+    r.overlap = overlap;
+    r.slipping = out.slipping;
+    (m.n * out.fn_ + out.fs, lin_rot)
+}
+
+/// A ball-wall contact in the implicit solve's iterates (as [`linear_part_return_map`]):
+/// its force on the ball and the change of its dissipation since the solve's start.
+#[inline]
+fn wall_return_map(
+    c: &mut ContactList,
+    k: usize,
+    overlap: f64,
+    n: DVec3,
+    dus: DVec3,
+    twist: f64,
+    rm: &mut [DVec3; 2],
+) -> (DVec3, f64) {
+    let m = PairMotion {
+        n,
+        xc: DVec3::ZERO,
+        du: dus,
+        dun: 0.0,
+        dus,
+        twist,
+    };
+    let mut slip = 0.0;
+    let (f, _) = linear_part_return_map(c, k, overlap, overlap, &m, &mut slip, rm);
+    (f, slip)
 }
 
 /// Advance the intact bond `br` by the pair's motion `m` and relative rotation `dth`

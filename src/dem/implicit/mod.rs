@@ -47,27 +47,37 @@
 //!    relative 1e-9 before factoring. A mode without stiffness then takes the increment
 //!    its residual asks for over 1e-9 of its diagonal, which is zero when it carries no
 //!    load and far above the increment bound below when it does; every other mode
-//!    converges at the rate 1e-9 per iteration. A degree of freedom with no stiffness
-//!    at all (a ball's spin about the line of its only contacts) is pinned when it carries
-//!    no load. The factor is made at the first iteration and renewed only when an
-//!    iteration reduces the largest ratio by less than 10 % (sliding contacts that
-//!    stick again, or sticking ones that start to slide, change the tangent from
-//!    iterate to iterate; refreshing at every such change cost a factorisation per
-//!    iteration), or when an increment from an older factor is too large (below; the
-//!    solve is then repeated with a fresh one). A factorisation costs about ten
-//!    iterations, so slow but steady iterations are kept: on a test specimen's first 400
-//!    corrosion steps (`examples/implicit_probe`) renewing at less than a halving took 15
-//!    iterations and 8.9 factorisations per solve, at less than 10 % 33 and 3.1, in two
-//!    thirds of the time. Two alternatives were measured and rejected on the same steps:
-//!    keeping a sliding contact's full shear stiffness (2.5 times the iterations, half
-//!    the solves unsettled) and giving it none (a third of the solves singular: with no
-//!    shear stiffness a ball sliding at two contacts is a mechanism).
+//!    converges at the rate 1e-9 per iteration. A degree of freedom
+//!    with no stiffness at all (a ball's spin about the line of its only contacts) is
+//!    pinned when it carries no load. The factor is kept from one solve to the next
+//!    (a corrosion step changes the stiffness by a bond radius's shrinkage) and renewed
+//!    only when an iteration reduces the largest ratio by less than 10 % (sliding
+//!    contacts that stick again, or a bond broken since, change the tangent), or when an
+//!    increment from an older factor is too large (below; the solve is then repeated
+//!    with a fresh one). The plain step `K₀⁻¹ R` of an older factor is accelerated by
+//!    Anderson mixing over the solve's last eight iterates ([`anderson`]; for a linear
+//!    map it is GMRES preconditioned by the factor), so a factor that is not the current
+//!    tangent still converges at a Krylov rate. Measured on a test specimen's first 200
+//!    corrosion steps (`examples/implicit_probe`, VALIDATION "Implicit quasi-static
+//!    equilibrium"): a fresh factor at every solve and no acceleration took 30
+//!    iterations per solve; the acceleration 11; keeping the factor as well cut the
+//!    factorisations from one per solve to one in fifteen.
+//!    Two alternatives were measured and rejected (session 27): keeping a sliding
+//!    contact's full shear stiffness (2.5 times the iterations, half the solves
+//!    unsettled) and giving it none (a third of the solves singular: with no shear
+//!    stiffness a ball sliding at two contacts is a mechanism).
 //! 3. The increment is applied *through the force laws*, as one step of the explicit
 //!    cycle whose velocities are `Δq` and whose step is 1: positions, clump poses and the
 //!    servo wall move, the neighbour lists are kept valid, and the contact and bond
 //!    forces are updated incrementally by the same code as every cycle
-//!    ([`World::cycle`]'s force step), except that no bond is tested for failure at an
-//!    iterate: an iterate is not a state the specimen passes through, and one that
+//!    ([`World::cycle`]'s force step), except that the linear contacts' shear runs as a
+//!    return mapping from the solve's start
+//!    ([`crate::laws::linear::linear_force_return_map`]: the elastic trial is carried
+//!    and projected on the Coulomb cone, so the shear force is a function of the total
+//!    displacement since the start, as in a backward-Euler step of implicit plasticity,
+//!    and an iterate that overshoots and comes back leaves no slip behind; the
+//!    acceleration needs a map of the iterate alone), and that no bond is tested for
+//!    failure at an iterate: an iterate is not a state the specimen passes through, and one that
 //!    overshoots would break a bond the static state does not load to its strength. So
 //!    the state it converges to is an equilibrium of the explicit solver's own laws;
 //!    its bonds are then tested by a force step without increment, and a bond that
@@ -94,14 +104,24 @@
 //! [`World::energy`] reports them) and the velocities set to zero, their kinetic energy
 //! booked as damping dissipation (the implicit state is the limit of a fully damped
 //! relaxation). Each increment's wall work is the trapezoid `½(F₀ + F₁)·Δx` (exact for
-//! the linear laws), applied loads' work `L·Δq`; slip and bond-break energies are booked
-//! by the force laws as in every cycle.
+//! the linear laws), applied loads' work `L·Δq`; bond-break energies are booked by
+//! the force laws as in every cycle, and a contact's slip by the return mapping as the
+//! dissipation of the whole solve step ([`crate::laws::linear::return_map_dissipation`],
+//! each iterate booking its change): the explicit law's trapezoid rule applied to one
+//! step, exact for a contact that slides throughout and, for one that starts to slide
+//! within the step, low by `½ (μF_n − |F₀|) × slip`, as the explicit law is per step.
 //!
 //! # Determinism
 //! Bodies, elements and blocks are visited in index order and the blocks kept sorted;
 //! the factor and solves are sequential. The cached symbolic analysis depends only on
-//! the pattern, so a resumed run (which starts without it) computes the same numbers.
+//! the pattern. The factor carries over from solve to solve, so it is state: the creep
+//! checkpoint saves the matrix it was made from ([`World::implicit_factor`]) and a
+//! resumed run factors that matrix again ([`World::restore_implicit_factor`]), which
+//! gives the same numbers bit for bit (`implicit02_specimen` resumes a loop through
+//! JSON and compares it with the loop that was not interrupted; without the factor it
+//! differs). A world read from any other file starts without a factor.
 
+mod anderson;
 mod assemble;
 mod sparse;
 
@@ -112,6 +132,7 @@ use assemble::{Blocks, BodyKind, Dofs, NONE, assemble, residual};
 use glam::DVec3;
 use serde::{Deserialize, Serialize};
 use sparse::Factor;
+pub use sparse::FactorInputs;
 
 /// The factor is renewed when an iteration reduces the largest ratio by less than this
 /// (module doc, step 2).
@@ -231,6 +252,9 @@ pub struct Workspace {
     clump_loads: Vec<crate::dem::world::clump::ClumpLoad>,
     /// Servo walls moved by the last increment: wall, its force before, its step.
     moved: Vec<(u32, DVec3, DVec3)>,
+    /// The acceleration's history and its weights ([`anderson`]).
+    acc: anderson::Anderson,
+    weight: Vec<f64>,
 }
 
 impl World {
@@ -245,6 +269,23 @@ impl World {
         let out = self.solve_static_in(set, &mut ws);
         self.implicit = ws;
         Ok(out)
+    }
+
+    /// The matrix of the implicit solve's current factor, for a checkpoint: a resumed
+    /// run that factors it again ([`World::restore_implicit_factor`]) continues bit for
+    /// bit (module doc, "Determinism").
+    pub fn implicit_factor(&self) -> Option<FactorInputs<'_>> {
+        self.implicit.factor.inputs()
+    }
+
+    /// Factor a checkpoint's matrix again ([`World::implicit_factor`]).
+    pub fn restore_implicit_factor(&mut self, f: &FactorInputs<'_>) -> Result<()> {
+        self.implicit.factor.restore(f).map_err(|e| {
+            crate::error::Error::argument(
+                "checkpoint.implicit_factor",
+                format!("the saved matrix does not factor ({e:?})"),
+            )
+        })
     }
 
     fn solve_static_in(&mut self, set: &ImplicitSettings, ws: &mut Workspace) -> StaticSolve {
@@ -264,10 +305,15 @@ impl World {
         // step (a corrosion increment scales the bonds' forces) reaches the balls here,
         // as it would in the next cycle's force step.
         self.forces(0.0);
+        self.return_map.start(&self.contacts, &self.wall_contacts);
         ws.dofs = Dofs::of(self);
         let cracks = self.cracks.len();
+        let mut primed = false;
         let analyses0 = ws.factor.analyses;
-        let mut fresh = false;
+        // The factor of an earlier solve serves as long as it keeps the iterations
+        // going (module doc, step 2); the acceleration starts afresh at every solve.
+        let mut fresh = ws.factor.fits(6 * ws.dofs.kind.len());
+        ws.acc.reset(6 * ws.dofs.kind.len());
         let mut last = f64::INFINITY;
         loop {
             residual(
@@ -277,10 +323,23 @@ impl World {
                 &mut ws.scale,
                 &mut ws.clump_loads,
             );
+            if !primed {
+                // The acceleration's weights: a rotation counts by its lever.
+                ws.weight.clear();
+                for (body, kind) in ws.dofs.kind.iter().enumerate() {
+                    let l2 = match kind {
+                        BodyKind::Wall(..) => 0.0,
+                        _ => ws.scale[body].1 * ws.scale[body].1,
+                    };
+                    ws.weight.extend([1.0, 1.0, 1.0, l2, l2, l2]);
+                }
+                primed = true;
+            }
             out.ratios = self.implicit_ratios(ws);
             if out.ratios.iter().all(|&x| x <= set.tolerance) {
                 // The static state found: now its bonds are tested (a force step with
                 // no increment); one that fails hands over to the cycle.
+                self.return_map.stop();
                 self.forces(0.0);
                 if self.cracks.len() != cracks {
                     out.fallback = Some(Fallback::Crack);
@@ -300,10 +359,12 @@ impl World {
                 }
                 out.factorisations += 1;
                 fresh = true;
+                ws.acc.reset(ws.r.len());
             }
             last = worst;
             ws.dq.clone_from(&ws.r);
             ws.factor.solve(&mut ws.dq);
+            ws.acc.step(&mut ws.dq, &ws.weight);
             if !self.increment_is_small(ws) && !renew {
                 // An older factor: renew it and solve again before calling the state
                 // singular.
@@ -312,8 +373,10 @@ impl World {
                     break;
                 }
                 out.factorisations += 1;
+                ws.acc.reset(ws.r.len());
                 ws.dq.clone_from(&ws.r);
                 ws.factor.solve(&mut ws.dq);
+                ws.acc.step(&mut ws.dq, &ws.weight);
             }
             if !self.increment_is_small(ws) {
                 out.fallback = Some(Fallback::Singular);
@@ -324,6 +387,7 @@ impl World {
             self.hold_bonds = false;
             out.iterations += 1;
         }
+        self.return_map.stop();
         out.analyses = (ws.factor.analyses - analyses0) as u32;
         out
     }
@@ -524,6 +588,11 @@ impl World {
             // Keeps the contact history; an error (a ball gone to infinity) cannot
             // arise from an increment below a tenth of a radius.
             let _ = self.rebuild_contacts();
+            if self.return_map.on {
+                // The lists were merged anew: the return mapping starts again from
+                // the current forces (the dissipation booked so far stays booked).
+                self.return_map.start(&self.contacts, &self.wall_contacts);
+            }
         }
         self.forces(1.0);
         let mut wall_work = 0.0;

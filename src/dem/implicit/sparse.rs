@@ -8,6 +8,17 @@ use faer::sparse::linalg::LltError;
 use faer::sparse::linalg::solvers::{Llt, SymbolicLlt};
 use faer::sparse::{SparseColMatRef, SymbolicSparseColMatRef};
 use faer::{Conj, MatMut, Side};
+use std::borrow::Cow;
+
+/// The matrix of a factorisation, as a checkpoint keeps it ([`Factor::inputs`]).
+#[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
+pub struct FactorInputs<'a> {
+    n: usize,
+    col_ptr: Cow<'a, [usize]>,
+    row_idx: Cow<'a, [usize]>,
+    val: Cow<'a, [f64]>,
+    symbolic_keys: Cow<'a, [(u32, u32)]>,
+}
 
 /// The lower triangle in compressed columns, and the factor of the last matrix.
 #[derive(Clone, Debug, Default)]
@@ -90,6 +101,50 @@ impl Factor {
         self.numeric = None;
         let symbolic = self.symbolic.clone().expect("analysed");
         self.numeric = Some(Llt::try_new_with_symbolic(symbolic, mat, Side::Lower)?);
+        Ok(())
+    }
+
+    /// Is there a factor of order `n`?
+    pub fn fits(&self, n: usize) -> bool {
+        self.numeric.is_some() && self.n == n
+    }
+
+    /// The matrix of the last factorisation, for a checkpoint (`None`: no factor).
+    pub fn inputs(&self) -> Option<FactorInputs<'_>> {
+        self.numeric.as_ref()?;
+        Some(FactorInputs {
+            n: self.n,
+            col_ptr: Cow::Borrowed(&self.col_ptr),
+            row_idx: Cow::Borrowed(&self.row_idx),
+            val: Cow::Borrowed(&self.val),
+            symbolic_keys: Cow::Borrowed(&self.symbolic_keys),
+        })
+    }
+
+    /// Factor the matrix of a checkpoint again: the same numbers as the factor it was
+    /// taken from (the analysis and the factorisation are deterministic functions of
+    /// the pattern and the values).
+    pub fn restore(&mut self, f: &FactorInputs<'_>) -> Result<(), LltError> {
+        self.n = f.n;
+        self.col_ptr = f.col_ptr.to_vec();
+        self.row_idx = f.row_idx.to_vec();
+        self.val = f.val.to_vec();
+        self.symbolic_keys = f.symbolic_keys.to_vec();
+        let sym = SymbolicSparseColMatRef::new_checked(
+            self.n,
+            self.n,
+            &self.col_ptr,
+            None,
+            &self.row_idx,
+        );
+        let symbolic = SymbolicLlt::try_new(sym, Side::Lower).map_err(LltError::Generic)?;
+        let mat = SparseColMatRef::new(sym, &self.val);
+        self.numeric = Some(Llt::try_new_with_symbolic(
+            symbolic.clone(),
+            mat,
+            Side::Lower,
+        )?);
+        self.symbolic = Some(symbolic);
         Ok(())
     }
 

@@ -179,6 +179,45 @@ pub struct World {
     /// iterates, [`crate::dem::implicit`]); never set between calls.
     #[serde(skip)]
     pub(crate) hold_bonds: bool,
+    /// While on, the force step runs the linear contacts as a return mapping from the
+    /// start of the implicit solve ([`crate::laws::linear::linear_force_return_map`]);
+    /// off (and empty) between calls.
+    #[serde(skip)]
+    pub(crate) return_map: ReturnMap,
+}
+
+/// The implicit solve's return-mapping state ([`World::return_map`]): per contact of
+/// the ball-ball and the ball-wall lists (by index), its shear force at the start of
+/// the solve and its elastic trial, both in the plane of the contact's stored normal.
+#[derive(Clone, Debug, Default)]
+pub(crate) struct ReturnMap {
+    pub on: bool,
+    pub bb: Vec<[DVec3; 2]>,
+    pub bw: Vec<[DVec3; 2]>,
+}
+
+impl ReturnMap {
+    /// Start from the current shear forces (start = trial = stored force; zero for an
+    /// inactive pair), and switch on.
+    pub fn start(&mut self, bb: &ContactList, bw: &ContactList) {
+        let init = |v: &mut Vec<[DVec3; 2]>, l: &ContactList| {
+            v.clear();
+            v.extend(l.rec.iter().map(|r| {
+                let f = if r.active { r.fs } else { DVec3::ZERO };
+                [f, f]
+            }));
+        };
+        init(&mut self.bb, bb);
+        init(&mut self.bw, bw);
+        self.on = true;
+    }
+
+    /// Switch off.
+    pub fn stop(&mut self) {
+        self.on = false;
+        self.bb.clear();
+        self.bw.clear();
+    }
 }
 
 impl World {
@@ -211,6 +250,7 @@ impl World {
             clump_loads: Vec::new(),
             implicit: Default::default(),
             hold_bonds: false,
+            return_map: ReturnMap::default(),
         }
     }
 

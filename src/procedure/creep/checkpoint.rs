@@ -26,6 +26,7 @@ use super::load::Loaded;
 use super::monitoring::MonitorState;
 use crate::dem::corrosion::PscState;
 use crate::dem::equilibrium::Ratios;
+use crate::dem::implicit::FactorInputs;
 use crate::dem::world::World;
 use crate::error::{Error, Result};
 use crate::results::creep::{PhaseTimes, StageRun};
@@ -132,6 +133,8 @@ struct Saving<'a> {
     monitor: &'a MonitorState,
     pvd: &'a [(f64, String)],
     world: &'a World,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    implicit_factor: Option<FactorInputs<'a>>,
 }
 
 /// A checkpoint read back.
@@ -149,6 +152,9 @@ pub(super) struct Saved {
     pub monitor: MonitorState,
     pub pvd: Vec<(f64, String)>,
     pub world: World,
+    /// The implicit solve's factor at the checkpoint ([`World::implicit_factor`]).
+    #[serde(default)]
+    pub implicit_factor: Option<FactorInputs<'static>>,
 }
 
 /// Writes a run's checkpoints and decides when it stops.
@@ -212,6 +218,7 @@ impl Checkpointer {
             monitor,
             pvd,
             world,
+            implicit_factor: world.implicit_factor(),
         })
         .expect("a state of finite numbers serialises");
         let tmp = self.path.with_extension("json.tmp");

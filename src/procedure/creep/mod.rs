@@ -548,7 +548,10 @@ fn resume_from<'a>(
     vtu_dir: PathBuf,
     ckpt_path: &Path,
 ) -> Result<Started<'a>> {
-    let w = saved.world;
+    let mut w = saved.world;
+    if let Some(f) = &saved.implicit_factor {
+        w.restore_implicit_factor(f)?;
+    }
     let mut mon = monitoring::Monitor::new(specimen, &w);
     mon.restore(saved.monitor);
     let mut outputs = Outputs::create(out, false, false, false)?;
