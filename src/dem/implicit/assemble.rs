@@ -212,6 +212,21 @@ fn slide_tangent(n: DVec3, fs: DVec3, ks: f64) -> DMat3 {
     (DMat3::IDENTITY - outer(n) - outer(t)) * ks
 }
 
+/// The radial return's tangent factor across the slip direction, `μF_n/|T| = |F_s|/|T|`
+/// (Simo & Hughes 1998, §2.2: the consistent tangent of the return mapping), for the
+/// sliding contact `k` of a list whose return-mapping state is `rm`; 1 outside a solve.
+fn cone_factor(w: &World, rm: &[[DVec3; 2]], k: usize, fs: DVec3) -> f64 {
+    if !w.return_map.on {
+        return 1.0;
+    }
+    let t = rm[k][1].length();
+    if t > 0.0 {
+        (fs.length() / t).min(1.0)
+    } else {
+        1.0
+    }
+}
+
 /// One ball-ball or ball-wall element of the stiffness, with its ends.
 struct Element {
     ends: [Option<End>; 2],
@@ -245,7 +260,11 @@ fn elements(w: &World, dofs: &Dofs, mut visit: impl FnMut(Element)) {
         if r.active {
             kn += r.params.kn;
             if r.slipping {
-                sliding = slide_tangent(n, r.fs, r.params.ks);
+                sliding = slide_tangent(
+                    n,
+                    r.fs,
+                    r.params.ks * cone_factor(w, &w.return_map.bb, k, r.fs),
+                );
             } else {
                 ks += r.params.ks;
             }
@@ -282,7 +301,14 @@ fn elements(w: &World, dofs: &Dofs, mut visit: impl FnMut(Element)) {
         let overlap = b.radius[i] - h;
         let xc = b.pos[i] - n * (b.radius[i] - 0.5 * overlap);
         let (ks, sliding) = if r.slipping {
-            (0.0, slide_tangent(n, r.fs, r.params.ks))
+            (
+                0.0,
+                slide_tangent(
+                    n,
+                    r.fs,
+                    r.params.ks * cone_factor(w, &w.return_map.bw, k, r.fs),
+                ),
+            )
         } else {
             (r.params.ks, DMat3::ZERO)
         };

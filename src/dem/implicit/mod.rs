@@ -24,8 +24,12 @@
 //! (linear contact [`crate::laws::linear`]: a sliding contact keeps its normal stiffness
 //! and, in the contact plane, its shear stiffness across the slip direction `t` only,
 //! `k_s (I − n nᵀ − t tᵀ)` (the tangent of Coulomb sliding at the cone, where the force's
-//! size is held at `μ F_n` and only its direction turns); its friction force enters
-//! through the residual; an open contact carries nothing;
+//! size is held at `μ F_n` and only its direction turns), scaled within a solve by the
+//! return mapping's `μF_n/|T|` (`T` the elastic trial, step 3: the radial return's
+//! consistent tangent, Simo & Hughes 1998 §2.2; the non-symmetric coupling `μ k_n t nᵀ`
+//! of the normal displacement into the friction force is left out of the Cholesky
+//! factor and left to the iteration); its friction force enters through the residual;
+//! an open contact carries nothing;
 //! parallel bond [`crate::laws::parallel_bond`] at its current radius R̄). The bond's
 //! moment on B changes by `ΔM = −D (θ_B − θ_A)` with `D = k̄_s J̄ n nᵀ + k̄_n Ī (I − n nᵀ)`
 //! (twist and bending). With `δ = G q` the element stiffness is `Gᵀ C G` plus the `D`
@@ -51,10 +55,11 @@
 //!    with no stiffness at all (a ball's spin about the line of its only contacts) is
 //!    pinned when it carries no load. The factor is kept from one solve to the next
 //!    (a corrosion step changes the stiffness by a bond radius's shrinkage) and renewed
-//!    only when an iteration reduces the largest ratio by less than 10 % (sliding
-//!    contacts that stick again, or a bond broken since, change the tangent), or when an
-//!    increment from an older factor is too large (below; the solve is then repeated
-//!    with a fresh one). The plain step `K₀⁻¹ R` of an older factor is accelerated by
+//!    only when three iterations in a row fail to bring the largest ratio 10 % below
+//!    the best of the solve so far (sliding contacts that stick again, or a bond broken
+//!    since, change the tangent; the accelerated iteration need not reduce the ratio at
+//!    every step), or when an increment from an older factor is too large (below; the
+//!    solve is then repeated with a fresh one). The plain step `K₀⁻¹ R` of an older factor is accelerated by
 //!    Anderson mixing over the solve's last eight iterates ([`anderson`]; for a linear
 //!    map it is GMRES preconditioned by the factor), so a factor that is not the current
 //!    tangent still converges at a Krylov rate. Measured on a test specimen's first 200
@@ -87,7 +92,11 @@
 //!    clump's radius of gyration) and each servo wall's `|F* − F| / F*` are all at most
 //!    the tolerance ([`ImplicitSettings::tolerance`], 1e-9 by default: five orders below
 //!    the explicit default 1e-4, and far above the round-off of the force sums, about
-//!    1e-15).
+//!    1e-15), the maximum force ratio at 100 times the tolerance, as the explicit
+//!    default holds its maximum ratio 100 times looser than its average (1e-2 against
+//!    1e-4). The maximum ratio, one ball's unbalance against the mean, is the slowest
+//!    to converge: held at the tolerance itself it took 12 iterations a solve where the
+//!    others needed 8 (test specimen, `examples/implicit_probe`).
 //!
 //! # When it does not serve ([`Fallback`])
 //! The caller cycles explicitly instead (and counts why): a bond of the static state
@@ -137,6 +146,15 @@ pub use sparse::FactorInputs;
 /// The factor is renewed when an iteration reduces the largest ratio by less than this
 /// (module doc, step 2).
 const STALL: f64 = 0.9;
+
+/// ... over this many iterations in a row (module doc, step 2): the accelerated
+/// iteration need not reduce the largest ratio at every step.
+const PATIENCE: u32 = 3;
+
+/// The limit of each ratio (average force, maximum force, moment, servo walls) as a
+/// multiple of the tolerance: the maximum ratio is held 100 times looser, as the
+/// explicit default holds it (1e-2 against 1e-4; module doc, step 4).
+const LIMIT_SCALE: [f64; 4] = [1.0, 100.0, 1.0, 1.0];
 
 /// The relative raise of the stiffness's diagonal (module doc, step 2).
 const SHIFT: f64 = 1e-9;
@@ -314,7 +332,7 @@ impl World {
         // going (module doc, step 2); the acceleration starts afresh at every solve.
         let mut fresh = ws.factor.fits(6 * ws.dofs.kind.len());
         ws.acc.reset(6 * ws.dofs.kind.len());
-        let mut last = f64::INFINITY;
+        let (mut best, mut since_best) = (f64::INFINITY, 0u32);
         loop {
             residual(
                 self,
@@ -336,7 +354,12 @@ impl World {
                 primed = true;
             }
             out.ratios = self.implicit_ratios(ws);
-            if out.ratios.iter().all(|&x| x <= set.tolerance) {
+            if out
+                .ratios
+                .iter()
+                .zip(LIMIT_SCALE)
+                .all(|(&x, f)| x <= f * set.tolerance)
+            {
                 // The static state found: now its bonds are tested (a force step with
                 // no increment); one that fails hands over to the cycle.
                 self.return_map.stop();
@@ -351,7 +374,12 @@ impl World {
                 break;
             }
             let worst = out.ratios.iter().copied().fold(0.0, f64::max);
-            let renew = !fresh || worst > STALL * last;
+            if worst < STALL * best {
+                (best, since_best) = (worst, 0);
+            } else {
+                since_best += 1;
+            }
+            let renew = !fresh || since_best >= PATIENCE;
             if renew {
                 if let Err(f) = self.refactor(ws) {
                     out.fallback = Some(f);
@@ -361,7 +389,9 @@ impl World {
                 fresh = true;
                 ws.acc.reset(ws.r.len());
             }
-            last = worst;
+            if renew {
+                (best, since_best) = (worst, 0);
+            }
             ws.dq.clone_from(&ws.r);
             ws.factor.solve(&mut ws.dq);
             ws.acc.step(&mut ws.dq, &ws.weight);
