@@ -73,6 +73,18 @@ fn main() {
         })
         .unwrap();
         println!("{name}: {:.2} s", t0.elapsed().as_secs_f64());
+        let (e0, e) = (w.energy(), x.energy());
+        println!(
+            "{name}: ledger over the loop: boundary work {:.4e} J, slip {:.4e} J, damping {:.4e} J, \
+             strain {:.4e} J, corrosion release {:.4e} J, bond breaks {:.4e} J, balance error {:.4e} J",
+            e.boundary_work - e0.boundary_work,
+            e.slip_dissipation - e0.slip_dissipation,
+            e.damping_dissipation - e0.damping_dissipation,
+            e.strain_contact + e.strain_bond - e0.strain_contact - e0.strain_bond,
+            e.corrosion_release - e0.corrosion_release,
+            e.bond_break_release - e0.bond_break_release,
+            e.balance_error - e0.balance_error
+        );
         println!(
             "{name}: {:?} psc {:.4e} steps {} dem {} cracks {} {:?}",
             out.end,

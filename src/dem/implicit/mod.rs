@@ -99,7 +99,9 @@
 //!    others needed 8 (test specimen, `examples/implicit_probe`).
 //!
 //! # When it does not serve ([`Fallback`])
-//! The caller cycles explicitly instead (and counts why): a bond of the static state
+//! The caller cycles explicitly instead (and counts why), from the state the solve
+//! started from (the iterates are undone; after a crack of the static state, from that
+//! state): a bond of the static state
 //! failed, or one failed in the corrosion step before (its dynamic redistribution is
 //! left to the explicit cycle, PFC's way); the
 //! contact states did not settle within the iteration cap; the factorisation failed or
@@ -273,12 +275,58 @@ pub struct Workspace {
     /// The acceleration's history and its weights ([`anderson`]).
     acc: anderson::Anderson,
     weight: Vec<f64>,
+    /// The state at the solve's start, restored when the solve hands over as
+    /// unsettled or singular ([`Snapshot`]).
+    start: Snapshot,
+}
+
+/// What the iterates change: the state a failed solve goes back to, so that the
+/// explicit cycle continues from the last static state and not from an iterate
+/// (an iterate is not a state the specimen passes through: module doc, step 3).
+#[derive(Clone, Debug, Default)]
+struct Snapshot {
+    balls: crate::dem::world::ball::Balls,
+    clumps: Vec<crate::dem::world::clump::Clump>,
+    walls: Vec<crate::dem::world::wall::Wall>,
+    contacts: crate::dem::contacts::ContactList,
+    wall_contacts: crate::dem::contacts::ContactList,
+    bonds: crate::dem::world::bond::BondList,
+    neighbor: crate::dem::neighbor::Neighbor,
+    ledger: crate::dem::energy::Ledger,
+}
+
+impl Snapshot {
+    /// Take the world's state (into the buffers already held: no allocation once
+    /// they have grown to the world's size).
+    fn take(&mut self, w: &World) {
+        self.balls.clone_from(&w.balls);
+        self.clumps.clone_from(&w.clumps);
+        self.walls.clone_from(&w.walls);
+        self.contacts.clone_from(&w.contacts);
+        self.wall_contacts.clone_from(&w.wall_contacts);
+        self.bonds.clone_from(&w.bonds);
+        self.neighbor.clone_from(&w.neighbor);
+        self.ledger.clone_from(&w.ledger);
+    }
+
+    /// Put the state back.
+    fn restore(&self, w: &mut World) {
+        w.balls.clone_from(&self.balls);
+        w.clumps.clone_from(&self.clumps);
+        w.walls.clone_from(&self.walls);
+        w.contacts.clone_from(&self.contacts);
+        w.wall_contacts.clone_from(&self.wall_contacts);
+        w.bonds.clone_from(&self.bonds);
+        w.neighbor.clone_from(&self.neighbor);
+        w.ledger.clone_from(&self.ledger);
+    }
 }
 
 impl World {
     /// Find the static state of the current world by the implicit solve (module doc).
-    /// On a fallback the world is left in the last state reached (forces consistent with
-    /// positions, velocities zero), for the explicit cycle to continue from.
+    /// On a fallback the world is left, velocities zero and forces consistent with
+    /// positions, for the explicit cycle to continue from: after a crack in the state
+    /// reached, otherwise in the state the solve started from.
     pub fn solve_static(&mut self, set: &ImplicitSettings) -> Result<StaticSolve> {
         if !self.initialized {
             self.prepare()?;
@@ -324,6 +372,7 @@ impl World {
         // as it would in the next cycle's force step.
         self.forces(0.0);
         self.return_map.start(&self.contacts, &self.wall_contacts);
+        ws.start.take(self);
         ws.dofs = Dofs::of(self);
         let cracks = self.cracks.len();
         let mut primed = false;
@@ -418,6 +467,15 @@ impl World {
             out.iterations += 1;
         }
         self.return_map.stop();
+        if matches!(
+            out.fallback,
+            Some(Fallback::Unsettled | Fallback::Singular | Fallback::NotCovered)
+        ) && out.iterations > 0
+        {
+            // Back to the start: the cycle relaxes from the last static state, not
+            // from an iterate that went astray (whose slip would stay booked).
+            ws.start.restore(self);
+        }
         out.analyses = (ws.factor.analyses - analyses0) as u32;
         out
     }
