@@ -63,8 +63,9 @@ fn distance(a: &World, b: &World) -> (f64, f64) {
     (ds, dx)
 }
 
-#[test]
-fn loaded_specimen_implicit_against_tightly_cycled_explicit() {
+/// The test-resolution Type-I specimen, damped, its top platen servo-held at `stress`
+/// (Pa), prepared (not yet cycled).
+fn servo_held(stress: f64) -> World {
     let s = genesis::build(&SpecimenSpec::preset(SpecimenType::I, Resolution::Test)).unwrap();
     let mut w = s.world.clone();
     w.settings.damping = 0.7;
@@ -73,8 +74,14 @@ fn loaded_specimen_implicit_against_tightly_cycled_explicit() {
     }
     let area = std::f64::consts::PI * s.spec.radius_m.powi(2);
     w.servos.clear();
-    w.servos.push(Servo::new(TOP as u32, 5.0e6 * area, 0.05));
+    w.servos.push(Servo::new(TOP as u32, stress * area, 0.05));
     w.prepare().unwrap();
+    w
+}
+
+#[test]
+fn loaded_specimen_implicit_against_tightly_cycled_explicit() {
+    let mut w = servo_held(5.0e6);
     let x0: Vec<DVec3> = w.balls.pos.clone();
     let loaded = w.equilibrate_by(&test(1e-4, 1e-2, 400_000)).unwrap();
     assert!(loaded.reached, "{loaded:?}");
@@ -137,16 +144,7 @@ fn implicit_loop_resumed_with_its_factor_continues_bit_for_bit() {
         Equilibrium, PscSettings, PscState, StepControl, run_psc_from,
     };
     use backfill_creep::dem::implicit::FactorInputs;
-    let s = genesis::build(&SpecimenSpec::preset(SpecimenType::I, Resolution::Test)).unwrap();
-    let mut w = s.world.clone();
-    w.settings.damping = 0.7;
-    for wall in &mut w.walls {
-        wall.velocity = DVec3::ZERO;
-    }
-    let area = std::f64::consts::PI * s.spec.radius_m.powi(2);
-    w.servos.clear();
-    w.servos.push(Servo::new(TOP as u32, 5.257e6 * area, 0.05));
-    w.prepare().unwrap();
+    let mut w = servo_held(5.257e6);
     assert!(
         w.equilibrate_by(&test(1e-4, 1e-2, 400_000))
             .unwrap()

@@ -18,7 +18,7 @@
 
 use crate::laws::geometry::rotate_into_plane;
 use crate::laws::linear::LinearParams;
-use crate::laws::linear::linear_force;
+use crate::laws::linear::{LinearOut, linear_force};
 use glam::DVec3;
 use serde::{Deserialize, Serialize};
 
@@ -209,15 +209,22 @@ impl ContactList {
         dus: DVec3,
         fs_rot: DVec3,
     ) -> (DVec3, f64) {
+        let out = linear_force(&self.rec[k].params, lin_overlap, dus, fs_rot);
+        (self.store(k, overlap, n, &out), out.slip_dissipation)
+    }
+
+    /// Store the law's output `out` as pair `k`'s state (active, at normal `n` and
+    /// geometric `overlap`); returns the force on B.
+    #[inline]
+    pub fn store(&mut self, k: usize, overlap: f64, n: DVec3, out: &LinearOut) -> DVec3 {
         let r = &mut self.rec[k];
-        let out = linear_force(&r.params, lin_overlap, dus, fs_rot);
         r.active = true;
         r.normal = n;
         r.fn_ = out.fn_;
         r.fs = out.fs;
         r.overlap = overlap;
         r.slipping = out.slipping;
-        (n * out.fn_ + out.fs, out.slip_dissipation)
+        n * out.fn_ + out.fs
     }
 
     fn clear(&mut self) {

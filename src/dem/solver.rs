@@ -875,14 +875,7 @@ fn linear_part_return_map(
     let (out, trial) = linear_force_return_map(&r.params, lin_overlap, m.dus, trial, start);
     *slip += out.slip_dissipation - before;
     *rm = [start, trial];
-    let r = &mut c.rec[k];
-    r.active = true;
-    r.normal = m.n;
-    r.fn_ = out.fn_;
-    r.fs = out.fs;
-    r.overlap = overlap;
-    r.slipping = out.slipping;
-    (m.n * out.fn_ + out.fs, lin_rot)
+    (c.store(k, overlap, m.n, &out), lin_rot)
 }
 
 /// A ball-wall contact in the implicit solve's iterates (as [`linear_part_return_map`]):

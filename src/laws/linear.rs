@@ -58,13 +58,7 @@ pub fn linear_force(p: &LinearParams, overlap: f64, dus: DVec3, fs_rot: DVec3) -
         };
     }
     let trial = fs_rot - p.ks * dus;
-    let limit = p.mu * fn_;
-    let t2 = trial.length_squared();
-    let (fs, slipping) = if t2 > limit * limit {
-        (trial * (limit / libm::sqrt(t2)), true)
-    } else {
-        (trial, false)
-    };
+    let (fs, slipping) = coulomb_cap(trial, p.mu * fn_);
     let slip_dissipation = if slipping {
         -0.5 * (fs_rot + fs).dot(dus)
             - (fs.length_squared() - fs_rot.length_squared()) / (2.0 * p.ks)
@@ -108,13 +102,7 @@ pub fn linear_force_return_map(
         return (out, DVec3::ZERO);
     }
     let trial = trial_rot - p.ks * dus;
-    let limit = p.mu * fn_;
-    let t2 = trial.length_squared();
-    let (fs, slipping) = if t2 > limit * limit {
-        (trial * (limit / libm::sqrt(t2)), true)
-    } else {
-        (trial, false)
-    };
+    let (fs, slipping) = coulomb_cap(trial, p.mu * fn_);
     let out = LinearOut {
         fn_,
         fs,
@@ -136,6 +124,18 @@ pub fn return_map_dissipation(ks: f64, start: DVec3, trial: DVec3, fs: DVec3) ->
     }
     -0.5 * (start + fs).dot(start - trial) / ks
         - (fs.length_squared() - start.length_squared()) / (2.0 * ks)
+}
+
+/// The Coulomb cap: the trial shear force if `|T| ≤ limit`, else `limit T/|T|`, and
+/// whether it slips.
+#[inline]
+fn coulomb_cap(trial: DVec3, limit: f64) -> (DVec3, bool) {
+    let t2 = trial.length_squared();
+    if t2 > limit * limit {
+        (trial * (limit / libm::sqrt(t2)), true)
+    } else {
+        (trial, false)
+    }
 }
 
 /// Strain energy stored in a linear contact, J.

@@ -84,6 +84,12 @@ impl Factor {
             }
             first = last;
         }
+        self.factor_expanded(&blocks.keys)
+    }
+
+    /// Factor the expanded matrix held (`col_ptr`, `row_idx`, `val`), analysing its
+    /// pattern again unless it is that of `keys`' last analysis.
+    fn factor_expanded(&mut self, keys: &[(u32, u32)]) -> Result<(), LltError> {
         let sym = SymbolicSparseColMatRef::new_checked(
             self.n,
             self.n,
@@ -91,10 +97,11 @@ impl Factor {
             None,
             &self.row_idx,
         );
-        if self.symbolic.is_none() || self.symbolic_keys != blocks.keys {
+        if self.symbolic.is_none() || self.symbolic_keys != keys {
             self.symbolic =
                 Some(SymbolicLlt::try_new(sym, Side::Lower).map_err(LltError::Generic)?);
-            self.symbolic_keys.clone_from(&blocks.keys);
+            self.symbolic_keys.clear();
+            self.symbolic_keys.extend_from_slice(keys);
             self.analyses += 1;
         }
         let mat = SparseColMatRef::new(sym, &self.val);
@@ -129,23 +136,8 @@ impl Factor {
         self.col_ptr = f.col_ptr.to_vec();
         self.row_idx = f.row_idx.to_vec();
         self.val = f.val.to_vec();
-        self.symbolic_keys = f.symbolic_keys.to_vec();
-        let sym = SymbolicSparseColMatRef::new_checked(
-            self.n,
-            self.n,
-            &self.col_ptr,
-            None,
-            &self.row_idx,
-        );
-        let symbolic = SymbolicLlt::try_new(sym, Side::Lower).map_err(LltError::Generic)?;
-        let mat = SparseColMatRef::new(sym, &self.val);
-        self.numeric = Some(Llt::try_new_with_symbolic(
-            symbolic.clone(),
-            mat,
-            Side::Lower,
-        )?);
-        self.symbolic = Some(symbolic);
-        Ok(())
+        self.symbolic = None;
+        self.factor_expanded(&f.symbolic_keys)
     }
 
     /// Solve `K x = b` in place with the last factor.
