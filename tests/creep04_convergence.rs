@@ -41,6 +41,20 @@
 //! CREEP_CONV_SEEDS=1 cargo test --release --test creep04_convergence -- --ignored --nocapture  # smoke
 //! ```
 //!
+//! **The implicit equilibrium, seed by seed** (issue 28, point 3; the second test,
+//! [`implicit_equilibrium_agrees_seed_by_seed`]): on the main seeds of each type, the
+//! explicit default, the same with its limits ×0.1, and `equilibrium = "implicit"`.
+//! The explicit default's own per-seed scatter is the paired sd `s₀` of Δ ln t_f
+//! between its limits ×0.1 and itself, measured in the same run. The implicit setting
+//! passes when its paired sd against the default is at most `s₀`, and no seed takes
+//! another branch: `|Δ ln t_f|` of every seed at most `0.1 + 3 s₀` (C14b's bound on one
+//! seed's change). Its Δ against the limits ×0.1 (the explicit reference nearer the
+//! exact static states) is reported beside. 3 settings × 5 seeds per type:
+//!
+//! ```sh
+//! CREEP_CONV_JOBS=1 cargo test --release --test creep04_convergence implicit -- --ignored --nocapture
+//! ```
+//!
 //! `CREEP_CONV_SEEDS` sets the seeds per set (default 5); `CREEP_CONV_TYPES` = `I`,
 //! `II` or `I,II` (default). With one seed the noise floor is one seed's scatter; the
 //! rows are printed and written to `target/validation/creep04_convergence.csv`.
@@ -160,6 +174,10 @@ fn scenario(base: Base, t: SpecimenType, seed: u64, change: &str) -> CreepScenar
             Base::AfterCrack => Base::Every.apply(&mut sc),
         },
         "platen_friction_0.3" => sc.creep.platen_friction = Some(0.3),
+        "implicit" => {
+            sc.creep.equilibrium =
+                backfill_creep::io::input::creep_scenario::EquilibriumMethod::Implicit
+        }
         other => panic!("unknown change {other}"),
     }
     sc
@@ -378,4 +396,142 @@ fn creep_ensemble_converges() {
         .unwrap();
     eprintln!("wall time {:.0} s", t0.elapsed().as_secs_f64());
     assert!(failures.is_empty(), "not converged: {failures:?}");
+}
+
+/// The implicit row's settings, in order (module doc).
+const IMPLICIT_ROW: [&str; 3] = ["default", "eq_limit_x0.1", "implicit"];
+
+/// Mean and sample sd.
+fn mean_sd(v: &[f64]) -> (f64, f64) {
+    let m = v.iter().sum::<f64>() / v.len() as f64;
+    let sd = if v.len() > 1 {
+        (v.iter().map(|x| (x - m).powi(2)).sum::<f64>() / (v.len() - 1) as f64).sqrt()
+    } else {
+        f64::NAN
+    };
+    (m, sd)
+}
+
+#[test]
+#[ignore = "heavy: 30 creep runs, about an hour on one core; command and wall time in VALIDATION.md (I11)"]
+fn implicit_equilibrium_agrees_seed_by_seed() {
+    let t0 = std::time::Instant::now();
+    let n: u64 = std::env::var("CREEP_CONV_SEEDS")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(5);
+    let jobs: usize = std::env::var("CREEP_CONV_JOBS")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+    let types: Vec<SpecimenType> = std::env::var("CREEP_CONV_TYPES")
+        .unwrap_or_else(|_| "I,II".into())
+        .split(',')
+        .map(|t| match t.trim() {
+            "I" => SpecimenType::I,
+            "II" => SpecimenType::II,
+            o => panic!("CREEP_CONV_TYPES: unknown type {o}"),
+        })
+        .collect();
+    let dir = std::env::temp_dir().join(format!("backfill-creep-imp-{}", std::process::id()));
+    let keys: Vec<(SpecimenType, u64)> = types
+        .iter()
+        .flat_map(|&t| (1..=n).map(move |s| (t, s)))
+        .collect();
+    let specimens = map(&keys, jobs, |&(t, s)| specimen(t, s));
+    let mut plan: Vec<(SpecimenType, &str, u64, usize)> = Vec::new();
+    for (ki, &(t, seed)) in keys.iter().enumerate() {
+        for c in IMPLICIT_ROW {
+            plan.push((t, c, seed, ki));
+        }
+    }
+    let results = map(&plan, jobs, |&(t, change, seed, ki)| {
+        let (s, u) = &specimens[ki];
+        let name = format!("{}-{change}-{seed}", t.label());
+        let r = CreepJob::new(
+            &scenario(Base::Every, t, seed, change),
+            &name,
+            &dir.join(&name),
+        )
+        .on(s.clone(), u.clone())
+        .run()
+        .unwrap();
+        let q = quantities(&r);
+        eprintln!(
+            "[{:6.0} s] type {} {change} seed {seed}: ln t_f {:.4} ({}, creep {:.0} s, {:.0} s)",
+            t0.elapsed().as_secs_f64(),
+            t.label(),
+            q[0],
+            r.summary.status,
+            r.summary.phase_wall_times_s.creep,
+            r.summary.wall_time_s
+        );
+        (q, r.summary.phase_wall_times_s.creep)
+    });
+    let mut failures = Vec::new();
+    for &t in &types {
+        let l = t.label();
+        let set = |change: &str| -> Vec<([f64; 6], f64)> {
+            plan.iter()
+                .zip(&results)
+                .filter(|(p, _)| p.0 == t && p.1 == change)
+                .map(|(_, q)| *q)
+                .collect()
+        };
+        let (d, x, im) = (set("default"), set("eq_limit_x0.1"), set("implicit"));
+        let diff = |a: &[([f64; 6], f64)], b: &[([f64; 6], f64)]| -> Vec<f64> {
+            a.iter().zip(b).map(|(a, b)| a.0[0] - b.0[0]).collect()
+        };
+        let (ref_d, imp_d, imp_x) = (diff(&x, &d), diff(&im, &d), diff(&im, &x));
+        let (ref_mean, s0) = mean_sd(&ref_d);
+        let (imp_mean, imp_sd) = mean_sd(&imp_d);
+        let (impx_mean, impx_sd) = mean_sd(&imp_x);
+        let branch = 0.1 + 3.0 * s0;
+        let worst = imp_d.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        let creep = |v: &[([f64; 6], f64)]| v.iter().map(|q| q.1).sum::<f64>();
+        eprintln!(
+            "type {l}: explicit limits x0.1 - default: mean {ref_mean:+.3}, paired sd {s0:.3}; \
+             implicit - default: mean {imp_mean:+.3}, paired sd {imp_sd:.3}, largest |d| {worst:.3} \
+             (branch bound {branch:.3}); implicit - limits x0.1: mean {impx_mean:+.3}, sd {impx_sd:.3}; \
+             per seed {imp_d:.3?}; creep wall time {:.0} s default, {:.0} s x0.1, {:.0} s implicit",
+            creep(&d),
+            creep(&x),
+            creep(&im)
+        );
+        let k = |what: &str| format!("creep04_implicit.{l}.{what}");
+        measured::record_ignored(&k("reference_mean"), ref_mean);
+        measured::record_ignored(&k("reference_paired_sd"), s0);
+        measured::record_ignored(&k("implicit_mean"), imp_mean);
+        measured::record_ignored(&k("implicit_paired_sd"), imp_sd);
+        measured::record_ignored(&k("implicit_largest_change"), worst);
+        measured::record_ignored(&k("branch_bound"), branch);
+        measured::record_ignored(&k("implicit_vs_tight_mean"), impx_mean);
+        measured::record_ignored(&k("implicit_vs_tight_paired_sd"), impx_sd);
+        measured::record_ignored(&k("creep_wall_default_s"), creep(&d));
+        measured::record_ignored(&k("creep_wall_implicit_s"), creep(&im));
+        for (i, v) in imp_d.iter().enumerate() {
+            measured::record_ignored(&k(&format!("seed{}_change", i + 1)), *v);
+        }
+        if imp_sd > s0 {
+            failures.push(format!(
+                "type {l}: paired sd {imp_sd:.3} above the default's own {s0:.3}"
+            ));
+        }
+        if worst > branch {
+            failures.push(format!(
+                "type {l}: a seed moves {worst:.3} in ln t_f, above {branch:.3}"
+            ));
+        }
+    }
+    let scope = match types.as_slice() {
+        [t] => format!("creep04_implicit.{}", t.label()),
+        _ => "creep04_implicit".to_string(),
+    };
+    measured::record_ignored(&format!("{scope}.wall_time_s"), t0.elapsed().as_secs_f64());
+    measured::record_ignored(&format!("{scope}.runs"), plan.len() as f64);
+    eprintln!("wall time {:.0} s", t0.elapsed().as_secs_f64());
+    assert!(
+        failures.is_empty(),
+        "implicit not converged seed by seed: {failures:?}"
+    );
 }

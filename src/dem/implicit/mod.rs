@@ -58,8 +58,12 @@
 //!    only when three iterations in a row fail to bring the largest ratio 10 % below
 //!    the best of the solve so far (sliding contacts that stick again, or a bond broken
 //!    since, change the tangent; the accelerated iteration need not reduce the ratio at
-//!    every step), or when an increment from an older factor is too large (below; the
-//!    solve is then repeated with a fresh one). The plain step `K₀⁻¹ R` of an older factor is accelerated by
+//!    every step), at once when an iterate's largest ratio exceeds ten times the
+//!    solve's best (the accelerated iteration diverging, as it does when many sliding
+//!    contacts change state together: without this rule 874 of 1362 solves of a
+//!    test-resolution creep run ran away to an increment above the bound below and fell
+//!    back as singular, with it 102 of 1243), or when an increment from an older
+//!    factor is too large (below; the solve is then repeated with a fresh one). The plain step `K₀⁻¹ R` of an older factor is accelerated by
 //!    Anderson mixing over the solve's last eight iterates ([`anderson`]; for a linear
 //!    map it is GMRES preconditioned by the factor), so a factor that is not the current
 //!    tangent still converges at a Krylov rate. Measured on a test specimen's first 200
@@ -152,6 +156,10 @@ const STALL: f64 = 0.9;
 /// ... over this many iterations in a row (module doc, step 2): the accelerated
 /// iteration need not reduce the largest ratio at every step.
 const PATIENCE: u32 = 3;
+
+/// An iterate whose largest ratio is this many times the solve's best so far is
+/// diverging: the factor is renewed and the acceleration restarted at once.
+const DIVERGE: f64 = 10.0;
 
 /// The limit of each ratio (average force, maximum force, moment, servo walls) as a
 /// multiple of the tolerance: the maximum ratio is held 100 times looser, as the
@@ -428,7 +436,7 @@ impl World {
             } else {
                 since_best += 1;
             }
-            let renew = !fresh || since_best >= PATIENCE;
+            let renew = !fresh || since_best >= PATIENCE || worst > DIVERGE * best;
             if renew {
                 if let Err(f) = self.refactor(ws) {
                     out.fallback = Some(f);
