@@ -1,6 +1,7 @@
 //! Probe: the PSC loop on a loaded specimen, explicit against implicit, step by step.
 //! `cargo run --profile test --example implicit_probe -- SPECIMEN.json [STEPS]`
-//! (env TOL: the implicit tolerance; MODE: explicit, implicit or both).
+//! (env TOL: the implicit tolerance; MODE: explicit, implicit or both; JUMP: print every
+//! corrosion step whose balance error moves by more than this, J).
 use backfill_creep::dem::corrosion::{Equilibrium, PscSettings, StepControl, run_psc_from};
 use backfill_creep::dem::equilibrium::{Criterion, EquilibriumTest};
 use backfill_creep::dem::implicit::ImplicitSettings;
@@ -59,7 +60,34 @@ fn main() {
         let mut x = w.clone();
         let t0 = std::time::Instant::now();
         let mut last = 0usize;
+        let mut bal = x.energy().balance_error;
+        let mut prev = x.energy();
+        let jump: f64 = std::env::var("JUMP")
+            .ok()
+            .map(|s| s.parse().unwrap())
+            .unwrap_or(f64::INFINITY);
         let out = run_psc_from(&mut x, &set, None, |w, _, st| {
+            let e = w.energy();
+            let b = e.balance_error;
+            if (b - bal).abs() > jump {
+                println!(
+                    "{name} step {} balance error moved {:.3e} J: work {:.3e}, strain {:.3e}, \
+                     slip {:.3e}, damping {:.3e}, corrosion {:.3e}, breaks {:.3e} (cracks {}, \
+                     {} iterations so far)",
+                    st.steps,
+                    b - bal,
+                    e.boundary_work - prev.boundary_work,
+                    e.strain_contact + e.strain_bond - prev.strain_contact - prev.strain_bond,
+                    e.slip_dissipation - prev.slip_dissipation,
+                    e.damping_dissipation - prev.damping_dissipation,
+                    e.corrosion_release - prev.corrosion_release,
+                    e.bond_break_release - prev.bond_break_release,
+                    w.cracks.len(),
+                    w.implicit_counts.iterations
+                );
+            }
+            bal = b;
+            prev = e;
             if w.cracks.len() != last {
                 last = w.cracks.len();
                 println!(

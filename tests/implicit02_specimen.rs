@@ -208,3 +208,64 @@ fn implicit_loop_resumed_with_its_factor_continues_bit_for_bit() {
         "without its factor the resumed loop should differ in the last bits"
     );
 }
+
+/// The energy ledger through the implicit PSC loop (I11): 200 corrosion steps on the
+/// servo-held test-resolution specimen at 5.257 MPa, with the solve's fallbacks (the
+/// explicit settle after each break) in it.
+///
+/// Oracle: energy conservation, `W = ΔE + D` over the loop (`dem::energy`). Tolerance:
+/// a tenth of the smallest of the slip dissipation and the bond-break release the ledger
+/// books over the loop (each about a tenth of the boundary work here), so that every
+/// term stays resolved to 10 %. The defect this guards against (a failed solve leaving
+/// the world at an iterate gone astray, session 32) put the error at 7-29 % of the
+/// boundary work, larger than either term. A planted halving of the return mapping's
+/// slip booking fails it (9.0e-5 J against 3.5e-5 J); a 20 % under-booking passes: the
+/// bound resolves gross defects, not a fine bias. This window has no singular or
+/// unsettled fallback, so the restore of the solve's start is not exercised here.
+#[test]
+fn implicit_loop_keeps_the_energy_ledger() {
+    use backfill_creep::dem::corrosion::{Equilibrium, PscSettings, StepControl, run_psc_from};
+    let mut w = servo_held(5.257e6);
+    assert!(
+        w.equilibrate_by(&test(1e-4, 1e-2, 400_000))
+            .unwrap()
+            .reached
+    );
+    let set = PscSettings {
+        ratio_limit: 1e-4,
+        max_ratio_limit: 1e-2,
+        min_eq_steps: 10,
+        settle_after_crack: 139,
+        check_interval: 50,
+        max_eq_steps: 20000,
+        control: StepControl::PscFis {
+            divisor: 4,
+            growth: 2.0,
+        },
+        max_psc_steps: 200,
+        density_scaling: true,
+        equilibrium: Equilibrium::Implicit(ImplicitSettings::default()),
+        ..PscSettings::default()
+    };
+    let e0 = w.energy();
+    let cracks0 = w.cracks.len();
+    run_psc_from(&mut w, &set, None, |_, _, _| false).unwrap();
+    let e = w.energy();
+    let work = e.boundary_work - e0.boundary_work;
+    let slip = e.slip_dissipation - e0.slip_dissipation;
+    let breaks = e.bond_break_release - e0.bond_break_release;
+    let err = e.balance_error - e0.balance_error;
+    let c = &w.implicit_counts;
+    assert!(
+        w.cracks.len() > cracks0 && c.fallback_crack > 0 && c.converged > 100,
+        "the loop should break bonds and converge most solves: {c:?}"
+    );
+    let tol = 0.1 * slip.min(breaks);
+    measured::record("implicit02.ledger_error_relative", 100.0 * err / work);
+    measured::record("implicit02.ledger_tolerance_relative", 100.0 * tol / work);
+    assert!(
+        err.abs() <= tol,
+        "balance error {err:.3e} J over the loop against {tol:.3e} J (boundary work {work:.3e} J, \
+         slip {slip:.3e} J, bond breaks {breaks:.3e} J)"
+    );
+}
