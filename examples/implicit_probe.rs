@@ -1,7 +1,8 @@
 //! Probe: the PSC loop on a loaded specimen, explicit against implicit, step by step.
 //! `cargo run --profile test --example implicit_probe -- SPECIMEN.json [STEPS]`
 //! (env TOL: the implicit tolerance; MODE: explicit, implicit or both; JUMP: print every
-//! corrosion step whose balance error moves by more than this, J).
+//! corrosion step whose balance error moves by more than this, J; INERT: friction made
+//! inert, μ = 1000 on every material and contact, so that no contact slides).
 use backfill_creep::dem::corrosion::{Equilibrium, PscSettings, StepControl, run_psc_from};
 use backfill_creep::dem::equilibrium::{Criterion, EquilibriumTest};
 use backfill_creep::dem::implicit::ImplicitSettings;
@@ -26,6 +27,14 @@ fn main() {
     w.servos.clear();
     w.servos.push(Servo::new(TOP as u32, 5.257e6 * area, 0.05));
     w.prepare().unwrap();
+    if std::env::var("INERT").is_ok() {
+        for m in &mut w.materials {
+            m.friction = 1e3;
+        }
+        for r in w.contacts.rec.iter_mut().chain(w.wall_contacts.rec.iter_mut()) {
+            r.params.mu = 1e3;
+        }
+    }
     let t = EquilibriumTest::cycled(Criterion::Average, 1e-4, 1e-2, 400_000);
     assert!(w.equilibrate_by(&t).unwrap().reached);
     let base = PscSettings {

@@ -46,9 +46,12 @@
 //! explicit default, the same with its limits ×0.1, and `equilibrium = "implicit"`.
 //! The explicit default's own per-seed scatter is the paired sd `s₀` of Δ ln t_f
 //! between its limits ×0.1 and itself, measured in the same run. The implicit setting
-//! passes when its paired sd against the default is at most `s₀`, and no seed takes
-//! another branch: `|Δ ln t_f|` of every seed at most `0.1 + 3 s₀` (C14b's bound on one
-//! seed's change). Its Δ against the limits ×0.1 (the explicit reference nearer the
+//! passes when its paired sd against the default is at most `s₀`, no seed takes
+//! another branch (`|Δ ln t_f|` of every seed at most `0.1 + 3 s₀`, C14b's bound on one
+//! seed's change), and the seeds' mean change is at most C14's tolerance 0.1 (10 % in
+//! the time to failure: a shift shared by every seed is a difference of the model, not
+//! of the scatter; this rule was added in session 33 after the first seeds showed such
+//! a shift, and it makes the test stricter, not easier). Its Δ against the limits ×0.1 (the explicit reference nearer the
 //! exact static states) is reported beside. 3 settings × 5 seeds per type:
 //!
 //! ```sh
@@ -511,6 +514,11 @@ fn implicit_equilibrium_agrees_seed_by_seed() {
         measured::record_ignored(&k("creep_wall_implicit_s"), creep(&im));
         for (i, v) in imp_d.iter().enumerate() {
             measured::record_ignored(&k(&format!("seed{}_change", i + 1)), *v);
+        }
+        if imp_mean.abs() > 0.1 {
+            failures.push(format!(
+                "type {l}: the seeds' mean moves {imp_mean:+.3} in ln t_f, beyond C14's 0.1"
+            ));
         }
         if imp_sd > s0 {
             failures.push(format!(
