@@ -31,7 +31,12 @@ fn main() {
         for m in &mut w.materials {
             m.friction = 1e3;
         }
-        for r in w.contacts.rec.iter_mut().chain(w.wall_contacts.rec.iter_mut()) {
+        for r in w
+            .contacts
+            .rec
+            .iter_mut()
+            .chain(w.wall_contacts.rec.iter_mut())
+        {
             r.params.mu = 1e3;
         }
     }
