@@ -612,8 +612,8 @@ fn run() -> Result<bool, String> {
             let stale = check_stored_records(&fp)?;
             let records_ok = if stale.is_empty() {
                 println!(
-                    "validation/records.json: every stored record was made by the current physics ({}) and its fitted numbers by the current fit ({})",
-                    fp.physics, fp.fit
+                    "validation/records.json: every stored record was made by the current physics ({}), its fitted numbers by the current fit ({}) and its implicit equilibria by the current implicit solve ({})",
+                    fp.physics, fp.fit, fp.implicit
                 );
                 true
             } else {

@@ -21,7 +21,7 @@
 //! a tag. Field names are not hashed (a rename is not a change of physics); an order of
 //! fields is.
 //!
-//! **The canonical run** (about 2 s in the test profile on a loaded 2-core machine; [`canonical_parts`]):
+//! **The canonical run** (about 3 s in the test profile on a loaded 2-core machine; [`canonical_parts`]):
 //! 1. *vessel*: 16 frictional balls (a 2 × 2 × 4 lattice with seeded velocity jitter)
 //!    in an analytic cylinder wall between two planar walls, under gravity, local
 //!    damping 0.7, automatic time step; two of the balls are one rigid clump; the
@@ -50,6 +50,14 @@
 //!    two rocks made clumps, the joint band) built by `specimen::genesis::build`: the
 //!    radius expansion, grain scaling, floater removal, rock assignment, bond
 //!    installation of both bond materials, and the specimen's final world.
+//!
+//! 7. *implicit*: the tiny specimen of part 6, its top platen servo-held at 4 MPa,
+//!    cycled to the explicit equilibrium, then 30 corrosion steps of the PSC loop with
+//!    the implicit quasi-static equilibrium ([`crate::dem::implicit`]): the solve's
+//!    assembly, factor, accelerated iterations, return mapping, fallbacks and counts.
+//!    This part is the *implicit fingerprint* ([`Fingerprints::implicit`]), kept apart
+//!    from the physics fingerprint as the fit's is: the option is not the default, so
+//!    no record but those made with it ([`Record::implicit_fingerprint`]) depends on it.
 //!
 //! **What it does not cover.** Code a record depends on that none of these runs reaches:
 //! the UCS and creep procedures' own control (load ramps, stage detection, monitors,
@@ -90,20 +98,30 @@ pub enum Nudge {
     GrainModulusUlp,
 }
 
-/// The two fingerprints of the code as it stands: the physics (every canonical part but
-/// the fit) and the creep-law fit (the `fit` part).
+/// The three fingerprints of the code as it stands: the physics (every canonical part
+/// but the fit and the implicit solve), the creep-law fit (the `fit` part) and the
+/// implicit quasi-static solve (the `implicit` part).
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Fingerprints {
     /// Of the physics: [`fingerprint_with`].
     pub physics: String,
     /// Of the creep-law fit: [`FIT_PART`] alone.
     pub fit: String,
+    /// Of the implicit quasi-static equilibrium: [`IMPLICIT_PART`] alone.
+    pub implicit: String,
 }
 
 /// The canonical part that is the creep-law fit, fingerprinted apart from the physics: a
 /// change of the fit moves only the records that quote fitted numbers (those with a
 /// `fit_fingerprint`), not the others.
 pub const FIT_PART: &str = "fit";
+
+/// The canonical part that is the implicit quasi-static equilibrium
+/// ([`crate::dem::implicit`]), fingerprinted apart: the option is not the default, so a
+/// change of it moves only the records made with it (those with an
+/// `implicit_fingerprint`). It is not in the physics fingerprint, so a record made with
+/// the implicit equilibrium carries both.
+pub const IMPLICIT_PART: &str = "implicit";
 
 /// The physics fingerprint as it stands: [`fingerprint_with`] without a nudge.
 pub fn current() -> String {
@@ -117,12 +135,16 @@ pub fn current_both() -> Fingerprints {
 
 /// Both fingerprints of the canonical run with `nudge` applied (16 hex digits each).
 pub fn fingerprints_with(nudge: Nudge) -> Result<Fingerprints> {
-    let (mut physics, mut fit) = (StateHasher::default(), StateHasher::default());
+    let (mut physics, mut fit, mut implicit) = (
+        StateHasher::default(),
+        StateHasher::default(),
+        StateHasher::default(),
+    );
     for (name, part) in canonical_parts(nudge)? {
-        let h = if name == FIT_PART {
-            &mut fit
-        } else {
-            &mut physics
+        let h = match name {
+            FIT_PART => &mut fit,
+            IMPLICIT_PART => &mut implicit,
+            _ => &mut physics,
         };
         h.str(name);
         h.u64(part);
@@ -130,6 +152,7 @@ pub fn fingerprints_with(nudge: Nudge) -> Result<Fingerprints> {
     Ok(Fingerprints {
         physics: format!("{:016x}", physics.value()),
         fit: format!("{:016x}", fit.value()),
+        implicit: format!("{:016x}", implicit.value()),
     })
 }
 
@@ -148,6 +171,7 @@ pub fn canonical_parts(nudge: Nudge) -> Result<Vec<(&'static str, u64)>> {
         ("static_fatigue", hash_of(&static_fatigue()?)),
         ("fit", hash_of(&fit())),
         ("genesis", hash_of(&genesis()?)),
+        (IMPLICIT_PART, hash_of(&implicit()?)),
     ])
 }
 
@@ -248,6 +272,12 @@ pub struct Exercised {
     pub genesis_balls: usize,
     /// Bonds of the tiny genesis.
     pub genesis_bonds: usize,
+    /// Corrosion steps of the implicit part's PSC loop.
+    pub implicit_corrosion_steps: u64,
+    /// The implicit part's solve counts.
+    pub implicit_counts: crate::dem::implicit::ImplicitCounts,
+    /// Cracks of the implicit part.
+    pub implicit_cracks: usize,
 }
 
 /// Run the canonical run and say what it exercised.
@@ -255,6 +285,7 @@ pub fn exercised() -> Result<Exercised> {
     let (v, out) = vessel(Nudge::None)?;
     let (sf, _) = static_fatigue()?;
     let g = genesis()?;
+    let (iw, iout, icounts) = implicit()?;
     Ok(Exercised {
         tension: pair(PairLoad::Tension)?.crack_counts(),
         shear: pair(PairLoad::Shear)?.crack_counts(),
@@ -270,6 +301,9 @@ pub fn exercised() -> Result<Exercised> {
         genesis_clumps: g.clumps.len(),
         genesis_balls: g.balls.len(),
         genesis_bonds: g.bonds.len(),
+        implicit_corrosion_steps: iout.corrosion_steps,
+        implicit_counts: icounts,
+        implicit_cracks: iw.cracks.len(),
     })
 }
 
@@ -481,6 +515,50 @@ fn genesis() -> Result<World> {
     spec.genesis.max_equilibrium_steps = 2000;
     Ok(crate::specimen::genesis::build(&spec)?.world)
 }
+
+/// Part 7 (module doc): the tiny specimen of part 6 under a servo-held platen, cycled
+/// to the explicit equilibrium, then 30 corrosion steps of the PSC loop with the
+/// implicit equilibrium: its world, the loop's outcome and the solve's counts.
+fn implicit() -> Result<(World, PscOutcome, crate::dem::implicit::ImplicitCounts)> {
+    use crate::dem::corrosion::Equilibrium;
+    use crate::dem::implicit::ImplicitSettings;
+    let mut w = genesis()?;
+    w.settings.damping = 0.7;
+    for wall in &mut w.walls {
+        wall.velocity = DVec3::ZERO;
+    }
+    let area = std::f64::consts::PI * 0.012f64.powi(2);
+    w.servos.clear();
+    w.servos.push(Servo::new(
+        crate::specimen::genesis::TOP as u32,
+        IMPLICIT_STRESS_PA * area,
+        0.05,
+    ));
+    w.prepare()?;
+    w.equilibrate_by(&EquilibriumTest::cycled(
+        Criterion::Average,
+        1e-4,
+        1e-2,
+        20_000,
+    ))?;
+    let psc = PscSettings {
+        control: StepControl::PscFis {
+            divisor: 4,
+            growth: 2.0,
+        },
+        max_psc_steps: 30,
+        min_eq_steps: 10,
+        settle_after_crack: 139,
+        equilibrium: Equilibrium::Implicit(ImplicitSettings::default()),
+        ..PscSettings::default()
+    };
+    let out = run_psc(&mut w, &psc, |_| {})?;
+    let counts = w.implicit_counts;
+    Ok((w, out, counts))
+}
+
+/// The platen stress of part 7, Pa.
+const IMPLICIT_STRESS_PA: f64 = 4.0e6;
 
 /// Feeds a value's serde form into 64-bit FNV-1a: `f64` by `to_bits`, integers by their
 /// little-endian bytes, strings and sequences with their lengths, options and enum
@@ -796,6 +874,10 @@ pub struct Record {
     /// fitted numbers; none for a record that quotes no fit.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub fit_fingerprint: Option<String>,
+    /// The implicit fingerprint ([`Fingerprints::implicit`]) of the implicit
+    /// equilibrium that made it; none for a record made without it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub implicit_fingerprint: Option<String>,
     /// The day it was made (or stamped), `YYYY-MM-DD`.
     pub date: String,
     /// `regenerated` (the command ran at this fingerprint) or `stamped` (the record
@@ -833,6 +915,9 @@ impl Manifest {
                 r.fingerprint = fp.physics.clone();
                 if r.fit_fingerprint.is_some() {
                     r.fit_fingerprint = Some(fp.fit.clone());
+                }
+                if r.implicit_fingerprint.is_some() {
+                    r.implicit_fingerprint = Some(fp.implicit.clone());
                 }
                 r.date = date.to_string();
                 r.made = "regenerated".to_string();
@@ -884,6 +969,17 @@ pub fn check_records(manifest: &Manifest, fp: &Fingerprints) -> Vec<String> {
                 "record `{}`'s fitted numbers are stale: made by the creep-law fit {f} ({}), \
                  the fit is now {}; regenerate it: {}",
                 r.id, r.date, fp.fit, r.command
+            ));
+        }
+        if let Some(f) = r
+            .implicit_fingerprint
+            .as_deref()
+            .filter(|&f| f != fp.implicit)
+        {
+            out.push(format!(
+                "record `{}` is stale: made by the implicit equilibrium {f} ({}), which is \
+                 now {}; regenerate it: {}",
+                r.id, r.date, fp.implicit, r.command
             ));
         }
     }
@@ -945,6 +1041,7 @@ pub fn status_lines(manifest: &Manifest, fp: &Fingerprints, today: &str) -> Vec<
     let mut out = vec![
         format!("physics fingerprint now: {current}"),
         format!("fit fingerprint now: {}", fp.fit),
+        format!("implicit fingerprint now: {}", fp.implicit),
     ];
     for r in &manifest.records {
         let age = match (parse_date(&r.date), parse_date(today)) {
@@ -968,8 +1065,13 @@ pub fn status_lines(manifest: &Manifest, fp: &Fingerprints, today: &str) -> Vec<
             Some(f) => format!(", fit {f} STALE"),
             None => String::new(),
         };
+        let imp = match &r.implicit_fingerprint {
+            Some(f) if *f == fp.implicit => format!(", implicit {f} current"),
+            Some(f) => format!(", implicit {f} STALE"),
+            None => String::new(),
+        };
         out.push(format!(
-            "{}: {} {state}{fit}; {} ({age}, {}); {}\n    {}",
+            "{}: {} {state}{fit}{imp}; {} ({age}, {}); {}\n    {}",
             r.id,
             r.fingerprint,
             r.date,

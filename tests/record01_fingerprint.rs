@@ -43,6 +43,7 @@ fn with_physics(p: &str) -> Fingerprints {
     Fingerprints {
         physics: p.into(),
         fit: both().fit.clone(),
+        implicit: both().implicit.clone(),
     }
 }
 
@@ -56,6 +57,7 @@ fn record(id: &str, fingerprint: &str) -> Manifest {
             command: "cargo test --release --test heavy01 -- --ignored".into(),
             fingerprint: fingerprint.into(),
             fit_fingerprint: None,
+            implicit_fingerprint: None,
             date: "2026-12-22".into(),
             made: "regenerated".into(),
         }],
@@ -72,7 +74,7 @@ fn the_fingerprint_is_deterministic_and_quick() {
     assert_eq!(a, b, "two canonical runs differ");
     assert_eq!(current(), fingerprint_with(Nudge::None).unwrap());
     assert_eq!(current().len(), 16);
-    // the six parts are distinct states
+    // the seven parts are distinct states
     for i in 0..a.len() {
         for j in 0..i {
             assert_ne!(a[i].1, a[j].1, "{} and {} hash alike", a[i].0, a[j].0);
@@ -105,6 +107,11 @@ fn the_canonical_run_exercises_what_it_covers() {
     assert!(e.vessel_servo_travel > 0.0, "the servo moved its wall");
     assert!(e.vessel_bonds > 0);
     assert!(e.genesis_clumps > 0 && e.genesis_bonds > 0);
+    let c = &e.implicit_counts;
+    assert!(
+        e.implicit_corrosion_steps > 0 && c.converged > 0 && c.iterations > c.converged,
+        "the implicit part corrodes and its solves iterate: {c:?}"
+    );
 }
 
 #[test]
@@ -149,6 +156,7 @@ fn the_fit_is_fingerprinted_apart_from_the_physics() {
     let other_fit = Fingerprints {
         physics: current().into(),
         fit: "0123456789abcdef".into(),
+        implicit: both().implicit.clone(),
     };
     let plain = record("heavy01", current());
     assert!(check_records(&plain, &other_fit).is_empty());
@@ -184,6 +192,51 @@ fn the_fit_is_fingerprinted_apart_from_the_physics() {
 }
 
 #[test]
+fn the_implicit_solve_is_fingerprinted_apart_from_the_physics() {
+    // The implicit part is its own run: the physics nudge leaves it, and it differs
+    // from the other two.
+    let nudged = fingerprints_with(Nudge::GrainModulusUlp).unwrap();
+    assert_eq!(nudged.implicit, both().implicit);
+    assert_ne!(both().implicit, both().physics);
+    assert_ne!(both().implicit, both().fit);
+    // A record made with the implicit equilibrium is stale when it moves; one without
+    // is not; stamping renews it only where the record has one.
+    let other = Fingerprints {
+        implicit: "fedcba9876543210".into(),
+        ..both().clone()
+    };
+    let plain = record("heavy01", current());
+    assert!(check_records(&plain, &other).is_empty());
+    let mut made = record("heavy01", current());
+    made.records[0].implicit_fingerprint = Some(both().implicit.clone());
+    assert!(check_records(&made, both()).is_empty());
+    let bad = check_records(&made, &other);
+    assert_eq!(bad.len(), 1, "{bad:?}");
+    assert!(
+        bad[0].contains("implicit equilibrium")
+            && bad[0].contains(&both().implicit)
+            && bad[0].contains("fedcba9876543210")
+            && bad[0].contains("--test heavy01"),
+        "{}",
+        bad[0]
+    );
+    let mut m = made.clone();
+    m.records
+        .push(record("heavy02", current()).records[0].clone());
+    m.records[1].keys = vec!["heavy02.".into()];
+    m.stamp_keys(
+        &["heavy01.a".into(), "heavy02.b".into()],
+        &other,
+        "2026-12-25",
+    );
+    assert_eq!(
+        m.records[0].implicit_fingerprint.as_deref(),
+        Some("fedcba9876543210")
+    );
+    assert_eq!(m.records[1].implicit_fingerprint, None);
+}
+
+#[test]
 fn the_manifest_checks_its_own_form_and_coverage() {
     let mut m = record("heavy01", current());
     m.records.push(Record {
@@ -193,6 +246,7 @@ fn the_manifest_checks_its_own_form_and_coverage() {
         command: " ".into(),
         fingerprint: current().into(),
         fit_fingerprint: None,
+        implicit_fingerprint: None,
         date: "22.12.2026".into(),
         made: "guessed".into(),
     });
