@@ -37,8 +37,8 @@
 //! and deterministic, so the results do not depend on it). Hence `#[ignore]`:
 //!
 //! ```sh
-//! cargo test --release --test creep04_convergence -- --ignored --nocapture
-//! CREEP_CONV_SEEDS=1 cargo test --release --test creep04_convergence -- --ignored --nocapture  # smoke
+//! cargo test --release --test creep04_convergence creep_ensemble -- --ignored --nocapture
+//! CREEP_CONV_SEEDS=1 cargo test --release --test creep04_convergence creep_ensemble -- --ignored --nocapture  # smoke
 //! ```
 //!
 //! **The implicit equilibrium, seed by seed** (issue 28, point 3; the second test,
