@@ -4,6 +4,7 @@
 //! corrosion step whose balance error moves by more than this, J; INERT: friction made
 //! inert, μ = 1000 on every material and contact, so that no contact slides).
 use backfill_creep::dem::corrosion::{Equilibrium, PscSettings, StepControl, run_psc_from};
+use backfill_creep::dem::energy::EnergyReport;
 use backfill_creep::dem::equilibrium::{Criterion, EquilibriumTest};
 use backfill_creep::dem::implicit::ImplicitSettings;
 use backfill_creep::dem::world::servo::Servo;
@@ -74,7 +75,6 @@ fn main() {
         let mut x = w.clone();
         let t0 = std::time::Instant::now();
         let mut last = 0usize;
-        let mut bal = x.energy().balance_error;
         let mut prev = x.energy();
         let jump: f64 = std::env::var("JUMP")
             .ok()
@@ -82,25 +82,15 @@ fn main() {
             .unwrap_or(f64::INFINITY);
         let out = run_psc_from(&mut x, &set, None, |w, _, st| {
             let e = w.energy();
-            let b = e.balance_error;
-            if (b - bal).abs() > jump {
+            if (e.balance_error - prev.balance_error).abs() > jump {
                 println!(
-                    "{name} step {} balance error moved {:.3e} J: work {:.3e}, strain {:.3e}, \
-                     slip {:.3e}, damping {:.3e}, corrosion {:.3e}, breaks {:.3e} (cracks {}, \
-                     {} iterations so far)",
+                    "{name} step {}: {} (cracks {}, {} iterations so far)",
                     st.steps,
-                    b - bal,
-                    e.boundary_work - prev.boundary_work,
-                    e.strain_contact + e.strain_bond - prev.strain_contact - prev.strain_bond,
-                    e.slip_dissipation - prev.slip_dissipation,
-                    e.damping_dissipation - prev.damping_dissipation,
-                    e.corrosion_release - prev.corrosion_release,
-                    e.bond_break_release - prev.bond_break_release,
+                    ledger_change(&prev, &e),
                     w.cracks.len(),
                     w.implicit_counts.iterations
                 );
             }
-            bal = b;
             prev = e;
             if w.cracks.len() != last {
                 last = w.cracks.len();
@@ -115,17 +105,9 @@ fn main() {
         })
         .unwrap();
         println!("{name}: {:.2} s", t0.elapsed().as_secs_f64());
-        let (e0, e) = (w.energy(), x.energy());
         println!(
-            "{name}: ledger over the loop: boundary work {:.4e} J, slip {:.4e} J, damping {:.4e} J, \
-             strain {:.4e} J, corrosion release {:.4e} J, bond breaks {:.4e} J, balance error {:.4e} J",
-            e.boundary_work - e0.boundary_work,
-            e.slip_dissipation - e0.slip_dissipation,
-            e.damping_dissipation - e0.damping_dissipation,
-            e.strain_contact + e.strain_bond - e0.strain_contact - e0.strain_bond,
-            e.corrosion_release - e0.corrosion_release,
-            e.bond_break_release - e0.bond_break_release,
-            e.balance_error - e0.balance_error
+            "{name}: ledger over the loop: {}",
+            ledger_change(&w.energy(), &x.energy())
         );
         println!(
             "{name}: {:?} psc {:.4e} steps {} dem {} cracks {} {:?}",
@@ -137,4 +119,19 @@ fn main() {
             x.implicit_counts
         );
     }
+}
+
+/// The change of the ledger's terms from `e0` to `e`, J.
+fn ledger_change(e0: &EnergyReport, e: &EnergyReport) -> String {
+    format!(
+        "boundary work {:.4e} J, strain {:.4e} J, slip {:.4e} J, damping {:.4e} J, \
+         corrosion release {:.4e} J, bond breaks {:.4e} J, balance error {:.4e} J",
+        e.boundary_work - e0.boundary_work,
+        e.strain_contact + e.strain_bond - e0.strain_contact - e0.strain_bond,
+        e.slip_dissipation - e0.slip_dissipation,
+        e.damping_dissipation - e0.damping_dissipation,
+        e.corrosion_release - e0.corrosion_release,
+        e.bond_break_release - e0.bond_break_release,
+        e.balance_error - e0.balance_error
+    )
 }

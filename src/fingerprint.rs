@@ -128,12 +128,12 @@ pub fn current() -> String {
     fingerprint_with(Nudge::None).expect("the canonical run runs")
 }
 
-/// Both fingerprints as they stand (one canonical run).
+/// The three fingerprints as they stand (one canonical run).
 pub fn current_both() -> Fingerprints {
     fingerprints_with(Nudge::None).expect("the canonical run runs")
 }
 
-/// Both fingerprints of the canonical run with `nudge` applied (16 hex digits each).
+/// The three fingerprints of the canonical run with `nudge` applied (16 hex digits each).
 pub fn fingerprints_with(nudge: Nudge) -> Result<Fingerprints> {
     let (mut physics, mut fit, mut implicit) = (
         StateHasher::default(),
@@ -503,7 +503,7 @@ fn fit() -> crate::creep_law::CreepFitReport {
 fn genesis() -> Result<World> {
     use crate::specimen::spec::{Resolution, SpecimenSpec, SpecimenType};
     let mut spec = SpecimenSpec::preset(SpecimenType::I, Resolution::Test);
-    spec.radius_m = 0.012;
+    spec.radius_m = TINY_RADIUS_M;
     spec.height_m = 0.030;
     spec.ball_radius_min_m = 1.5e-3;
     spec.rock_size_m = 0.012;
@@ -527,7 +527,7 @@ fn implicit() -> Result<(World, PscOutcome, crate::dem::implicit::ImplicitCounts
     for wall in &mut w.walls {
         wall.velocity = DVec3::ZERO;
     }
-    let area = std::f64::consts::PI * 0.012f64.powi(2);
+    let area = std::f64::consts::PI * TINY_RADIUS_M.powi(2);
     w.servos.clear();
     w.servos.push(Servo::new(
         crate::specimen::genesis::TOP as u32,
@@ -559,6 +559,9 @@ fn implicit() -> Result<(World, PscOutcome, crate::dem::implicit::ImplicitCounts
 
 /// The platen stress of part 7, Pa.
 const IMPLICIT_STRESS_PA: f64 = 4.0e6;
+
+/// The radius of part 6's tiny specimen, m (part 7 loads its platen).
+const TINY_RADIUS_M: f64 = 0.012;
 
 /// Feeds a value's serde form into 64-bit FNV-1a: `f64` by `to_bits`, integers by their
 /// little-endian bytes, strings and sequences with their lengths, options and enum

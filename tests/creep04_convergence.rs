@@ -234,19 +234,10 @@ fn specimen(t: SpecimenType, seed: u64) -> (Specimen, UcsResult) {
     (s, u)
 }
 
-/// A key's name: `<prefix>.<type>.<change>.<quantity>.<what>`, dots in names as `_`.
-fn key(prefix: &str, t: &str, change: &str, q: &str, what: &str) -> String {
-    format!(
-        "{prefix}.{t}.{}.{}.{what}",
-        change.replace('.', "_"),
-        q.replace('.', "_")
-    )
-}
-
-#[test]
-#[ignore = "heavy: 70 creep runs, about an hour on 2 cores; command and wall time in VALIDATION.md (C14)"]
-fn creep_ensemble_converges() {
-    let t0 = std::time::Instant::now();
+/// The ensemble's size from the environment (module doc): seeds per set
+/// (`CREEP_CONV_SEEDS`, 5), parallel runs (`CREEP_CONV_JOBS`, the cores) and types
+/// (`CREEP_CONV_TYPES`, `I,II`).
+fn ensemble_env() -> (u64, usize, Vec<SpecimenType>) {
     let n: u64 = std::env::var("CREEP_CONV_SEEDS")
         .ok()
         .and_then(|s| s.parse().ok())
@@ -264,6 +255,23 @@ fn creep_ensemble_converges() {
             o => panic!("CREEP_CONV_TYPES: unknown type {o}"),
         })
         .collect();
+    (n, jobs, types)
+}
+
+/// A key's name: `<prefix>.<type>.<change>.<quantity>.<what>`, dots in names as `_`.
+fn key(prefix: &str, t: &str, change: &str, q: &str, what: &str) -> String {
+    format!(
+        "{prefix}.{t}.{}.{}.{what}",
+        change.replace('.', "_"),
+        q.replace('.', "_")
+    )
+}
+
+#[test]
+#[ignore = "heavy: 70 creep runs, about an hour on 2 cores; command and wall time in VALIDATION.md (C14)"]
+fn creep_ensemble_converges() {
+    let t0 = std::time::Instant::now();
+    let (n, jobs, types) = ensemble_env();
     let base = match std::env::var("CREEP_CONV_BASE").as_deref() {
         Err(_) | Ok("every") => Base::Every,
         Ok("after_crack") => Base::AfterCrack,
@@ -344,13 +352,7 @@ fn creep_ensemble_converges() {
                     .zip(&default)
                     .map(|(a, b)| a[qi] - b[qi])
                     .collect();
-                let md = diffs.iter().sum::<f64>() / diffs.len() as f64;
-                let paired_sd = if diffs.len() > 1 {
-                    (diffs.iter().map(|x| (x - md).powi(2)).sum::<f64>() / (diffs.len() - 1) as f64)
-                        .sqrt()
-                } else {
-                    f64::NAN
-                };
+                let paired_sd = mean_sd(&diffs).1;
                 let ruled = ci < CONVERGENCE_END && qi < RULED;
                 let pass = d.abs() <= floor + tol;
                 csv += &format!(
@@ -419,23 +421,7 @@ fn mean_sd(v: &[f64]) -> (f64, f64) {
 #[ignore = "heavy: 30 creep runs, about an hour on one core; command and wall time in VALIDATION.md (I11)"]
 fn implicit_equilibrium_agrees_seed_by_seed() {
     let t0 = std::time::Instant::now();
-    let n: u64 = std::env::var("CREEP_CONV_SEEDS")
-        .ok()
-        .and_then(|s| s.parse().ok())
-        .unwrap_or(5);
-    let jobs: usize = std::env::var("CREEP_CONV_JOBS")
-        .ok()
-        .and_then(|s| s.parse().ok())
-        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
-    let types: Vec<SpecimenType> = std::env::var("CREEP_CONV_TYPES")
-        .unwrap_or_else(|_| "I,II".into())
-        .split(',')
-        .map(|t| match t.trim() {
-            "I" => SpecimenType::I,
-            "II" => SpecimenType::II,
-            o => panic!("CREEP_CONV_TYPES: unknown type {o}"),
-        })
-        .collect();
+    let (n, jobs, types) = ensemble_env();
     let dir = std::env::temp_dir().join(format!("backfill-creep-imp-{}", std::process::id()));
     let keys: Vec<(SpecimenType, u64)> = types
         .iter()

@@ -79,6 +79,40 @@ fn servo_held(stress: f64) -> World {
     w
 }
 
+/// [`servo_held`] at the main job's creep stress (0.8 of the test specimen's UCS,
+/// 5.257 MPa), cycled to the explicit default's ratios.
+fn loaded_at_creep_stress() -> World {
+    let mut w = servo_held(5.257e6);
+    assert!(
+        w.equilibrate_by(&test(1e-4, 1e-2, 400_000))
+            .unwrap()
+            .reached
+    );
+    w
+}
+
+/// The PSC loop of the creep experiment (psc.fis steps, the explicit default's ratios
+/// for its fallback cycles) with the implicit equilibrium, for `steps` corrosion steps.
+fn implicit_psc(steps: u64) -> backfill_creep::dem::corrosion::PscSettings {
+    use backfill_creep::dem::corrosion::{Equilibrium, PscSettings, StepControl};
+    PscSettings {
+        ratio_limit: 1e-4,
+        max_ratio_limit: 1e-2,
+        min_eq_steps: 10,
+        settle_after_crack: 139,
+        check_interval: 50,
+        max_eq_steps: 20000,
+        control: StepControl::PscFis {
+            divisor: 4,
+            growth: 2.0,
+        },
+        max_psc_steps: steps,
+        density_scaling: true,
+        equilibrium: Equilibrium::Implicit(ImplicitSettings::default()),
+        ..PscSettings::default()
+    }
+}
+
 #[test]
 fn loaded_specimen_implicit_against_tightly_cycled_explicit() {
     let mut w = servo_held(5.0e6);
@@ -140,33 +174,11 @@ fn loaded_specimen_implicit_against_tightly_cycled_explicit() {
 /// factor is shown to differ, so the comparison can fail.
 #[test]
 fn implicit_loop_resumed_with_its_factor_continues_bit_for_bit() {
-    use backfill_creep::dem::corrosion::{
-        Equilibrium, PscSettings, PscState, StepControl, run_psc_from,
-    };
+    use backfill_creep::dem::corrosion::{PscState, run_psc_from};
     use backfill_creep::dem::implicit::FactorInputs;
-    let mut w = servo_held(5.257e6);
-    assert!(
-        w.equilibrate_by(&test(1e-4, 1e-2, 400_000))
-            .unwrap()
-            .reached
-    );
+    let w = loaded_at_creep_stress();
     let (n, k) = (40u64, 20u64);
-    let set = PscSettings {
-        ratio_limit: 1e-4,
-        max_ratio_limit: 1e-2,
-        min_eq_steps: 10,
-        settle_after_crack: 139,
-        check_interval: 50,
-        max_eq_steps: 20000,
-        control: StepControl::PscFis {
-            divisor: 4,
-            growth: 2.0,
-        },
-        max_psc_steps: n,
-        density_scaling: true,
-        equilibrium: Equilibrium::Implicit(ImplicitSettings::default()),
-        ..PscSettings::default()
-    };
+    let set = implicit_psc(n);
     let mut whole = w.clone();
     let mut saved: Option<(String, String, String)> = None;
     run_psc_from(&mut whole, &set, None, |w, reached, st| {
@@ -224,29 +236,9 @@ fn implicit_loop_resumed_with_its_factor_continues_bit_for_bit() {
 /// unsettled fallback, so the restore of the solve's start is not exercised here.
 #[test]
 fn implicit_loop_keeps_the_energy_ledger() {
-    use backfill_creep::dem::corrosion::{Equilibrium, PscSettings, StepControl, run_psc_from};
-    let mut w = servo_held(5.257e6);
-    assert!(
-        w.equilibrate_by(&test(1e-4, 1e-2, 400_000))
-            .unwrap()
-            .reached
-    );
-    let set = PscSettings {
-        ratio_limit: 1e-4,
-        max_ratio_limit: 1e-2,
-        min_eq_steps: 10,
-        settle_after_crack: 139,
-        check_interval: 50,
-        max_eq_steps: 20000,
-        control: StepControl::PscFis {
-            divisor: 4,
-            growth: 2.0,
-        },
-        max_psc_steps: 200,
-        density_scaling: true,
-        equilibrium: Equilibrium::Implicit(ImplicitSettings::default()),
-        ..PscSettings::default()
-    };
+    use backfill_creep::dem::corrosion::run_psc_from;
+    let mut w = loaded_at_creep_stress();
+    let set = implicit_psc(200);
     let e0 = w.energy();
     let cracks0 = w.cracks.len();
     run_psc_from(&mut w, &set, None, |_, _, _| false).unwrap();

@@ -112,6 +112,10 @@ fn the_canonical_run_exercises_what_it_covers() {
         e.implicit_corrosion_steps > 0 && c.converged > 0 && c.iterations > c.converged,
         "the implicit part corrodes and its solves iterate: {c:?}"
     );
+    assert!(
+        e.implicit_cracks > 0 && c.fallback_crack > 0 && c.fallback_singular > 0,
+        "the implicit part falls back after a crack and as singular (VALIDATION V1c): {c:?}"
+    );
 }
 
 #[test]

@@ -445,8 +445,6 @@ impl World {
                 out.factorisations += 1;
                 fresh = true;
                 ws.acc.reset(ws.r.len());
-            }
-            if renew {
                 (best, since_best) = (worst, 0);
             }
             ws.dq.clone_from(&ws.r);
