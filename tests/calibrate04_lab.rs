@@ -28,7 +28,13 @@ use backfill_creep::stats::LineFit;
 use std::path::PathBuf;
 
 fn tmp(name: &str, text: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("bc-calibrate04-{}", std::process::id()));
+    // A folder per call: the tests run in parallel threads of one process, and two of
+    // them write files of the same name (neg.csv, frac.csv) with different contents.
+    static CALLS: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+    let call = CALLS.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+    let d = std::env::temp_dir()
+        .join(format!("bc-calibrate04-{}", std::process::id()))
+        .join(call.to_string());
     std::fs::create_dir_all(&d).unwrap();
     let p = d.join(name);
     std::fs::write(&p, text).unwrap();
